@@ -1,0 +1,10 @@
+#pragma once
+#include "treevo/action_space.hpp"
+#include "treevo/function.hpp"
+#include "treevo/node.hpp"
+#include "treevo/policy.hpp"
+#include "treevo/render.hpp"
+#include "treevo/rng.hpp"
+#include "treevo/spec_reader.hpp"
+#include "treevo/tree.hpp"
+#include "treevo/value.hpp"

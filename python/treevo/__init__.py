@@ -1,0 +1,13 @@
+"""treevo: readable binary-tree policies for RL control, learned by evolution."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from ._core import ActionSpace, Tree
+from .policy import Policy
+
+try:
+    __version__ = version("treevo")
+except PackageNotFoundError:  # running from a source tree
+    __version__ = "0.0.0"
+
+__all__ = ["ActionSpace", "Policy", "Tree", "__version__"]

@@ -1,0 +1,214 @@
+"""
+treevo's C++ core: binary-tree policies, growth and action decoding.
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['ActionSpace', 'Policy', 'Tree']
+class Tree:
+    """
+    A full binary tree policy: linear splits at internal nodes (go left when the
+    value is >= 0), leaf functions that produce the output.
+    
+    Tree(inputs, outputs, leaf="perceptron", split="linear", seed=None) is a single
+    leaf whose weights are drawn uniformly in [-1, 1] from `seed` (from the
+    operating system when None).
+    """
+    @staticmethod
+    def from_dict(spec: dict[str, typing.Any]) -> Tree:
+        """
+        Builds a tree from to_dict() data; ValueError names the offending field.
+        """
+    def __copy__(self) -> Tree:
+        ...
+    def __deepcopy__(self, memo: dict) -> Tree:
+        ...
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, inputs: typing.SupportsInt | typing.SupportsIndex, outputs: typing.SupportsInt | typing.SupportsIndex, leaf: str = 'perceptron', split: str = 'linear', seed: typing.SupportsInt | typing.SupportsIndex | None = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    @typing.overload
+    def activate(self, obs: numpy.typing.NDArray[numpy.float32]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The leaf output for one observation (float32 or float64, read in place).
+        """
+    @typing.overload
+    def activate(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The leaf output for one observation (float32 or float64, read in place).
+        """
+    @typing.overload
+    def activate_batch(self, obs: numpy.typing.NDArray[numpy.float32]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Leaf outputs (n, outputs) for observations (n, inputs); releases the GIL.
+        """
+    @typing.overload
+    def activate_batch(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Leaf outputs (n, outputs) for observations (n, inputs); releases the GIL.
+        """
+    def activation_counts(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        How often each node was activated, pre-order.
+        """
+    def add_node(self, seed: typing.SupportsInt | typing.SupportsIndex, strategy: str = 'random') -> numpy.typing.NDArray[numpy.int64]:
+        """
+        Grows the tree by two nodes without changing its policy and returns the growth
+        map: for every index of the new weight vector, the old index its value came
+        from, or -1 where it is new. `strategy` is "random" (the thesis' random walk)
+        or "most-activated" (the leaf reached most often).
+        """
+    def add_node_at(self, leaf: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        add_node at the leaf with this pre-order index; `seed` draws a new root split.
+        """
+    def copy(self) -> Tree:
+        """
+        A deep copy.
+        """
+    def get_weights(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The learnable weights as one float64 vector, pre-order over nodes.
+        """
+    def leaf_index(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
+        """
+        Pre-order index of the leaf the observation reaches; counts nothing.
+        """
+    def pick_random_leaf(self, seed: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        Pre-order index of the leaf add_node(seed) would grow at.
+        """
+    def reset_activation_counts(self) -> None:
+        ...
+    def rules(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3) -> str:
+        """
+        Nested if/else rules, one line per split or leaf.
+        """
+    def set_weights(self, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        """
+        Sets all learnable weights; a wrong length or a non-finite value raises and changes nothing.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The tree as the plain nested NODE description of the policy file.
+        """
+    def to_dot(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3) -> str:
+        """
+        Graphviz DOT text.
+        """
+    @property
+    def depth(self) -> int:
+        """
+        Edges on the longest root-to-leaf path (0 for one leaf).
+        """
+    @property
+    def inputs(self) -> int:
+        """
+        Length of an observation.
+        """
+    @property
+    def num_leaves(self) -> int:
+        ...
+    @property
+    def num_nodes(self) -> int:
+        ...
+    @property
+    def num_weights(self) -> int:
+        """
+        Length of the flat learnable weight vector.
+        """
+    @property
+    def outputs(self) -> int:
+        """
+        Length of a leaf output.
+        """
+class ActionSpace:
+    """
+    How a leaf output becomes an action: the index of the largest output for a
+    discrete space, each output clipped to [0, 1] and rescaled to [low, high] for
+    a box. Build one with ActionSpace.discrete(n) or ActionSpace.box(low, high).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def box(low: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], high: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> ActionSpace:
+        ...
+    @staticmethod
+    def discrete(n: typing.SupportsInt | typing.SupportsIndex, start: typing.SupportsInt | typing.SupportsIndex = 0) -> ActionSpace:
+        ...
+    @staticmethod
+    def from_dict(spec: dict[str, typing.Any]) -> ActionSpace:
+        ...
+    def __eq__(self, arg0: ActionSpace) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def decode(self, output: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        The action for one leaf output.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        ...
+    @property
+    def high(self) -> list[float]:
+        ...
+    @property
+    def low(self) -> list[float]:
+        ...
+    @property
+    def n(self) -> int:
+        ...
+    @property
+    def start(self) -> int:
+        ...
+    @property
+    def tree_outputs(self) -> int:
+        """
+        Leaf outputs this space needs.
+        """
+    @property
+    def type(self) -> str:
+        ...
+class Policy:
+    """
+    A tree together with the action space it acts in (the content of a policy
+    file). The tree is shared, not copied: setting its weights changes the policy.
+    """
+    @staticmethod
+    def from_dict(spec: dict[str, typing.Any]) -> Policy:
+        """
+        Validates and builds a policy; ValueError names the offending field.
+        """
+    def __init__(self, tree: Tree, action_space: ActionSpace, env_id: str | None = None) -> None:
+        ...
+    @typing.overload
+    def act(self, obs: numpy.typing.NDArray[numpy.float32]) -> typing.Any:
+        """
+        The action for one observation: an int (discrete) or a float64 array (box).
+        """
+    @typing.overload
+    def act(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        The action for one observation: an int (discrete) or a float64 array (box).
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The whole policy file as plain data.
+        """
+    @property
+    def action_space(self) -> ActionSpace:
+        ...
+    @property
+    def env_id(self) -> str | None:
+        ...
+    @property
+    def observation_dim(self) -> int:
+        ...
+    @property
+    def tree(self) -> Tree:
+        ...

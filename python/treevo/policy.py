@@ -1,0 +1,72 @@
+"""A tree with its action space: acting, saving and loading policy files.
+
+Decoding and validation live in the C++ core (``treevo._core.Policy``); this
+module adds what is Python's job: reading Gymnasium spaces and files.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .atomic import atomic_write_text
+
+
+def action_space_from_gym(space: Any) -> _core.ActionSpace:
+    """The core action space for a Gymnasium ``Discrete`` or 1-D ``Box`` space."""
+    if isinstance(space, _core.ActionSpace):
+        return space
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Discrete):
+        return _core.ActionSpace.discrete(int(space.n), int(space.start))
+    if isinstance(space, spaces.Box):
+        if len(space.shape) != 1:
+            raise ValueError(f"only 1-D Box action spaces are supported, got shape {space.shape}")
+        return _core.ActionSpace.box(np.asarray(space.low, dtype=np.float64), np.asarray(space.high, dtype=np.float64))
+    raise TypeError(f"unsupported action space {space!r}: expected gymnasium Discrete or 1-D Box, or treevo.ActionSpace")
+
+
+class Policy(_core.Policy):
+    """``Policy(tree, action_space, env_id=None)``: ``act(obs)`` gives the action.
+
+    ``action_space`` is a Gymnasium ``Discrete``/``Box`` or a ``treevo.ActionSpace``.
+    The tree is shared: changing its weights changes the policy.
+    """
+
+    def __init__(self, tree: _core.Tree, action_space: Any, env_id: str | None = None) -> None:
+        super().__init__(tree, action_space_from_gym(action_space), env_id)
+
+    @classmethod
+    def from_dict(cls, spec: dict[str, Any]) -> Policy:
+        core = _core.Policy.from_dict(spec)
+        return cls(core.tree, core.action_space, core.env_id)
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the policy file (JSON) atomically."""
+        atomic_write_text(path, json.dumps(self.to_dict(), indent=1) + "\n")
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Policy:
+        """Read a policy file; ValueError names the file and the offending field."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as e:
+            raise ValueError(f"{path}: cannot read the policy file: {e.strerror}") from None
+        try:
+            spec = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}") from None
+        try:
+            return cls.from_dict(spec)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
+
+    def __repr__(self) -> str:
+        return f"Policy({self.tree!r}, {self.action_space!r}, env_id={self.env_id!r})"

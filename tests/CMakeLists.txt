@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(treevo_tests
+  cpp/test_action_space.cpp
+  cpp/test_function.cpp
+  cpp/test_growth.cpp
+  cpp/test_policy.cpp
+  cpp/test_render.cpp
+  cpp/test_spec.cpp
+  cpp/test_tree.cpp)
+target_link_libraries(treevo_tests PRIVATE treevo::core GTest::gtest_main treevo_warnings)
+gtest_discover_tests(treevo_tests)
+
+# Its own binary: it replaces global operator new to count allocations.
+add_executable(treevo_allocation_tests cpp/test_no_allocation.cpp)
+target_link_libraries(treevo_allocation_tests PRIVATE treevo::core GTest::gtest_main treevo_warnings)
+gtest_discover_tests(treevo_allocation_tests)
+
+# pytest runs against the installed package (`pip install .`), so one ctest
+# covers both languages and exercises what users actually install.
+option(TREEVO_TEST_PYTHON "Register the pytest suite with ctest" ON)
+if(TREEVO_TEST_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME pytest
+    COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+endif()

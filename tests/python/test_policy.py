@@ -1,0 +1,148 @@
+"""Policy: decoding actions for Gymnasium spaces, saving and loading policy files."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import treevo
+
+
+def lander_policy(growths=3):
+    tree = treevo.Tree(8, 4, seed=0)
+    for k in range(growths):
+        tree.add_node(k)
+    tree.set_weights(np.random.default_rng(0).uniform(-1, 1, tree.num_weights))
+    return treevo.Policy(tree, gym.spaces.Discrete(4), env_id="LunarLander-v3")
+
+
+def test_discrete_act_is_argmax_of_the_leaf_output():
+    policy = lander_policy()
+    for obs in np.random.default_rng(1).standard_normal((100, 8)).astype(np.float32):
+        action = policy.act(obs)
+        assert isinstance(action, int)
+        assert action == int(np.argmax(policy.tree.activate(obs)))
+
+
+def test_discrete_start_offset_is_added():
+    tree = treevo.Tree(2, 3, leaf="constant", seed=0)
+    tree.set_weights(np.array([0.1, 0.9, 0.5]))
+    assert treevo.Policy(tree, gym.spaces.Discrete(3, start=-1)).act(np.zeros(2)) == 0
+
+
+def test_box_act_clips_to_unit_and_rescales_to_the_bounds():
+    tree = treevo.Tree(3, 3, leaf="constant", seed=0)
+    tree.set_weights(np.array([-0.5, 0.25, 1.5]))  # clipped to 0, 0.25, 1
+    space = gym.spaces.Box(low=np.array([-1, 0, 2], np.float32), high=np.array([1, 4, 3], np.float32))
+    action = treevo.Policy(tree, space).act(np.zeros(3, np.float32))
+    np.testing.assert_allclose(action, [-1.0, 1.0, 3.0])
+    assert space.contains(action.astype(np.float32))
+
+
+def test_box_perceptron_actions_stay_inside_the_space():
+    tree = treevo.Tree(24, 4, seed=3)
+    for k in range(4):
+        tree.add_node(k)
+    space = gym.make("BipedalWalker-v3").action_space
+    policy = treevo.Policy(tree, space)
+    for obs in np.random.default_rng(2).standard_normal((50, 24)).astype(np.float32) * 5:
+        assert space.contains(policy.act(obs).astype(np.float32))
+
+
+def test_policy_shares_its_tree():
+    policy = lander_policy()
+    obs = np.ones(8)
+    before = policy.act(obs)
+    assert policy.tree is policy.tree
+    policy.tree.set_weights(-policy.tree.get_weights())
+    assert policy.tree.get_weights()[0] == -lander_policy().tree.get_weights()[0]
+    assert isinstance(before, int)
+
+
+@pytest.mark.parametrize(
+    ("space", "message"),
+    [
+        (gym.spaces.Discrete(3), r"the tree has 4 outputs, the discrete action space needs 3"),
+        (gym.spaces.Box(-1, 1, (2, 2)), r"only 1-D Box"),
+        (gym.spaces.Box(-np.inf, np.inf, (4,)), r"finite bounds"),
+        (gym.spaces.MultiBinary(4), r"unsupported action space"),
+    ],
+)
+def test_mismatched_or_unsupported_spaces_are_rejected(space, message):
+    with pytest.raises((ValueError, TypeError), match=message):
+        treevo.Policy(treevo.Tree(8, 4, seed=0), space)
+
+
+def test_save_load_round_trip(tmp_path):
+    policy = lander_policy()
+    path = tmp_path / "policy.json"
+    policy.save(path)
+    data = json.loads(path.read_text())
+    assert data["format"] == "treevo-policy" and data["version"] == 1
+    assert data["observation_dim"] == 8 and data["action_space"] == {"type": "discrete", "n": 4}
+    assert data["env_id"] == "LunarLander-v3"
+    loaded = treevo.Policy.load(path)
+    assert isinstance(loaded, treevo.Policy) and loaded.env_id == "LunarLander-v3"
+    assert loaded.to_dict() == policy.to_dict()
+    obs = np.random.default_rng(3).standard_normal((100, 8))
+    assert [loaded.act(o) for o in obs] == [policy.act(o) for o in obs]
+    assert [p.name for p in tmp_path.iterdir()] == ["policy.json"]  # no temporary left behind
+
+
+def test_box_policy_round_trip(tmp_path):
+    tree = treevo.Tree(24, 4, leaf="constant", seed=1)
+    policy = treevo.Policy(tree, gym.spaces.Box(-1, 1, (4,)))
+    policy.save(tmp_path / "p.json")
+    loaded = treevo.Policy.load(tmp_path / "p.json")
+    assert loaded.env_id is None
+    np.testing.assert_array_equal(loaded.act(np.zeros(24)), policy.act(np.zeros(24)))
+
+
+def write(tmp_path, data):
+    path = tmp_path / "bad.json"
+    path.write_text(data if isinstance(data, str) else json.dumps(data))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("mutate", "message"),
+    [
+        (lambda d: d.update(format="other"), r"format: expected \"treevo-policy\""),
+        (lambda d: d.update(version=2), r"version: this treevo reads version 1, got 2"),
+        (lambda d: d.update(observation_dim=6), r"tree\.inputs: the tree takes 8 inputs, observation_dim says 6"),
+        (lambda d: d["action_space"].update(n=3), r"tree: the leaves have 4 outputs, action_space needs 3"),
+        (lambda d: d["action_space"].update(type="multi"), r"action_space\.type: expected one of"),
+        (lambda d: d.update(action_space={"type": "box", "low": [0.0] * 4, "high": [1.0] * 3}),
+         r"action_space\.high: expected 4 numbers, got 3"),
+        (lambda d: d.update(action_space={"type": "box", "low": [2.0] * 4, "high": [1.0] * 4}),
+         r"action_space\.low\[0\]: low 2.0* is above high"),
+        (lambda d: d.update(env_id=3), r"env_id: expected a string or null"),
+        (lambda d: d.update(extra=1), r"extra: unknown field"),
+        (lambda d: d["tree"]["right"].update(weights=[]), r"tree\.right\.weights: expected 36 numbers, got 0"),
+        (lambda d: d.pop("tree"), r"tree: required field is missing"),
+    ],
+)
+def test_load_errors_name_the_file_and_the_field(tmp_path, mutate, message):
+    data = lander_policy(growths=1).to_dict()
+    mutate(data)
+    path = write(tmp_path, data)
+    with pytest.raises(ValueError, match=message) as info:
+        treevo.Policy.load(path)
+    assert str(info.value).startswith(f"{path}: ")
+
+
+def test_load_reports_bad_json_and_missing_files(tmp_path):
+    with pytest.raises(ValueError, match=r"bad\.json: not valid JSON: .* at line 2"):
+        treevo.Policy.load(write(tmp_path, '{"format":\n  oops}'))
+    with pytest.raises(ValueError, match=r"missing\.json: cannot read"):
+        treevo.Policy.load(tmp_path / "missing.json")
+
+
+def test_action_space_decode_and_dict():
+    space = treevo.ActionSpace.box([-2.0, 0.0], [2.0, 1.0])
+    np.testing.assert_allclose(space.decode(np.array([0.5, 2.0])), [0.0, 1.0])
+    assert treevo.ActionSpace.from_dict(space.to_dict()) == space
+    assert treevo.ActionSpace.discrete(4).decode([0.1, 0.7, 0.7, 0.2]) == 1  # first on ties
+    with pytest.raises(ValueError, match=r"decodes \(2,\)"):
+        space.decode(np.zeros(3))

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Every test, from a fresh Debian machine: installs the Debian packages that are
+# missing, pip-installs treevo with its test extras into .venv, then runs one
+# ctest, which runs the GoogleTest units and the pytest suite.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+debian_packages=(g++ cmake libgtest-dev libeigen3-dev)
+missing=()
+for package in "${debian_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if ((${#missing[@]})); then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "tests/run_all.sh: missing Debian packages; run: sudo apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+python3 -m venv .venv
+# shellcheck disable=SC1091
+. .venv/bin/activate
+python -m pip install -q --upgrade pip
+python -m pip install -q ".[test]"
+
+cmake --workflow --preset dev
