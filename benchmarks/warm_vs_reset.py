@@ -1,0 +1,88 @@
+"""Warm start vs reset on growth: evaluations and wall time to reach the target, same seeds.
+
+    python benchmarks/warm_vs_reset.py [--config configs/lunar_lander.toml] [--seeds 0 1 2 3 4]
+                                       [--seconds 900] [--out results/warm_vs_reset]
+
+Runs every seed twice, once with `growth.cma = "warm"` (the search distribution
+carried through the growth map) and once with "reset" (the thesis: a new CMA-ES
+and a new best on every growth), one after the other so both see the same
+machine. A run that does not reach the target within --seconds is reported as
+censored. Writes runs under OUT/runs and a summary to OUT.md and OUT.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from pathlib import Path
+
+from treevo.atomic import atomic_write_text
+from treevo.config import load_config
+from treevo.rundir import read_metrics
+from treevo.train import train
+
+MODES = ("warm", "reset")
+
+
+def spread(values: list[float]) -> str:
+    if not values:
+        return "-"
+    if len(values) == 1:
+        return f"{values[0]:,.0f}"
+    q = statistics.quantiles(values, n=4, method="inclusive")
+    return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", default="configs/lunar_lander.toml")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    parser.add_argument("--seconds", type=float, default=900.0, help="wall-time cap per run")
+    parser.add_argument("--set", action="append", default=[], help="extra config overrides for both modes")
+    parser.add_argument("--out", default="results/warm_vs_reset")
+    args = parser.parse_args()
+
+    out = Path(args.out)
+    runs: list[dict] = []
+    for seed in args.seeds:
+        for mode in MODES:
+            config = load_config(args.config, [*args.set, f"seed={seed}", f"growth.cma={mode}",
+                                               f"budget.seconds={args.seconds}"])
+            run_dir = out / "runs" / f"{mode}-seed{seed}"
+            if run_dir.exists():
+                raise SystemExit(f"{run_dir} exists: remove it or choose another --out")
+            summary = train(config, run_dir)
+            rows = read_metrics(run_dir)
+            reached = summary.stop_reason == "target"
+            runs.append({"seed": seed, "mode": mode, "reached": reached, "evaluations": summary.evaluations,
+                         "env_steps": summary.env_steps, "seconds": round(summary.elapsed_s, 1),
+                         "generations": summary.generations, "nodes": summary.nodes,
+                         "growths": sum(1 for r in rows if r.get("grew")), "best": summary.best})
+            print(f"seed {seed} {mode:>5}: {'reached' if reached else 'NOT reached'} after "
+                  f"{summary.evaluations:,} evaluations, {summary.elapsed_s:.0f} s, {summary.nodes} nodes", flush=True)
+
+    lines = [f"# Warm start vs reset on growth: `{args.config}`", "",
+             f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; seeds {args.seeds}; "
+             f"cap {args.seconds:.0f} s per run; target and confirmation as in the config.", "",
+             "| mode | reached target | evaluations to target: median [q1, q3] | wall s to target | env steps |",
+             "|---|---|---|---|---|"]
+    for mode in MODES:
+        done = [r for r in runs if r["mode"] == mode and r["reached"]]
+        total = sum(1 for r in runs if r["mode"] == mode)
+        lines.append(f"| {mode} | {len(done)}/{total} | {spread([r['evaluations'] for r in done])} | "
+                     f"{spread([r['seconds'] for r in done])} | {spread([r['env_steps'] for r in done])} |")
+    lines += ["", "| seed | mode | reached | evaluations | seconds | nodes | growths |", "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['seed']} | {r['mode']} | {'yes' if r['reached'] else 'no'} | {r['evaluations']:,} | "
+              f"{r['seconds']:.0f} | {r['nodes']} | {r['growths']} |" for r in runs]
+    lines += ["", "Same seed = same initial tree, x0, episode seeds and growth points until the first growth; "
+              "runs that did not reach the target are left out of the medians (censored at the cap)."]
+    atomic_write_text(out.with_suffix(".md"), "\n".join(lines) + "\n")
+    atomic_write_text(out.with_suffix(".json"), json.dumps({"config": args.config, "runs": runs}, indent=1) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

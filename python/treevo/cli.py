@@ -1,0 +1,140 @@
+"""The `treevo` command line: train, eval, plot, show."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .config import ConfigError, dump_config, load_config
+
+EXIT_USAGE = 2
+
+
+def _train(args: argparse.Namespace) -> int:
+    from .progress import Progress
+    from .rundir import CONFIG, new_run_dir
+    from .train import train
+
+    if args.resume:
+        run_dir = Path(args.resume)
+        config_path = run_dir / CONFIG
+        if not config_path.exists():
+            raise ValueError(f"{run_dir}: not a run folder (no {CONFIG})")
+        config = load_config(config_path, args.set)
+    else:
+        if args.config is None:
+            raise ValueError("train needs a CONFIG file, or --resume RUN_DIR")
+        overrides = list(args.set) + ([f"seed={args.seed}"] if args.seed is not None else [])
+        config = load_config(args.config, overrides)
+        run_dir = Path(args.out) if args.out else new_run_dir("runs", config.name)
+        run_dir.mkdir(parents=True, exist_ok=True)
+    progress = Progress(quiet=args.quiet)
+    progress.note(f"run folder: {run_dir}")
+    summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+    print(f"{summary.run_dir}: stopped on {summary.stop_reason} after {summary.generations} generations, "
+          f"{summary.evaluations} evaluations, {summary.env_steps:,} env steps, {summary.elapsed_s:.0f} s; "
+          f"best fitness {summary.best:.2f} with {summary.nodes} nodes")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from .evaluate import evaluate_policy
+    from .policy import Policy
+
+    policy = Policy.load(args.policy)
+    report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif)
+    print(json.dumps(report.as_dict()) if args.json else report.text())
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from .plots import plot_run
+
+    for path in plot_run(args.run, args.out):
+        print(path)
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    from .policy import Policy
+
+    policy = Policy.load(args.policy)
+    tree = policy.tree
+    if args.dot:
+        print(tree.to_dot(), end="")
+        return 0
+    space = policy.action_space
+    print(f"{args.policy}: {policy.env_id or 'no env'}, {tree.num_nodes} nodes, depth {tree.depth}, "
+          f"{tree.num_weights} weights; {space.type} actions"
+          + (f" (argmax of {space.n} outputs)" if space.type == "discrete" else " (outputs in [0, 1] rescaled)"))
+    from .envs import OBSERVATION_NAMES
+
+    names = None if args.raw_names else OBSERVATION_NAMES.get(policy.env_id or "")
+    if names is not None and len(names) != tree.inputs:
+        names = None
+    print(tree.rules(names=names, precision=args.precision), end="")
+    return 0
+
+
+def _config(args: argparse.Namespace) -> int:
+    print(dump_config(load_config(args.config, args.set)), end="")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="treevo", description="Grow readable binary-tree policies by evolution.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("train", help="train a tree on an environment")
+    p.add_argument("config", nargs="?", help="experiment TOML (see configs/)")
+    p.add_argument("--out", help="run folder (default runs/<name>-<time>)")
+    p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="override a config key")
+    p.add_argument("--seed", type=int, help="same as --set seed=N")
+    p.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_train)
+
+    p = sub.add_parser("eval", help="evaluate a saved policy on held-out episode seeds")
+    p.add_argument("policy")
+    p.add_argument("--env", help="environment id (default: the policy's)")
+    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--seed", type=int, default=0, help="first held-out seed offset")
+    p.add_argument("--gif", help="record the first episode to this GIF file")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=_eval)
+
+    p = sub.add_parser("plot", help="write a run's plots (PNG)")
+    p.add_argument("run")
+    p.add_argument("--out", help="folder for the PNGs (default RUN/plots)")
+    p.set_defaults(func=_plot)
+
+    p = sub.add_parser("show", help="print a policy's rules (or Graphviz DOT)")
+    p.add_argument("policy")
+    p.add_argument("--dot", action="store_true")
+    p.add_argument("--precision", type=int, default=3)
+    p.add_argument("--raw-names", action="store_true", help="x0, x1, ... instead of the env's observation names")
+    p.set_defaults(func=_show)
+
+    p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
+    p.add_argument("config")
+    p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    p.set_defaults(func=_config)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigError, ValueError, OSError) as e:
+        print(f"treevo {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"\ntreevo {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

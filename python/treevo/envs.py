@@ -1,0 +1,113 @@
+"""Environments by Gymnasium id, episode seeds, fitness shaping, and the episode loop (Algorithm 5)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+
+from .policy import Policy
+
+# Training episodes use seeds below 2**31, held-out evaluation seeds from
+# 2**31 up, so an evaluation never replays an episode the run trained on.
+TRAIN_SEED_LIMIT = 2**31
+HELD_OUT_SEED_BASE = 2**31
+
+# Readable input names for `treevo show`, in each env's observation order.
+OBSERVATION_NAMES: dict[str, list[str]] = {
+    "LunarLander-v3": ["x", "y", "vx", "vy", "angle", "angular_velocity", "left_leg", "right_leg"],
+    "CartPole-v1": ["cart_position", "cart_velocity", "pole_angle", "pole_angular_velocity"],
+    "BipedalWalker-v3": [
+        "hull_angle", "hull_angular_velocity", "vx", "vy",
+        "hip1_angle", "hip1_speed", "knee1_angle", "knee1_speed", "leg1_contact",
+        "hip2_angle", "hip2_speed", "knee2_angle", "knee2_speed", "leg2_contact",
+    ] + [f"lidar{i}" for i in range(10)],
+}
+
+Shaping = Callable[[float, bool, np.ndarray], float]
+
+
+def _bipedal_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
+    # The walker's -100 for falling makes standing still the safest policy
+    # (thesis §4.3.2); without it, trying a step costs no more than not moving.
+    return 0.0 if reward == -100.0 else reward
+
+
+SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping}
+
+
+def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
+    """The environment for an id, with a clear error for an unknown id."""
+    try:
+        return gym.make(env_id, render_mode=render_mode)
+    except gym.error.Error as e:
+        raise ValueError(f"cannot make environment {env_id!r}: {e}") from None
+
+
+def episode_limit(env: gym.Env, max_steps: int) -> int:
+    """`max_steps`, but never beyond the environment's registered time limit."""
+    registered = env.spec.max_episode_steps if env.spec is not None else None
+    return min(max_steps, registered) if registered else max_steps
+
+
+def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]:
+    """The episode seeds shared by every individual of one generation."""
+    rng = np.random.default_rng([run_seed, generation])
+    return [int(s) for s in rng.integers(0, TRAIN_SEED_LIMIT, size=episodes)]
+
+
+def held_out_seeds(seed: int, episodes: int) -> list[int]:
+    """Seeds for evaluation, disjoint from every training seed."""
+    return [HELD_OUT_SEED_BASE + seed + i for i in range(episodes)]
+
+
+@dataclass
+class Episode:
+    ret: float  # the summed (shaped) reward
+    steps: int
+    raw_return: float  # the environment's own summed reward
+
+
+def run_episode(
+    env: gym.Env,
+    policy: Policy,
+    seed: int,
+    max_steps: int,
+    shaping: Shaping | None = None,
+    on_step: Callable[[gym.Env], None] | None = None,
+) -> Episode:
+    """One episode (Algorithm 5) on the unwrapped env: Gymnasium's wrappers add
+    per-step cost, so the time limit is enforced here instead (see episode_limit)."""
+    core = env.unwrapped
+    obs, _ = core.reset(seed=seed)
+    step, act = core.step, policy.act
+    raw = 0.0
+    steps = 0
+    if shaping is None and on_step is None:  # the training path: nothing but the env and the tree
+        while steps < max_steps:
+            obs, reward, terminated, truncated, _ = step(act(obs))
+            steps += 1
+            raw += reward
+            if terminated or truncated:
+                break
+        return Episode(ret=raw, steps=steps, raw_return=raw)
+    shaped = 0.0
+    while steps < max_steps:
+        obs, reward, terminated, truncated, _ = step(act(obs))
+        steps += 1
+        raw += reward
+        shaped += shaping(reward, terminated, obs) if shaping is not None else reward
+        if on_step is not None:
+            on_step(core)
+        if terminated or truncated:
+            break
+    return Episode(ret=shaped, steps=steps, raw_return=raw)
+
+
+def shaping_for(name: str) -> Shaping | None:
+    """The named shaping hook; None for "none" so the episode loop skips the call."""
+    if name not in SHAPINGS:
+        raise ValueError(f"unknown shaping {name!r}: expected one of {sorted(SHAPINGS)}")
+    return SHAPINGS[name]

@@ -1,0 +1,86 @@
+"""Held-out evaluation of a saved policy: episodes on seeds no training run uses."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .envs import episode_limit, held_out_seeds, make_env, run_episode
+from .policy import Policy
+
+
+@dataclass
+class EvalReport:
+    env_id: str
+    episodes: int
+    returns: np.ndarray
+    lengths: np.ndarray
+    threshold: float | None  # the env's registered reward_threshold
+
+    @property
+    def solved_share(self) -> float | None:
+        return None if self.threshold is None else float(np.mean(self.returns >= self.threshold))
+
+    def as_dict(self) -> dict:
+        r = self.returns
+        return {"env_id": self.env_id, "episodes": self.episodes, "mean": float(r.mean()), "std": float(r.std()),
+                "min": float(r.min()), "max": float(r.max()), "mean_length": float(self.lengths.mean()),
+                "threshold": self.threshold, "share_above_threshold": self.solved_share}
+
+    def text(self) -> str:
+        d = self.as_dict()
+        line = (f"{self.env_id}: {self.episodes} episodes, return {d['mean']:.2f} ± {d['std']:.2f} "
+                f"(min {d['min']:.2f}, max {d['max']:.2f}), mean length {d['mean_length']:.1f}")
+        if self.threshold is not None:
+            line += f", {100 * d['share_above_threshold']:.0f}% of episodes >= {self.threshold:g}"
+        return line
+
+
+def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 100, seed: int = 0,
+                    max_steps: int | None = None, gif: str | None = None) -> EvalReport:
+    """Raw (unshaped) returns under the env's registered time limit."""
+    env_id = env_id or policy.env_id
+    if not env_id:
+        raise ValueError("the policy names no environment; pass --env")
+    env = make_env(env_id)
+    limit = episode_limit(env, max_steps or 10**9)
+    seeds = held_out_seeds(seed, episodes)
+    if gif:  # the first held-out episode, replayed on a rendering env
+        _record_gif(policy, env_id, seeds[0], limit, gif)
+    returns, lengths = [], []
+    for s in seeds:
+        episode = run_episode(env, policy, s, limit)
+        returns.append(episode.raw_return)
+        lengths.append(episode.steps)
+    env.close()
+    threshold = env.spec.reward_threshold if env.spec is not None else None
+    return EvalReport(env_id, episodes, np.array(returns), np.array(lengths), threshold)
+
+
+GIF_FRAME_EVERY = 2  # steps per frame: keeps rendering time and file size down
+
+
+def _record_gif(policy: Policy, env_id: str, seed: int, limit: int, path: str) -> None:
+    from PIL import Image
+
+    env = make_env(env_id, render_mode="rgb_array")
+    frames: list[Image.Image] = []
+    step = 0
+
+    def capture(core) -> None:
+        # Half size, one shared 64-colour palette: GIF encoding is otherwise the slow part.
+        nonlocal step
+        if step % GIF_FRAME_EVERY == 0:
+            frame = Image.fromarray(core.render()).reduce(2)
+            frames.append(frame.quantize(64) if not frames else frame.quantize(palette=frames[0]))
+        step += 1
+
+    run_episode(env, policy, seed, limit, on_step=capture)
+    env.close()
+    target = Path(path)
+    tmp = target.with_name(f".{target.name}.tmp.gif")
+    frames[0].save(tmp, save_all=True, append_images=frames[1:], duration=40 * GIF_FRAME_EVERY, loop=0)
+    os.replace(tmp, target)  # atomic, like every file treevo writes

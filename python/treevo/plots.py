@@ -1,0 +1,78 @@
+"""The thesis' two figures for a run, plus tree size over time, as PNG files."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only: no display needed
+import matplotlib.pyplot as plt
+import numpy as np
+
+from .rundir import read_metrics
+
+
+def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> list[Path]:
+    """Write score.png, population_means.png and tree_size.png; returns their paths."""
+    run = Path(run)
+    rows = read_metrics(run)
+    if not rows:
+        raise ValueError(f"{run}: no metrics.jsonl rows to plot (is this a run folder?)")
+    out_dir = Path(out) if out else run / "plots"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    gen = np.array([r["generation"] for r in rows])
+    growth_at = [r["generation"] for r in rows if r.get("grew")]
+    sizes_after = [r.get("nodes_after", r["nodes"]) for r in rows if r.get("grew")]
+    written = []
+
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    ax.plot(gen, [r["generation_best"] for r in rows], lw=0.8, alpha=0.5, label="best of generation")
+    ax.plot(gen, [r["best"] for r in rows], lw=1.6, label="best so far (this search)")
+    checked = [(r["generation"], r["confirmed"]) for r in rows if "confirmed" in r]
+    if checked:
+        ax.scatter(*zip(*checked), marker="x", color="tab:red", zorder=3,
+                   label="best re-scored on fresh episodes (target check)")
+    for g, n in zip(growth_at, sizes_after):
+        ax.axvline(g, color="grey", ls=":", lw=1)
+        ax.annotate(f"{n} nodes", (g, 1.0), xycoords=("data", "axes fraction"), ha="left", va="top", fontsize=8,
+                    color="grey")
+    ax.set(xlabel="generation", ylabel="fitness (summed reward)", title=f"{run.name}: score over generations "
+           "(dotted: growth, labelled with the new node count)")
+    ax.legend(loc="lower right")
+    ax.grid(alpha=0.3)
+    written.append(_save(fig, out_dir / "score.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    means = np.array([r["mean"] for r in rows])
+    ax.hist(means, bins=40, orientation="horizontal", log=True, color="tab:blue", alpha=0.8)
+    ax.set(xlabel="populations (log scale)", ylabel="population mean fitness",
+           title=f"{run.name}: histogram of population means")
+    ax.grid(alpha=0.3)
+    written.append(_save(fig, out_dir / "population_means.png"))
+
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ax.step(gen, [r["nodes"] for r in rows], where="post", label="nodes")
+    ax.set(xlabel="generation", ylabel="nodes", title=f"{run.name}: tree size")
+    steps_ax = ax.secondary_xaxis("top", functions=_interp(gen, np.array([r["env_steps"] for r in rows])))
+    steps_ax.set_xlabel("env steps")
+    ax.grid(alpha=0.3)
+    written.append(_save(fig, out_dir / "tree_size.png"))
+    return written
+
+
+def _interp(x: np.ndarray, y: np.ndarray):
+    y = y.astype(float)
+    if len(x) < 2:
+        return (lambda v: v, lambda v: v)
+    return (lambda v: np.interp(v, x, y), lambda v: np.interp(v, y, x))
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)  # atomic, like every run file
+    return path

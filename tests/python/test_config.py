@@ -1,0 +1,510 @@
+"""Experiment configs: defaults, the shipped files, every kind of error, overrides, TOML round trips."""
+
+import dataclasses
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from treevo.config import (
+    BudgetConfig,
+    Config,
+    ConfigError,
+    EnvConfig,
+    EvaluationConfig,
+    GrowthConfig,
+    OptimizerConfig,
+    TreeConfig,
+    apply_overrides,
+    config_from_dict,
+    config_to_dict,
+    dump_config,
+    load_config,
+)
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+
+
+def write(tmp_path, text, name="x.toml"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def error_for(tmp_path, text, overrides=()):
+    path = write(tmp_path, text)
+    with pytest.raises(ConfigError) as info:
+        load_config(path, overrides)
+    return str(path), str(info.value)
+
+
+# --- defaults ------------------------------------------------------------------
+
+
+def test_empty_file_gives_the_documented_defaults(tmp_path):
+    config = load_config(write(tmp_path, ""))
+    assert config == Config.default() == Config()
+    assert config_to_dict(config) == {
+        "name": "lunar_lander",
+        "seed": 0,
+        "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none"},
+        "tree": {"leaf": "perceptron", "split": "linear"},
+        "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "x0_range": [-1.0, 1.0]},
+        "growth": {"strategy": "random", "cma": "warm", "stagnation_factor": 2.0, "max_nodes": 15},
+        "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0, "confirm_episodes": 10},
+        "evaluation": {"backend": "process", "workers": 0, "address": ""},
+    }
+    assert type(config.budget.seconds) is float and type(config.optimizer.popsize) is int
+
+
+def test_a_partial_file_keeps_defaults_for_the_rest(tmp_path):
+    config = load_config(write(tmp_path, 'seed = 4\n[optimizer]\npopsize = 20\n'))
+    assert config == dataclasses.replace(
+        Config(), seed=4, optimizer=dataclasses.replace(OptimizerConfig(), popsize=20)
+    )
+
+
+def test_the_design_doc_example_loads(tmp_path):
+    # DESIGN.md's block, with its int `seconds = 3600` and `20_000_000`.
+    text = """
+name = "lunar_lander"
+seed = 0
+[env]
+id = "LunarLander-v3"
+max_steps = 1000
+episodes = 3
+[tree]
+leaf = "perceptron"
+split = "linear"
+[optimizer]
+kind = "cma"
+popsize = 15
+sigma0 = 0.3
+x0_range = [-1.0, 1.0]
+[growth]
+strategy = "random"
+cma = "warm"
+stagnation_factor = 2.0
+max_nodes = 15
+[budget]
+target = 200.0
+generations = 1000
+env_steps = 20_000_000
+seconds = 3600
+[evaluation]
+backend = "process"
+workers = 0
+"""
+    assert load_config(write(tmp_path, text)) == Config()
+
+
+# --- the shipped configs ---------------------------------------------------------
+
+
+def test_shipped_configs_are_all_tested():
+    shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
+    assert shipped == ["bipedal_walker.toml", "cartpole.toml", "lunar_lander.toml"]
+
+
+def test_lunar_lander_config_is_the_defaults_with_a_higher_target():
+    config = load_config(CONFIGS / "lunar_lander.toml")
+    assert config == dataclasses.replace(Config(), budget=dataclasses.replace(BudgetConfig(), target=250.0))
+
+
+def test_bipedal_walker_config():
+    config = load_config(CONFIGS / "bipedal_walker.toml")
+    assert config.name == "bipedal_walker"
+    assert config.env == EnvConfig(id="BipedalWalker-v3", max_steps=1600, episodes=2, shaping="none")
+    assert config.tree.leaf == "constant"
+    assert config.growth.stagnation_factor == 0.2 and config.growth.max_nodes == 15
+    assert config.budget.target == 300.0 and config.budget.seconds == 3600.0
+
+
+def test_cartpole_config_is_small_and_serial():
+    config = load_config(CONFIGS / "cartpole.toml")
+    assert config.name == "cartpole"
+    assert config.env == EnvConfig(id="CartPole-v1", max_steps=500, episodes=2)
+    assert config.optimizer.popsize == 8
+    assert (config.budget.target, config.budget.generations, config.budget.seconds) == (475.0, 50, 120.0)
+    assert config.evaluation.backend == "serial"
+
+
+# --- value errors ------------------------------------------------------------------
+
+BAD_VALUES = [
+    # (TOML, key, expected, found)
+    ("name = 3", "name", "a non-empty string", "3"),
+    ('name = ""', "name", "a non-empty string", '""'),
+    ("seed = -1", "seed", "an integer from 0 to 4294967295", "-1"),
+    ("seed = 1.5", "seed", "an integer from 0 to 4294967295", "1.5"),
+    ("seed = 4294967296", "seed", "an integer from 0 to 4294967295", "4294967296"),
+    ("seed = true", "seed", "an integer from 0 to 4294967295", "true"),
+    ('[env]\nid = ""', "env.id", "a non-empty string", '""'),
+    ("[env]\nid = 1", "env.id", "a non-empty string", "1"),
+    ("[env]\nmax_steps = 0", "env.max_steps", "an integer >= 1", "0"),
+    ("[env]\nepisodes = 0", "env.episodes", "an integer >= 1", "0"),
+    ('[env]\nshaping = "lunar"', "env.shaping", 'one of "none", "bipedal"', '"lunar"'),
+    ('[tree]\nleaf = "tanh"', "tree.leaf", 'one of "constant", "linear", "perceptron"', '"tanh"'),
+    ('[tree]\nsplit = "perceptron"', "tree.split", 'one of "linear"', '"perceptron"'),
+    ('[optimizer]\nkind = "adam"', "optimizer.kind", 'one of "cma", "rwg"', '"adam"'),
+    ("[optimizer]\npopsize = 1", "optimizer.popsize", "an integer >= 2", "1"),
+    ("[optimizer]\npopsize = 15.0", "optimizer.popsize", "an integer >= 2", "15.0"),
+    ("[optimizer]\npopsize = true", "optimizer.popsize", "an integer >= 2", "true"),
+    ('[optimizer]\npopsize = "15"', "optimizer.popsize", "an integer >= 2", '"15"'),
+    ("[optimizer]\npopsize = 9223372036854775808", "optimizer.popsize", "an integer from 2 to 9223372036854775807",
+     "9223372036854775808"),
+    ("[optimizer]\nsigma0 = 0", "optimizer.sigma0", "a finite number > 0", "0"),
+    ("[optimizer]\nsigma0 = -0.1", "optimizer.sigma0", "a finite number > 0", "-0.1"),
+    ("[optimizer]\nsigma0 = true", "optimizer.sigma0", "a finite number > 0", "true"),
+    ("[optimizer]\nsigma0 = inf", "optimizer.sigma0", "a finite number > 0", "inf"),
+    ("[optimizer]\nsigma0 = nan", "optimizer.sigma0", "a finite number > 0", "nan"),
+    ("[optimizer]\nx0_range = [1.0, -1.0]", "optimizer.x0_range", "[low, high] with low < high", "[1.0, -1.0]"),
+    ("[optimizer]\nx0_range = [1.0, 1.0]", "optimizer.x0_range", "[low, high] with low < high", "[1.0, 1.0]"),
+    ("[optimizer]\nx0_range = [0.0]", "optimizer.x0_range", "two finite numbers", "[0.0]"),
+    ("[optimizer]\nx0_range = [-1.0, 0.0, 1.0]", "optimizer.x0_range", "two finite numbers", "[-1.0, 0.0, 1.0]"),
+    ('[optimizer]\nx0_range = [0.0, "1"]', "optimizer.x0_range", "two finite numbers", '[0.0, "1"]'),
+    ("[optimizer]\nx0_range = [false, true]", "optimizer.x0_range", "two finite numbers", "[false, true]"),
+    ("[optimizer]\nx0_range = 1.0", "optimizer.x0_range", "two finite numbers", "1.0"),
+    ('[growth]\nstrategy = "biggest"', "growth.strategy", 'one of "random", "most-activated", "none"', '"biggest"'),
+    ('[growth]\ncma = "cold"', "growth.cma", 'one of "warm", "reset"', '"cold"'),
+    ("[growth]\nstagnation_factor = 0.0", "growth.stagnation_factor", "a finite number > 0", "0.0"),
+    ("[growth]\nmax_nodes = 4", "growth.max_nodes", "an odd integer >= 1", "4"),
+    ("[growth]\nmax_nodes = -1", "growth.max_nodes", "an odd integer >= 1", "-1"),
+    ('[budget]\ntarget = "high"', "budget.target", 'a finite number, or "none" for no target', '"high"'),
+    ("[budget]\ntarget = true", "budget.target", 'a finite number, or "none" for no target', "true"),
+    ("[budget]\ntarget = inf", "budget.target", 'a finite number, or "none" for no target', "inf"),
+    ("[budget]\ngenerations = 0", "budget.generations", "an integer >= 1", "0"),
+    ("[budget]\nevaluations = -1", "budget.evaluations", "an integer >= 0", "-1"),
+    ("[budget]\nenv_steps = 1e6", "budget.env_steps", "an integer >= 0", "1000000.0"),
+    ("[budget]\nseconds = -1.0", "budget.seconds", "a finite number >= 0", "-1.0"),
+    ('[budget]\nseconds = "1h"', "budget.seconds", "a finite number >= 0", '"1h"'),
+    ('[evaluation]\nbackend = "threads"', "evaluation.backend", 'one of "serial", "process", "ray"', '"threads"'),
+    ("[evaluation]\nworkers = -1", "evaluation.workers", "an integer >= 0", "-1"),
+    ("[evaluation]\naddress = 6379", "evaluation.address", "a string", "6379"),
+    ("[tree.leaf]\nkind = 1", "tree.leaf", "one of", "a table"),
+]
+
+
+@pytest.mark.parametrize(("text", "key", "expected", "found"), BAD_VALUES, ids=[f"{c[1]}={c[3]}" for c in BAD_VALUES])
+def test_a_bad_value_names_file_key_expected_and_found(tmp_path, text, key, expected, found):
+    path, message = error_for(tmp_path, text)
+    head, _, rest = message.partition(": ")
+    assert head == path
+    assert rest.startswith(f"{key}: expected ")
+    assert expected in rest
+    assert rest.endswith(f", got {found}")
+
+
+def test_messages_read_exactly_as_documented(tmp_path):
+    path, message = error_for(tmp_path, "[optimizer]\npopsize = 1\n")
+    assert message == f"{path}: optimizer.popsize: expected an integer >= 2, got 1"
+    path, message = error_for(tmp_path, '[optimizer]\nkind = "adam"\n')
+    assert message == f'{path}: optimizer.kind: expected one of "cma", "rwg", got "adam"'
+
+
+def test_a_near_miss_choice_is_suggested(tmp_path):
+    _, message = error_for(tmp_path, '[growth]\nstrategy = "most_activated"\n')
+    assert message.endswith('got "most_activated" (did you mean "most-activated"?)')
+
+
+def test_the_error_carries_source_and_key(tmp_path):
+    path = write(tmp_path, "[env]\nepisodes = 0\n")
+    with pytest.raises(ConfigError) as info:
+        load_config(path)
+    assert (info.value.source, info.value.key) == (str(path), "env.episodes")
+    assert isinstance(info.value, ValueError)
+
+
+def test_a_section_that_is_not_a_table(tmp_path):
+    path, message = error_for(tmp_path, 'env = "CartPole-v1"\n')
+    assert message == f'{path}: env: expected a table [env], got "CartPole-v1"'
+
+
+# --- unknown names -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("[optimizer]\npopsiz = 3", "optimizer.popsiz: unknown key; did you mean optimizer.popsize?"),
+        ("[env]\nmax_step = 3", "env.max_step: unknown key; did you mean env.max_steps?"),
+        ("[optimiser]\npopsize = 3", "optimiser: unknown section; did you mean [optimizer]?"),
+        ("sed = 3", "sed: unknown key; did you mean seed?"),
+        ("popsize = 3", "popsize: unknown key; did you mean optimizer.popsize?"),
+        ("[env]\npopsize = 3", "env.popsize: unknown key; did you mean optimizer.popsize?"),
+        ("[env]\nseed = 3", "env.seed: unknown key; did you mean seed (a top-level key, above the first [section])?"),
+        ("[optimizer]\nzzz = 1", "optimizer.zzz: unknown key; valid keys in [optimizer]: kind, popsize, sigma0, x0_range"),
+        ("[qqq]\nx = 1", "qqq: unknown section; valid top-level keys: name, seed; sections: [env], [tree], [optimizer]"),
+    ],
+)
+def test_unknown_names_are_errors_with_the_closest_valid_name(tmp_path, text, expected):
+    path, message = error_for(tmp_path, text)
+    assert message.startswith(f"{path}: {expected}")
+
+
+# --- file errors -------------------------------------------------------------------
+
+
+def test_a_toml_syntax_error_names_the_file_and_the_position(tmp_path):
+    path, message = error_for(tmp_path, "[env\nid = 1\n")
+    assert message.startswith(f"{path}: invalid TOML: ")
+    assert "line 1" in message
+
+
+def test_a_duplicate_key_is_a_toml_error(tmp_path):
+    path, message = error_for(tmp_path, "seed = 1\nseed = 2\n")
+    assert message.startswith(f"{path}: invalid TOML: ")
+
+
+def test_a_missing_file(tmp_path):
+    path = tmp_path / "absent.toml"
+    with pytest.raises(ConfigError) as info:
+        load_config(path)
+    assert str(info.value) == f"{path}: cannot read config file: No such file or directory"
+
+
+def test_a_file_that_is_not_utf8(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
+    with pytest.raises(ConfigError, match=r"latin1\.toml: invalid TOML: not UTF-8"):
+        load_config(path)
+
+
+# --- overrides ---------------------------------------------------------------------
+
+
+def cartpole(*overrides):
+    return load_config(CONFIGS / "cartpole.toml", overrides)
+
+
+def test_overrides_parse_toml_numbers():
+    config = cartpole("optimizer.popsize=20", "optimizer.sigma0=0.5", "growth.stagnation_factor=3")
+    assert config.optimizer.popsize == 20 and type(config.optimizer.popsize) is int
+    assert config.optimizer.sigma0 == 0.5
+    assert config.growth.stagnation_factor == 3.0 and type(config.growth.stagnation_factor) is float
+    assert dataclasses.replace(config, optimizer=cartpole().optimizer, growth=cartpole().growth) == cartpole()
+
+
+def test_overrides_parse_lists_and_strings():
+    config = cartpole("optimizer.x0_range=[-2.0, 2]", 'tree.leaf="linear"', "env.id=Acrobot-v1")
+    assert config.optimizer.x0_range == (-2.0, 2.0)
+    assert config.tree.leaf == "linear"
+    assert config.env.id == "Acrobot-v1"
+
+
+def test_overrides_of_top_level_keys():
+    config = cartpole("seed=3", "name=foo")
+    assert (config.seed, config.name) == (3, "foo")
+
+
+def test_a_string_key_takes_unquoted_text_as_is():
+    assert cartpole("name=2024").name == "2024"
+    assert cartpole("evaluation.address=").evaluation.address == ""
+    assert cartpole("evaluation.address=ray://head:10001").evaluation.address == "ray://head:10001"
+
+
+def test_target_none_override():
+    assert cartpole("budget.target=none").budget.target is None
+    assert cartpole("budget.target=none", "budget.target=10").budget.target == 10.0
+
+
+def test_a_later_override_wins_and_whitespace_is_ignored():
+    assert cartpole("seed=1", " seed = 2 ").seed == 2
+
+
+def test_an_override_value_cannot_smuggle_in_another_key():
+    with pytest.raises(ConfigError) as info:
+        cartpole('seed=1\nname = "x"')
+    assert "seed: expected an integer" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("override", "expected"),
+    [
+        ("optimizer.popsize=1", "optimizer.popsize: expected an integer >= 2, got 1"),
+        ("optimizer.popsize=true", "optimizer.popsize: expected an integer >= 2, got true"),
+        ("optimizer.popsize=big", 'optimizer.popsize: expected an integer >= 2, got "big"'),
+        ("seed=-3", "seed: expected an integer from 0 to 4294967295, got -3"),
+        ("optimizer.x0_range=[2.0, -2.0]",
+         "optimizer.x0_range: expected two finite numbers [low, high] with low < high, got [2.0, -2.0]"),
+        ('optimizer.kind="adam"', 'optimizer.kind: expected one of "cma", "rwg", got "adam"'),
+        ("optimizer.popsize", "expected section.key=value"),
+        ("=3", "expected section.key=value"),
+        ("optimizer.popsiz=3", "optimizer.popsiz: unknown key; did you mean optimizer.popsize?"),
+        ("optimiser.popsize=3", "optimiser: unknown section; did you mean [optimizer]?"),
+        ("optimizer.kind.x=1", "optimizer.kind.x: unknown key; did you mean optimizer.kind?"),
+        ("sed=3", "sed: unknown key; did you mean seed?"),
+        ("optimizer=3", "optimizer: is a section"),
+    ],
+)
+def test_a_bad_override_is_named_in_the_error(override, expected):
+    with pytest.raises(ConfigError) as info:
+        cartpole("seed=1", override)
+    assert str(info.value).startswith(f"--set {override}: {expected}")
+    assert info.value.source == f"--set {override}"
+
+
+def test_overrides_must_be_a_sequence_of_strings():
+    with pytest.raises(TypeError):
+        apply_overrides(Config(), "seed=1")
+
+
+def test_apply_overrides_to_a_config():
+    assert apply_overrides(Config(), ["env.episodes=7"]).env.episodes == 7
+
+
+# --- construction checks -------------------------------------------------------------
+
+
+def test_building_or_replacing_checks_values_too():
+    with pytest.raises(ConfigError, match=r"^optimizer\.popsize: expected an integer >= 2, got 1$"):
+        OptimizerConfig(popsize=1)
+    with pytest.raises(ConfigError, match=r"^growth\.max_nodes: expected an odd integer >= 1, got 8$"):
+        dataclasses.replace(GrowthConfig(), max_nodes=8)
+    with pytest.raises(ConfigError, match=r"^seed: "):
+        dataclasses.replace(Config(), seed=-1)
+    with pytest.raises(ConfigError, match=r"^env: expected a EnvConfig"):
+        Config(env={"id": "CartPole-v1"})
+
+
+def test_building_normalises_numbers_and_ranges():
+    optimizer = OptimizerConfig(sigma0=1, x0_range=[-2, 2])
+    assert type(optimizer.sigma0) is float and optimizer.x0_range == (-2.0, 2.0)
+    assert all(type(x) is float for x in optimizer.x0_range)
+
+
+def test_numpy_scalars_are_accepted_as_plain_numbers():
+    np = pytest.importorskip("numpy")
+    optimizer = OptimizerConfig(popsize=np.int64(12), sigma0=np.float32(0.5), x0_range=np.array([-2.0, 2.0]).tolist())
+    assert optimizer == OptimizerConfig(popsize=12, sigma0=0.5, x0_range=(-2.0, 2.0))
+    assert type(optimizer.popsize) is int and type(optimizer.sigma0) is float
+    with pytest.raises(ConfigError, match="got True"):
+        OptimizerConfig(popsize=np.bool_(True))
+
+
+def test_configs_are_immutable_and_hashable():
+    config = Config()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        config.seed = 3  # type: ignore[misc]
+    assert hash(config) == hash(Config())
+
+
+def test_config_from_dict_names_its_source():
+    with pytest.raises(ConfigError, match=r"^run/config\.json: budget\.generations: expected an integer >= 1, got 0$"):
+        config_from_dict({"budget": {"generations": 0}}, "run/config.json")
+    with pytest.raises(ConfigError, match=r"^src: expected a table of config sections, got \[1\]$"):
+        config_from_dict([1], "src")  # type: ignore[arg-type]
+
+
+# --- round trips ---------------------------------------------------------------------
+
+
+def round_trip(config):
+    return config_from_dict(tomllib.loads(dump_config(config)), "dump")
+
+
+@pytest.mark.parametrize("name", ["lunar_lander", "bipedal_walker", "cartpole"])
+def test_shipped_configs_round_trip(name):
+    config = load_config(CONFIGS / f"{name}.toml")
+    assert round_trip(config) == config
+
+
+def test_dump_writes_floats_as_floats_and_no_target_as_none(tmp_path):
+    config = Config(
+        optimizer=OptimizerConfig(sigma0=1.0, x0_range=(-3.0, 2.0)),
+        budget=BudgetConfig(target=None, seconds=0.0),
+    )
+    text = dump_config(config)
+    assert "sigma0 = 1.0\n" in text and "x0_range = [-3.0, 2.0]\n" in text
+    assert 'target = "none"\n' in text and "seconds = 0.0\n" in text
+    loaded = load_config(write(tmp_path, text))
+    assert loaded == config and loaded.budget.target is None and type(loaded.optimizer.sigma0) is float
+
+
+def test_dump_escapes_awkward_strings():
+    name = 'a "quoted" back\\slash\nnew line\ttab \x00 \x1f \x7f é ✓ 🌲'
+    config = Config(name=name, env=EnvConfig(id="treevo/CartPole-v1"), evaluation=EvaluationConfig(address="'"))
+    assert round_trip(config) == config
+
+
+def test_extreme_numbers_round_trip():
+    config = Config(
+        seed=2**32 - 1,
+        optimizer=OptimizerConfig(sigma0=5e-324, x0_range=(-1e308, 1.7976931348623157e308)),
+        budget=BudgetConfig(target=-0.1, generations=2**63 - 1, seconds=1e-300),
+        growth=GrowthConfig(max_nodes=2**63 - 1),
+    )
+    assert round_trip(config) == config
+
+
+def test_dict_round_trip_is_json_ready():
+    config = Config(budget=BudgetConfig(target=None))
+    data = json.loads(json.dumps(config_to_dict(config)))
+    assert config_from_dict(data, "json") == config
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False)
+positive = st.floats(min_value=0.0, exclude_min=True, allow_infinity=False)
+text = st.text(min_size=1)
+
+
+ranges = st.tuples(finite, finite).filter(lambda pair: pair[0] != pair[1]).map(lambda pair: tuple(sorted(pair)))
+
+
+def ints(low, high=2**63 - 1):
+    return st.integers(low, high)
+
+
+configs = st.builds(
+    Config,
+    name=text,
+    seed=ints(0, 2**32 - 1),
+    env=st.builds(
+        EnvConfig,
+        id=text,
+        max_steps=ints(1),
+        episodes=ints(1),
+        shaping=st.sampled_from(["none", "bipedal"]),
+    ),
+    tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]), split=st.just("linear")),
+    optimizer=st.builds(
+        OptimizerConfig,
+        kind=st.sampled_from(["cma", "rwg"]),
+        popsize=ints(2),
+        sigma0=positive,
+        x0_range=ranges,
+    ),
+    growth=st.builds(
+        GrowthConfig,
+        strategy=st.sampled_from(["random", "most-activated", "none"]),
+        cma=st.sampled_from(["warm", "reset"]),
+        stagnation_factor=positive | st.integers(1, 10),  # ints are converted to floats
+        max_nodes=ints(0, 2**62 - 1).map(lambda k: 2 * k + 1),
+    ),
+    budget=st.builds(
+        BudgetConfig,
+        target=st.none() | finite | st.integers(-1000, 1000),
+        generations=ints(1),
+        evaluations=ints(0),
+        env_steps=ints(0),
+        seconds=st.floats(min_value=0.0, allow_infinity=False),
+    ),
+    evaluation=st.builds(
+        EvaluationConfig,
+        backend=st.sampled_from(["serial", "process", "ray"]),
+        workers=ints(0),
+        address=st.text(),
+    ),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(configs)
+def test_any_valid_config_round_trips_through_toml_and_dict(config):
+    assert round_trip(config) == config
+    assert config_from_dict(config_to_dict(config), "dict") == config
+    assert apply_overrides(config, []) == config
+

@@ -1,0 +1,129 @@
+"""The training loop end to end on CartPole: growth, warm start, resume, backends, files."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from treevo.config import load_config
+from treevo.envs import generation_seeds
+from treevo.rundir import read_metrics
+from treevo.train import Trainer, train
+
+CARTPOLE = "configs/cartpole.toml"
+# Small and growing: no target, growth after a single stagnating generation per 10 weights.
+GROWING = ["budget.target=none", "growth.stagnation_factor=0.1", "growth.max_nodes=7", "env.max_steps=200",
+           "optimizer.popsize=6", "budget.confirm_episodes=0", "evaluation.backend=serial"]
+
+
+def config(*overrides, generations=12):
+    return load_config(CARTPOLE, [*GROWING, f"budget.generations={generations}", *overrides])
+
+
+def strip_time(rows):
+    return [{k: v for k, v in r.items() if k != "elapsed_s"} for r in rows]
+
+
+def test_run_writes_metrics_policies_and_checkpoint(tmp_path):
+    summary = train(config(), tmp_path)
+    rows = read_metrics(tmp_path)
+    assert summary.stop_reason == "generations" and len(rows) == 12
+    required = {"generation", "evaluations", "env_steps", "elapsed_s", "nodes", "weights", "best", "mean",
+                "median", "worst", "sigma", "grew"}
+    assert all(required <= set(r) for r in rows)
+    assert [r["generation"] for r in rows] == list(range(12))
+    assert rows[-1]["evaluations"] == 12 * 6
+    assert any(r["grew"] for r in rows), "the growing config must grow"
+    assert (tmp_path / "checkpoint.pkl").exists() and (tmp_path / "config.toml").exists()
+    sizes = sorted(p.name for p in (tmp_path / "policies").iterdir())
+    assert "best.json" in sizes and "nodes-01.json" in sizes and "nodes-03.json" in sizes
+    counts = json.loads((tmp_path / "activations.json").read_text())
+    assert counts["counts"][0] > 0 and len(counts["counts"]) == counts["nodes"]
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_best_fitness_right_after_growth_equals_the_best_before(tmp_path):
+    trainer = Trainer(config(), tmp_path)
+    try:
+        for _ in range(3):
+            trainer._generation(0.0)
+        before, seeds, nodes = trainer.state.best, trainer.state.best_seeds, trainer.tree.num_nodes
+        old_mean = trainer.state.optimizer.mean.copy()
+        trainer._grow()
+        assert trainer.tree.num_nodes == nodes + 2
+        again = trainer.evaluator.evaluate(trainer.state.best_weights[None, :], seeds)
+        assert again.fitness[0] == before  # the grown tree plays the same policy
+        assert trainer.state.best == before
+        assert trainer.state.optimizer.dim == trainer.tree.num_weights > old_mean.size
+    finally:
+        trainer.evaluator.close()
+
+
+def test_reset_growth_forgets_the_best(tmp_path):
+    trainer = Trainer(config("growth.cma=reset"), tmp_path)
+    try:
+        trainer._generation(0.0)
+        trainer._grow()
+        assert trainer.state.best == -math.inf and trainer.state.best_weights is None
+    finally:
+        trainer.evaluator.close()
+
+
+def test_resume_continues_exactly_as_uninterrupted(tmp_path):
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    train(config(generations=16), whole)
+    train(config(generations=7), part)
+    resumed = load_config(part / "config.toml", ["budget.generations=16"])
+    train(resumed, part, resume=True)
+    assert strip_time(read_metrics(part)) == strip_time(read_metrics(whole))
+    assert json.loads((part / "policies/best.json").read_text()) == json.loads(
+        (whole / "policies/best.json").read_text())
+
+
+def test_resume_after_a_crash_drops_the_rows_past_the_checkpoint(tmp_path):
+    train(config(generations=10), tmp_path)  # checkpoint at generation 10
+    with open(tmp_path / "metrics.jsonl", "a") as f:  # a crash after two more rows, mid-line
+        f.write(json.dumps({"generation": 10, "best": 0}) + "\n" + '{"generation": 11, "be')
+    train(load_config(tmp_path / "config.toml", ["budget.generations=12"]), tmp_path, resume=True)
+    assert [r["generation"] for r in read_metrics(tmp_path)] == list(range(12))
+
+
+def test_process_backend_gives_the_identical_run(tmp_path):
+    train(config(generations=6), tmp_path / "serial")
+    train(config("evaluation.backend=process", "evaluation.workers=2", generations=6), tmp_path / "process")
+    assert strip_time(read_metrics(tmp_path / "serial")) == strip_time(read_metrics(tmp_path / "process"))
+
+
+def test_target_stops_the_run_after_confirmation(tmp_path):
+    summary = train(load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0"]), tmp_path)
+    assert summary.stop_reason == "target"
+    assert read_metrics(tmp_path)[-1]["best"] >= 150.0
+
+
+def test_rwg_runs_and_grows(tmp_path):
+    train(config("optimizer.kind=rwg"), tmp_path)
+    assert any(r["grew"] for r in read_metrics(tmp_path))
+
+
+def test_generation_seeds_are_shared_and_new_each_generation():
+    assert generation_seeds(0, 5, 3) == generation_seeds(0, 5, 3)
+    assert generation_seeds(0, 5, 3) != generation_seeds(0, 6, 3)
+    assert generation_seeds(0, 5, 3) != generation_seeds(1, 5, 3)
+    assert all(0 <= s < 2**31 for s in generation_seeds(0, 5, 3))
+
+
+def test_evaluations_budget(tmp_path):
+    summary = train(config("budget.evaluations=20", generations=100), tmp_path)
+    assert summary.stop_reason == "evaluations" and summary.evaluations == 24  # whole generations of 6
+
+
+def test_most_activated_strategy_grows(tmp_path):
+    train(config("growth.strategy=most-activated"), tmp_path)
+    assert any(r["grew"] for r in read_metrics(tmp_path))
+
+
+def test_metrics_are_finite_numbers(tmp_path):
+    train(config(generations=4), tmp_path)
+    for row in read_metrics(tmp_path):
+        assert np.isfinite([row["mean"], row["median"], row["worst"], row["sigma"]]).all()
