@@ -204,7 +204,5 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
     if backend == "process":
         return ProcessEvaluator(settings, workers)
     if backend == "ray":
-        from .ray_backend import RayEvaluator
-
-        return RayEvaluator(settings, workers, address)
+        raise ValueError("evaluation.backend: 'ray' is not implemented yet; use 'process' (local cores) or 'serial'")
     raise ValueError(f"unknown evaluation backend {backend!r}: expected 'serial', 'process' or 'ray'")
