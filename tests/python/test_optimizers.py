@@ -8,7 +8,6 @@ import pickle
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,7 +24,6 @@ from treevo.optimizers import (
 )
 
 TARGET = np.array([0.5, -0.3, 0.2, 0.8, -0.6])
-PACKAGE_DIR = Path(__file__).resolve().parents[2] / "python"
 
 # Realistic growth maps for an old tree with 5 weights (see DESIGN.md, add_node):
 GROWTH_MAPS = {
@@ -269,7 +267,7 @@ print(json.dumps(asked))
     path = tmp_path / "state.pkl"
     outputs = []
     for mode, hashseed in [("first", "1"), ("second", "2")]:
-        env = dict(os.environ, PYTHONHASHSEED=hashseed, PYTHONPATH=str(PACKAGE_DIR))
+        env = dict(os.environ, PYTHONHASHSEED=hashseed)  # treevo importable as in this process
         proc = subprocess.run(
             [sys.executable, "-c", script, mode, str(path)], env=env, capture_output=True, text=True, check=True
         )
