@@ -1,13 +1,16 @@
 """Warm start vs reset on growth: evaluations and wall time to reach the target, same seeds.
 
     python benchmarks/warm_vs_reset.py [--config configs/lunar_lander.toml] [--seeds 0 1 2 3 4]
-                                       [--seconds 900] [--out results/warm_vs_reset]
+                                       [--evaluations 10000] [--seconds 1800] [--out results/warm_vs_reset]
 
 Runs every seed twice, once with `growth.cma = "warm"` (the search distribution
 carried through the growth map) and once with "reset" (the thesis: a new CMA-ES
 and a new best on every growth), one after the other so both see the same
-machine. A run that does not reach the target within --seconds is reported as
-censored. Writes runs under OUT/runs and a summary to OUT.md and OUT.json.
+machine. A run that does not reach the target within --evaluations (the cap
+that does not depend on how busy the machine is; --seconds is only a safety
+net) is reported as censored. Writes runs under OUT/runs and a summary to
+OUT.md and OUT.json; a run folder that already holds a finished run is read,
+not run again, so an interrupted comparison can be completed.
 """
 
 from __future__ import annotations
@@ -15,14 +18,15 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import shutil
 import statistics
 import time
 from pathlib import Path
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
-from treevo.rundir import read_metrics
-from treevo.train import train
+from treevo.rundir import RunDir, read_metrics
+from treevo.train import TrainState, train
 
 MODES = ("warm", "reset")
 
@@ -36,11 +40,21 @@ def spread(values: list[float]) -> str:
     return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
 
 
+def finished_state(run_dir: Path) -> TrainState | None:
+    """The final state of a finished run in `run_dir`, or None."""
+    try:
+        state = RunDir(run_dir).load_checkpoint()
+    except ValueError:
+        return None
+    return state if state.stop_reason is not None else None
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", default="configs/lunar_lander.toml")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
-    parser.add_argument("--seconds", type=float, default=900.0, help="wall-time cap per run")
+    parser.add_argument("--evaluations", type=int, default=10_000, help="evaluation cap per run")
+    parser.add_argument("--seconds", type=float, default=1800.0, help="wall-time safety cap per run")
     parser.add_argument("--set", action="append", default=[], help="extra config overrides for both modes")
     parser.add_argument("--out", default="results/warm_vs_reset")
     args = parser.parse_args()
@@ -50,23 +64,27 @@ def main() -> None:
     for seed in args.seeds:
         for mode in MODES:
             config = load_config(args.config, [*args.set, f"seed={seed}", f"growth.cma={mode}",
+                                               f"budget.evaluations={args.evaluations}",
                                                f"budget.seconds={args.seconds}"])
             run_dir = out / "runs" / f"{mode}-seed{seed}"
-            if run_dir.exists():
-                raise SystemExit(f"{run_dir} exists: remove it or choose another --out")
-            summary = train(config, run_dir)
+            state = finished_state(run_dir)
+            if state is None:
+                shutil.rmtree(run_dir, ignore_errors=True)  # an interrupted run: start it again
+                train(config, run_dir)
+                state = finished_state(run_dir)
             rows = read_metrics(run_dir)
-            reached = summary.stop_reason == "target"
-            runs.append({"seed": seed, "mode": mode, "reached": reached, "evaluations": summary.evaluations,
-                         "env_steps": summary.env_steps, "seconds": round(summary.elapsed_s, 1),
-                         "generations": summary.generations, "nodes": summary.nodes,
-                         "growths": sum(1 for r in rows if r.get("grew")), "best": summary.best})
+            reached = state.stop_reason == "target"
+            nodes = rows[-1].get("nodes_after", rows[-1]["nodes"])
+            runs.append({"seed": seed, "mode": mode, "reached": reached, "evaluations": state.evaluations,
+                         "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1),
+                         "generations": state.generation, "nodes": nodes,
+                         "growths": sum(1 for r in rows if r.get("grew")), "best": state.overall_best})
             print(f"seed {seed} {mode:>5}: {'reached' if reached else 'NOT reached'} after "
-                  f"{summary.evaluations:,} evaluations, {summary.elapsed_s:.0f} s, {summary.nodes} nodes", flush=True)
+                  f"{state.evaluations:,} evaluations, {state.elapsed_s:.0f} s, {nodes} nodes", flush=True)
 
     lines = [f"# Warm start vs reset on growth: `{args.config}`", "",
              f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; seeds {args.seeds}; "
-             f"cap {args.seconds:.0f} s per run; target and confirmation as in the config.", "",
+             f"cap {args.evaluations:,} evaluations per run; target and confirmation as in the config.", "",
              "| mode | reached target | evaluations to target: median [q1, q3] | wall s to target | env steps |",
              "|---|---|---|---|---|"]
     for mode in MODES:
