@@ -4,6 +4,8 @@ namespace treevo::bindings {
 void init_tree(pybind11::module_& m);
 void init_action_space(pybind11::module_& m);
 void init_policy(pybind11::module_& m);
+void init_envs(pybind11::module_& m);
+void init_rollout(pybind11::module_& m);
 }  // namespace treevo::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -11,4 +13,6 @@ PYBIND11_MODULE(_core, m) {
   treevo::bindings::init_tree(m);
   treevo::bindings::init_action_space(m);
   treevo::bindings::init_policy(m);
+  treevo::bindings::init_envs(m);
+  treevo::bindings::init_rollout(m);
 }

@@ -1,8 +1,26 @@
+# The native environments (Gymnasium's classic control set and the swing-up).
+set(TREEVO_ENV_SOURCES
+  src/envs/acrobot.cpp
+  src/envs/cartpole.cpp
+  src/envs/cartpole_swingup.cpp
+  src/envs/mountain_car.cpp
+  src/envs/mountain_car_continuous.cpp
+  src/envs/pendulum.cpp
+  src/envs/registry.cpp)
+# They reproduce NumPy's rounding term by term: no fused multiply-adds, which
+# compilers may otherwise emit where the target has them (ARM64, -march=native),
+# and no SLP vectorisation on GCC, whose vectoriser (GCC 12 at -O2) drops the
+# double -> float -> double roundings that mirror NumPy's float32 arithmetic.
+set_source_files_properties(${TREEVO_ENV_SOURCES} PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off>;$<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>")
+
 add_library(treevo_core STATIC
+  ${TREEVO_ENV_SOURCES}
   src/action_space.cpp
   src/function.cpp
   src/policy.cpp
   src/render.cpp
+  src/rollout.cpp
   src/spec_reader.cpp
   src/tree.cpp
   src/value.cpp)
@@ -11,6 +29,8 @@ target_include_directories(treevo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(treevo_core PUBLIC cxx_std_20)
-target_link_libraries(treevo_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:treevo_warnings>)
+# Native population rollouts run on std::thread.
+find_package(Threads REQUIRED)
+target_link_libraries(treevo_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:treevo_warnings>)
 # Linked into the Python extension module.
 set_target_properties(treevo_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,10 +3,12 @@ include(GoogleTest)
 
 add_executable(treevo_tests
   cpp/test_action_space.cpp
+  cpp/test_envs.cpp
   cpp/test_function.cpp
   cpp/test_growth.cpp
   cpp/test_policy.cpp
   cpp/test_render.cpp
+  cpp/test_rollout.cpp
   cpp/test_spec.cpp
   cpp/test_tree.cpp)
 target_link_libraries(treevo_tests PRIVATE treevo::core GTest::gtest_main treevo_warnings)
@@ -25,4 +27,8 @@ if(TREEVO_TEST_PYTHON)
   add_test(NAME pytest
     COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python"
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+  # tests/python/test_evaluator.py runs the treevo-eval built here.
+  if(TARGET treevo-eval)
+    set_tests_properties(pytest PROPERTIES ENVIRONMENT "TREEVO_EVAL=$<TARGET_FILE:treevo-eval>")
+  endif()
 endif()

@@ -4,6 +4,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from ._core import ActionSpace, Tree
 from .policy import Policy
+from . import native_envs as _native_envs  # noqa: F401  registers the treevo/ Gymnasium ids
 
 try:
     __version__ = version("treevo")

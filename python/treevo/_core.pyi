@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'Policy', 'Tree']
+__all__: list[str] = ['ActionSpace', 'NativeEnv', 'Policy', 'Tree', 'native_env_ids', 'native_population', 'native_rollouts']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -212,3 +212,112 @@ class Policy:
     @property
     def tree(self) -> Tree:
         ...
+class NativeEnv:
+    """
+    A native C++ environment with Gymnasium's reference dynamics, by id:
+    NativeEnv("CartPole-v1") or NativeEnv("treevo/CartPole-v1"); native_env_ids()
+    lists them. Observations are float64 arrays of the simulator state (Gymnasium
+    returns the same values as float32). There is no time limit here: stop at
+    max_episode_steps, as Gymnasium's TimeLimit does. For a Gymnasium env use
+    gymnasium.make("treevo/<id>").
+    """
+    def __copy__(self) -> NativeEnv:
+        ...
+    def __deepcopy__(self, memo: dict) -> NativeEnv:
+        ...
+    def __getstate__(self) -> tuple[str, numpy.typing.NDArray[numpy.float64]]:
+        ...
+    def __init__(self, id: str) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def benchmark_random_steps(self, steps: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
+        """
+        Seconds for `steps` steps with random actions in C++ (resets on termination and at the time limit included); for benchmarks/native_envs.py.
+        """
+    def clone(self) -> NativeEnv:
+        """
+        An independent copy.
+        """
+    def get_state(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The full simulator state (e.g. CartPole's (x, x_dot, theta, theta_dot)).
+        """
+    def reset(self, seed: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Starts an episode from a state drawn with this seed; returns the observation.
+        """
+    def set_state(self, state: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Continues from this state (as from Gymnasium's env.unwrapped.state); returns the observation.
+        """
+    def step(self, action: typing.Any) -> tuple[numpy.typing.NDArray[numpy.float64], float, bool]:
+        """
+        One step: an integer action (discrete) or an array (box). Returns (obs, reward, terminated).
+        """
+    @property
+    def action_space(self) -> ActionSpace:
+        ...
+    @property
+    def id(self) -> str:
+        """
+        The Gymnasium id it mirrors, without the treevo/ namespace.
+        """
+    @property
+    def max_episode_steps(self) -> int:
+        """
+        The registered time limit.
+        """
+    @property
+    def observation_dim(self) -> int:
+        ...
+    @property
+    def reward_threshold(self) -> float | None:
+        """
+        The registered solved score, or None.
+        """
+def native_env_ids() -> list[str]:
+    """
+    The ids of the native environments (without the treevo/ namespace).
+    """
+def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+    """
+    Fitness of a population of weight vectors on the native environment `env_id`,
+    in C++ on a thread pool with the GIL released: treevo.evaluation's Results for
+    a treevo/ environment.
+    
+    `tree` gives the structure (it is copied, never changed); row i of
+    `population` (n, tree.num_weights) is individual i's flat weight vector. Every
+    individual plays every seed in `seeds` (at least one) for at most `max_steps`
+    steps (None: the env's time limit; never beyond it), acting in the env's action
+    space.
+    
+    Returns (fitness, steps): fitness[i] is individual i's mean return over the
+    seeds (bit for bit np.mean of the returns native_rollouts gives with those
+    weights), steps[i] its env steps over all its episodes (int64). `threads`:
+    0 for one per hardware thread; the results never depend on it. ValueError for
+    a wrong population shape, a non-finite weight (naming its row and column), no
+    seeds, or a tree that does not fit the env.
+    """
+@typing.overload
+def native_rollouts(policy: Policy, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+    """
+    Episodes of `policy` on the native environment `env_id` ("treevo/CartPole-v1"
+    or "CartPole-v1"), one per seed, run entirely in C++ with the GIL released.
+    
+    Returns (returns, lengths): float64 and int64 arrays, one entry per seed, in
+    seed order. Each episode starts from env.reset(seed) and runs until the env
+    terminates or `max_steps` steps (None: the env's time limit; never beyond it):
+    the numbers of the step-by-step Python loop (NativeEnv.reset(seed), then
+    step(policy.act(obs)) summing rewards), bit for bit. The policy acts with its
+    own tree, so its activation counts grow as with Policy.act; do not change the
+    tree from another thread meanwhile. ValueError when the policy does not fit
+    the env (observation width, action space) or max_steps < 1.
+    """
+@typing.overload
+def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+    """
+    native_rollouts with a bare tree, acting in the env's own action space.
+    """

@@ -106,7 +106,8 @@ workers = 0
 
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
-    assert shipped == ["bipedal_walker.toml", "cartpole.toml", "lunar_lander.toml"]
+    assert shipped == ["bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml",
+                       "lunar_lander.toml"]
 
 
 def test_lunar_lander_config_is_the_defaults_with_a_higher_target():

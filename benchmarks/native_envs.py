@@ -1,0 +1,110 @@
+"""Steps per second: treevo's native C++ envs against Gymnasium's Python envs.
+
+    python benchmarks/native_envs.py [--repeats 5]
+
+For each env, three loops with random actions, resetting on termination and
+at the time limit (resets included in the time):
+
+- gymnasium: Gymnasium's own env, ``env.unwrapped.step`` in a Python loop, the
+  actions taken from a table drawn beforehand, each episode reset with its own
+  seed as the native loop does and as training does (``--unseeded-resets``:
+  ``reset()`` without a seed after the first, which is cheaper in Gymnasium);
+- treevo/ from Python: the same loop on ``gymnasium.make("treevo/<id>").unwrapped``
+  (a native step per Python call: what Gymnasium-API code gets);
+- native: the loop inside C++ (``NativeEnv.benchmark_random_steps``), the path
+  of native rollouts.
+
+The ratio is native over gymnasium. The swing-up's reference is the pure-Python
+``treevo/CartPoleSwingUpPy-v1``. Prints medians over repeats; the machine is
+noisy, so compare ratios measured in this one run rather than absolute numbers
+across runs. Goal (issue #4): >= 50x on every classic-control env.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import treevo  # noqa: F401  registers the treevo/ ids
+from treevo import _core
+
+# (native id, reference Gymnasium id)
+PAIRS = [
+    ("CartPole-v1", "CartPole-v1"),
+    ("Acrobot-v1", "Acrobot-v1"),
+    ("MountainCar-v0", "MountainCar-v0"),
+    ("MountainCarContinuous-v0", "MountainCarContinuous-v0"),
+    ("Pendulum-v1", "Pendulum-v1"),
+    ("CartPoleSwingUp-v1", "treevo/CartPoleSwingUpPy-v1"),
+]
+CLASSIC = {"CartPole-v1", "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0", "Pendulum-v1"}
+
+
+def python_seconds(env_id: str, steps: int, seed: int, seeded_resets: bool = True) -> float:
+    """Seconds for `steps` steps of env.unwrapped.step with pre-drawn random actions.
+
+    Episode k starts from reset(seed=seed + k), as in NativeEnv.benchmark_random_steps.
+    """
+    env = gym.make(env_id)
+    limit = env.spec.max_episode_steps
+    core = env.unwrapped
+    core.action_space.seed(seed)
+    actions = [core.action_space.sample() for _ in range(4096)]
+    core.reset(seed=seed)
+    step, reset = core.step, core.reset
+    episode, episode_steps = 0, 0
+    start = time.perf_counter()
+    for i in range(steps):
+        _, _, terminated, _, _ = step(actions[i % 4096])
+        episode_steps += 1
+        if terminated or episode_steps == limit:
+            episode += 1
+            reset(seed=seed + episode if seeded_resets else None)
+            episode_steps = 0
+    return time.perf_counter() - start
+
+
+def median_rate(measure, steps: int, repeats: int) -> float:
+    return steps / statistics.median(measure(steps, seed) for seed in range(repeats))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--python-steps", type=int, default=20_000, help="steps per timing of a Python loop")
+    parser.add_argument("--native-steps", type=int, default=2_000_000, help="steps per timing of the C++ loop")
+    parser.add_argument("--unseeded-resets", action="store_true", help="Python loops reset without a seed")
+    args = parser.parse_args()
+    seeded = not args.unseeded_resets
+
+    print(f"{platform.python_implementation()} {platform.python_version()}, gymnasium {gym.__version__}, "
+          f"numpy {np.__version__}, {platform.machine()}; medians of {args.repeats} repeats; "
+          f"Python loops reset {'with a new seed' if seeded else 'without a seed'} per episode")
+    header = f"{'env':26} {'gymnasium':>12} {'treevo/ (Py)':>13} {'native':>14} {'native/gym':>11}"
+    print(header)
+    print("-" * len(header))
+    worst = None
+    for native_id, reference_id in PAIRS:
+        reference = median_rate(
+            lambda n, s: python_seconds(reference_id, n, s, seeded), args.python_steps, args.repeats
+        )
+        wrapped = median_rate(
+            lambda n, s: python_seconds(f"treevo/{native_id}", n, s, seeded), args.python_steps, args.repeats
+        )
+        env = _core.NativeEnv(native_id)
+        native = median_rate(env.benchmark_random_steps, args.native_steps, args.repeats)
+        ratio = native / reference
+        if native_id in CLASSIC:
+            worst = ratio if worst is None else min(worst, ratio)
+        print(f"{native_id:26} {reference:10,.0f}/s {wrapped:11,.0f}/s {native:12,.0f}/s {ratio:10,.0f}x")
+    print(f"\nsmallest classic-control ratio: {worst:,.0f}x (goal >= 50x): {'met' if worst >= 50 else 'NOT met'}")
+    print("gymnasium column for CartPoleSwingUp-v1: the pure-Python treevo/CartPoleSwingUpPy-v1")
+
+
+if __name__ == "__main__":
+    main()

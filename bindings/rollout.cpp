@@ -1,0 +1,122 @@
+// treevo._core.native_rollouts / native_population: whole episodes on the
+// native environments in C++ (treevo/rollout.hpp), with the GIL released.
+#include "treevo/rollout.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace treevo::bindings {
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace {
+
+using Returns = py::array_t<double>;
+using Steps = py::array_t<std::int64_t>;
+
+// None: the env's own time limit (episode_limit caps anything larger).
+int step_limit(std::optional<int> max_steps) { return max_steps.value_or(std::numeric_limits<int>::max()); }
+
+std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<std::uint64_t>& seeds,
+                                   std::optional<int> max_steps) {
+  std::vector<EpisodeResult> episodes;
+  {
+    py::gil_scoped_release release;
+    episodes = run_episodes(policy, env, seeds, step_limit(max_steps));
+  }
+  Returns returns(static_cast<py::ssize_t>(episodes.size()));
+  Steps steps(static_cast<py::ssize_t>(episodes.size()));
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    returns.mutable_data()[i] = episodes[i].ret;
+    steps.mutable_data()[i] = episodes[i].steps;
+  }
+  return {returns, steps};
+}
+
+std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id,
+                                     const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
+                                     const std::vector<std::uint64_t>& seeds, std::optional<int> max_steps,
+                                     int threads) {
+  if (weights.ndim() != 2)
+    throw std::invalid_argument("the population must be a 2-D array (individuals, num_weights), got shape " +
+                                std::string(py::str(py::tuple(weights.attr("shape")))));
+  // Copied while the GIL is held: no Python thread can change it under the workers.
+  const Tree structure(tree);
+  const std::unique_ptr<Env> env = make_env(env_id);
+  const Eigen::Map<const WeightMatrix> matrix(weights.data(), weights.shape(0), weights.shape(1));
+  PopulationResult result;
+  {
+    py::gil_scoped_release release;
+    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads);
+  }
+  Returns fitness(static_cast<py::ssize_t>(result.fitness.size()));
+  Steps steps(static_cast<py::ssize_t>(result.steps.size()));
+  std::copy(result.fitness.begin(), result.fitness.end(), fitness.mutable_data());
+  std::copy(result.steps.begin(), result.steps.end(), steps.mutable_data());
+  return {fitness, steps};
+}
+
+}  // namespace
+
+void init_rollout(py::module_& m) {
+  m.def(
+      "native_rollouts",
+      [](Policy& policy, const std::string& env_id, const std::vector<std::uint64_t>& seeds,
+         std::optional<int> max_steps) { return rollouts(policy, *make_env(env_id), seeds, max_steps); },
+      "policy"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(), R"doc(
+Episodes of `policy` on the native environment `env_id` ("treevo/CartPole-v1"
+or "CartPole-v1"), one per seed, run entirely in C++ with the GIL released.
+
+Returns (returns, lengths): float64 and int64 arrays, one entry per seed, in
+seed order. Each episode starts from env.reset(seed) and runs until the env
+terminates or `max_steps` steps (None: the env's time limit; never beyond it):
+the numbers of the step-by-step Python loop (NativeEnv.reset(seed), then
+step(policy.act(obs)) summing rewards), bit for bit. The policy acts with its
+own tree, so its activation counts grow as with Policy.act; do not change the
+tree from another thread meanwhile. ValueError when the policy does not fit
+the env (observation width, action space) or max_steps < 1.
+)doc");
+  m.def(
+      "native_rollouts",
+      [](const std::shared_ptr<Tree>& tree, const std::string& env_id, const std::vector<std::uint64_t>& seeds,
+         std::optional<int> max_steps) {
+        const std::unique_ptr<Env> env = make_env(env_id);
+        check_compatible(*tree, *env);
+        Policy policy(tree, env->action_space());
+        return rollouts(policy, *env, seeds, max_steps);
+      },
+      "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(),
+      "native_rollouts with a bare tree, acting in the env's own action space.");
+  m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
+        "max_steps"_a = py::none(), "threads"_a = 0, R"doc(
+Fitness of a population of weight vectors on the native environment `env_id`,
+in C++ on a thread pool with the GIL released: treevo.evaluation's Results for
+a treevo/ environment.
+
+`tree` gives the structure (it is copied, never changed); row i of
+`population` (n, tree.num_weights) is individual i's flat weight vector. Every
+individual plays every seed in `seeds` (at least one) for at most `max_steps`
+steps (None: the env's time limit; never beyond it), acting in the env's action
+space.
+
+Returns (fitness, steps): fitness[i] is individual i's mean return over the
+seeds (bit for bit np.mean of the returns native_rollouts gives with those
+weights), steps[i] its env steps over all its episodes (int64). `threads`:
+0 for one per hardware thread; the results never depend on it. ValueError for
+a wrong population shape, a non-finite weight (naming its row and column), no
+seeds, or a tree that does not fit the env.
+)doc");
+}
+
+}  // namespace treevo::bindings

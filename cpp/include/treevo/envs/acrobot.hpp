@@ -1,0 +1,46 @@
+#pragma once
+// Acrobot-v1 with Gymnasium 1.x's reference dynamics (gymnasium/envs/
+// classic_control/acrobot.py): two links swung from a fixed joint by a torque
+// of -1, 0 or +1 (actions 0, 1, 2) at the second joint; the "book" equations
+// of motion (Gymnasium's default book_or_nips choice, no torque noise),
+// integrated by one classical RK4 step of dt = 0.2 s; the joint angles wrapped
+// into [-pi, pi] and the velocities clipped to +-4 pi and +-9 pi. Reward -1
+// per step and 0 on the terminating step, termination when the free end is
+// more than one link length above the pivot (-cos(t1) - cos(t1 + t2) > 1),
+// a time limit of 500 steps and a reward threshold of -100.
+//
+// State: (theta1, theta2, dtheta1, dtheta2). reset draws each from
+// U(-0.1, 0.1) rounded to float32, as Gymnasium stores its reset state in
+// float32 (the dynamics then run in float64). Observation: (cos theta1,
+// sin theta1, cos theta2, sin theta2, dtheta1, dtheta2) in float64; Gymnasium
+// returns it rounded to float32.
+#include "treevo/env.hpp"
+
+#include <array>
+
+namespace treevo {
+
+class Acrobot final : public Env {
+ public:
+  static constexpr std::string_view kId = "Acrobot-v1";
+
+  std::string_view id() const override { return kId; }
+  int observation_dim() const override { return 6; }
+  ActionSpace action_space() const override { return ActionSpace::discrete(3); }
+  int max_episode_steps() const override { return 500; }
+  std::optional<double> reward_threshold() const override { return -100.0; }
+
+  void reset(std::uint64_t seed, double* obs) override;
+  StepResult step(const double* action, double* obs) override;
+  // (theta1, theta2, dtheta1, dtheta2): Gymnasium's env.unwrapped.state.
+  std::vector<double> get_state() const override;
+  void set_state(std::span<const double> state, double* obs) override;
+  std::unique_ptr<Env> clone() const override;
+
+ private:
+  void observe(double* obs) const;
+
+  std::array<double, 4> state_{};
+};
+
+}  // namespace treevo

@@ -1,0 +1,42 @@
+#pragma once
+// MountainCar-v0 with Gymnasium 1.x's reference dynamics (gymnasium/envs/
+// classic_control/mountain_car.py): an under-powered car in a valley,
+// velocity += (action - 1) * 0.001 - 0.0025 cos(3 position) clipped to
+// +-0.07, position += velocity clipped to [-1.2, 0.6] (hitting the left wall
+// stops the car). Actions 0, 1, 2 push left, not at all, right. Reward -1 per
+// step, termination when position >= 0.5 with velocity >= 0, a time limit of
+// 200 steps and a reward threshold of -110.
+//
+// State and observation: (position, velocity). reset draws position from
+// U(-0.6, -0.4) with velocity 0. Gymnasium computes in float64 and returns the
+// state rounded to float32; the observation here is the float64 state.
+#include "treevo/env.hpp"
+
+#include <array>
+
+namespace treevo {
+
+class MountainCar final : public Env {
+ public:
+  static constexpr std::string_view kId = "MountainCar-v0";
+
+  std::string_view id() const override { return kId; }
+  int observation_dim() const override { return 2; }
+  ActionSpace action_space() const override { return ActionSpace::discrete(3); }
+  int max_episode_steps() const override { return 200; }
+  std::optional<double> reward_threshold() const override { return -110.0; }
+
+  void reset(std::uint64_t seed, double* obs) override;
+  StepResult step(const double* action, double* obs) override;
+  // (position, velocity): Gymnasium's env.unwrapped.state.
+  std::vector<double> get_state() const override;
+  void set_state(std::span<const double> state, double* obs) override;
+  std::unique_ptr<Env> clone() const override;
+
+ private:
+  void observe(double* obs) const;
+
+  std::array<double, 2> state_{};
+};
+
+}  // namespace treevo

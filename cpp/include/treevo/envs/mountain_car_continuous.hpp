@@ -1,0 +1,52 @@
+#pragma once
+// MountainCarContinuous-v0 with Gymnasium 1.x's reference dynamics
+// (gymnasium/envs/classic_control/continuous_mountain_car.py): a force in
+// [-1, 1] (the action, clipped), velocity += force * 0.0015 - 0.0025
+// cos(3 position) clipped to +-0.07, position += velocity clipped to
+// [-1.2, 0.6] (hitting the left wall stops the car). Reward -0.1 action^2 per
+// step (of the unclipped action), +100 on reaching the goal; termination when
+// position >= 0.45 with velocity >= 0; a time limit of 999 steps and a reward
+// threshold of 90.
+//
+// Precision: Gymnasium stores this env's state in float32 after every step,
+// and under NumPy 2 several terms are float32 arithmetic (a float32 operand
+// with a Python float stays float32). This reproduces those roundings for a
+// float32 action (Gymnasium's action dtype: the action is first rounded to
+// float32), which is what keeps a 999-step episode within 1e-6 of Gymnasium's.
+// A state whose position and velocity are both float32 values is taken to be
+// Gymnasium's float32 state (any state after a step); otherwise (after reset,
+// whose position is a float64 draw) the step runs in float64 as Gymnasium's
+// first step does.
+//
+// State and observation: (position, velocity). reset draws position from
+// U(-0.6, -0.4) with velocity 0.
+#include "treevo/env.hpp"
+
+#include <array>
+
+namespace treevo {
+
+class MountainCarContinuous final : public Env {
+ public:
+  static constexpr std::string_view kId = "MountainCarContinuous-v0";
+
+  std::string_view id() const override { return kId; }
+  int observation_dim() const override { return 2; }
+  ActionSpace action_space() const override { return ActionSpace::box({-1.0}, {1.0}); }
+  int max_episode_steps() const override { return 999; }
+  std::optional<double> reward_threshold() const override { return 90.0; }
+
+  void reset(std::uint64_t seed, double* obs) override;
+  StepResult step(const double* action, double* obs) override;
+  // (position, velocity): Gymnasium's env.unwrapped.state.
+  std::vector<double> get_state() const override;
+  void set_state(std::span<const double> state, double* obs) override;
+  std::unique_ptr<Env> clone() const override;
+
+ private:
+  void observe(double* obs) const;
+
+  std::array<double, 2> state_{};
+};
+
+}  // namespace treevo

@@ -1,0 +1,76 @@
+#pragma once
+// Whole episodes of a tree policy on a native environment, with no Python per
+// step: one policy on many seeds, and a population of weight vectors on a
+// small thread pool. The fast path behind treevo._core.native_rollouts /
+// native_population and the treevo-eval tool.
+//
+// The episode loop is the one of python/treevo/envs.py's run_episode (thesis
+// Algorithm 5): reset with the seed, act until the env terminates or the step
+// limit is reached, and sum the rewards in step order, so both paths give the
+// same numbers for the same seeds. The policy acts on the observation rounded
+// to float32, the dtype Gymnasium's envs (and the treevo/ wrappers) give agents.
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "treevo/env.hpp"
+#include "treevo/policy.hpp"
+#include "treevo/tree.hpp"
+
+namespace treevo {
+
+struct EpisodeResult {
+  double ret = 0.0;        // the summed reward
+  std::int64_t steps = 0;  // steps taken
+};
+
+// max_steps, but never beyond the env's registered time limit (Python's
+// envs.episode_limit). std::invalid_argument when max_steps < 1.
+int episode_limit(const Env& env, int max_steps);
+
+// std::invalid_argument unless the policy fits the env: the observation width,
+// the kind of action space, the number of leaf outputs and, for discrete
+// spaces, the first action. Box bounds may differ: the policy decodes into its
+// own bounds, as the Python path does.
+void check_compatible(const Policy& policy, const Env& env);
+// For a bare tree that is to act in env.action_space(): the observation width
+// and the number of leaf outputs.
+void check_compatible(const Tree& tree, const Env& env);
+
+// One episode from env.reset(seed), at most episode_limit(env, max_steps)
+// steps. Acts with the policy's own tree, so its activation counts grow as
+// they do through Policy.act.
+EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_steps);
+
+// run_episode for each seed in turn.
+std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
+                                        int max_steps);
+
+// The mean as np.mean computes it (numpy's pairwise summation, then one
+// division), bit for bit: fitness here and in the Python backends is then the
+// same number, not merely a close one. NaN for no values.
+double numpy_mean(std::span<const double> values);
+
+// One individual per row, one weight per column (the tree's flat layout).
+using WeightMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct PopulationResult {
+  std::vector<double> fitness;      // mean return over the seeds, per individual
+  std::vector<std::int64_t> steps;  // env steps over all its episodes, per individual
+};
+
+// Every row of `population` loaded into `tree`'s structure and run on every
+// seed, acting in env.action_space(): python/treevo/evaluation.py's Results,
+// computed in C++. Individuals are spread over `threads` threads (0: one per
+// hardware thread), each with its own copy of the tree and clone of the env,
+// so an individual's result depends only on its weights and the seeds, never
+// on the thread count. Neither `tree` nor `env` is modified.
+// std::invalid_argument for no seeds, a column count other than
+// tree.num_weights(), a non-finite weight (naming its row and column), a
+// negative thread count, or a tree that does not fit the env.
+PopulationResult evaluate_population(const Tree& tree, const Env& env,
+                                     const Eigen::Ref<const WeightMatrix>& population,
+                                     std::span<const std::uint64_t> seeds, int max_steps, int threads = 0);
+
+}  // namespace treevo

@@ -1,0 +1,51 @@
+#include "treevo/envs/cartpole_swingup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cartpole_physics.hpp"
+#include "env_support.hpp"
+#include "treevo/rng.hpp"
+
+namespace treevo {
+
+using namespace envs_detail;
+
+void CartPoleSwingUp::reset(std::uint64_t seed, double* obs) {
+  Rng rng(seed);
+  for (double& v : state_) v = rng.uniform(-0.05, 0.05);
+  state_[2] += std::numbers::pi;  // hanging down
+  observe(obs);
+}
+
+StepResult CartPoleSwingUp::step(const double* action, double* obs) {
+  const int a = discrete_action(kId, action, 2);
+  state_ = cartpole::euler_step(state_, a == 1 ? cartpole::force_mag : -cartpole::force_mag);
+  const double x = state_[0];
+  const bool terminated = x < -cartpole::x_threshold || x > cartpole::x_threshold;
+  const double reward = (1.0 + std::cos(state_[2])) / 2.0;
+  observe(obs);
+  return {reward, terminated};
+}
+
+std::vector<double> CartPoleSwingUp::get_state() const { return {state_.begin(), state_.end()}; }
+
+void CartPoleSwingUp::set_state(std::span<const double> state, double* obs) {
+  check_state_size(kId, state, state_.size());
+  std::copy(state.begin(), state.end(), state_.begin());
+  observe(obs);
+}
+
+std::unique_ptr<Env> CartPoleSwingUp::clone() const { return std::make_unique<CartPoleSwingUp>(*this); }
+
+void CartPoleSwingUp::observe(double* obs) const {
+  const auto [x, x_dot, theta, theta_dot] = state_;
+  obs[0] = x;
+  obs[1] = x_dot;
+  obs[2] = std::cos(theta);
+  obs[3] = std::sin(theta);
+  obs[4] = theta_dot;
+}
+
+}  // namespace treevo

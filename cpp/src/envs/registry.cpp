@@ -1,0 +1,59 @@
+// make_env and native_env_ids: the native environments by Gymnasium id.
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "treevo/env.hpp"
+#include "treevo/envs/acrobot.hpp"
+#include "treevo/envs/cartpole.hpp"
+#include "treevo/envs/cartpole_swingup.hpp"
+#include "treevo/envs/mountain_car.hpp"
+#include "treevo/envs/mountain_car_continuous.hpp"
+#include "treevo/envs/pendulum.hpp"
+
+namespace treevo {
+
+namespace {
+
+struct Entry {
+  std::string_view id;
+  std::unique_ptr<Env> (*make)();
+};
+
+template <class E>
+std::unique_ptr<Env> make() {
+  return std::make_unique<E>();
+}
+
+constexpr std::array kEntries = {
+    Entry{CartPole::kId, &make<CartPole>},
+    Entry{Acrobot::kId, &make<Acrobot>},
+    Entry{MountainCar::kId, &make<MountainCar>},
+    Entry{MountainCarContinuous::kId, &make<MountainCarContinuous>},
+    Entry{Pendulum::kId, &make<Pendulum>},
+    Entry{CartPoleSwingUp::kId, &make<CartPoleSwingUp>},
+};
+
+// The Gymnasium namespace the Python package registers these under.
+constexpr std::string_view kNamespace = "treevo/";
+
+}  // namespace
+
+std::unique_ptr<Env> make_env(std::string_view id) {
+  std::string_view name = id;
+  if (name.starts_with(kNamespace)) name.remove_prefix(kNamespace.size());
+  for (const Entry& entry : kEntries)
+    if (entry.id == name) return entry.make();
+  std::string known;
+  for (const Entry& entry : kEntries) known += (known.empty() ? "" : ", ") + std::string(entry.id);
+  throw std::invalid_argument("no native environment \"" + std::string(id) + "\": expected one of " + known +
+                              " (optionally prefixed by \"treevo/\")");
+}
+
+std::vector<std::string> native_env_ids() {
+  std::vector<std::string> ids;
+  for (const Entry& entry : kEntries) ids.emplace_back(entry.id);
+  return ids;
+}
+
+}  // namespace treevo

@@ -1,0 +1,236 @@
+#include "treevo/rollout.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <thread>
+
+namespace treevo {
+
+namespace {
+
+// Observation and action storage, allocated once per caller (or per thread)
+// and reused for every episode, so the step loop allocates nothing.
+struct Buffers {
+  explicit Buffers(const Policy& policy)
+      : obs(static_cast<std::size_t>(policy.tree().inputs())),
+        seen(obs.size()),
+        action(static_cast<std::size_t>(std::max(1, policy.action_space().tree_outputs()))) {}
+
+  std::vector<double> obs;  // the env's float64 observation
+  std::vector<float> seen;  // what the policy acts on
+  std::vector<double> action;
+};
+
+// The policy sees the observation rounded to float32: Gymnasium's envs, and
+// the treevo/ Gymnasium wrappers of the native ones, hand agents float32
+// arrays, so acting on the same values takes the same decisions as the
+// step-by-step Python path, and as training on Gymnasium's own env did.
+const float* agent_view(Buffers& buffers) {
+  std::transform(buffers.obs.begin(), buffers.obs.end(), buffers.seen.begin(),
+                 [](double x) { return static_cast<float>(x); });
+  return buffers.seen.data();
+}
+
+// The episode loop itself; the caller has checked the policy against the env
+// and capped `limit`.
+EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers) {
+  EpisodeResult result;
+  double* obs = buffers.obs.data();
+  double* action = buffers.action.data();
+  const ActionSpace& space = policy.action_space();
+  const bool discrete = space.is_discrete();
+  env.reset(seed, obs);
+  while (result.steps < limit) {
+    // env.hpp: a discrete env reads the index into its actions (start, start
+    // + 1, ...) from action[0]; check_compatible made the starts equal.
+    if (discrete)
+      action[0] = static_cast<double>(policy.act_discrete(agent_view(buffers)) - space.start());
+    else
+      policy.act_box(agent_view(buffers), action);
+    const StepResult step = env.step(action, obs);
+    ++result.steps;
+    result.ret += step.reward;
+    if (step.terminated) break;
+  }
+  return result;
+}
+
+// numpy's pairwise_sum for float64 (numpy/_core/src/umath/loops_utils.h.src),
+// which np.mean uses: a plain loop below 8 values, eight interleaved partial
+// sums up to 128, halves above. Summing in any other order can differ in the
+// last bit, and the optimiser ranks individuals on these numbers.
+double pairwise_sum(const double* a, std::size_t n) {
+  constexpr std::size_t kBlock = 128;
+  if (n < 8) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += a[i];
+    return sum;
+  }
+  if (n <= kBlock) {
+    double r[8];
+    for (std::size_t j = 0; j < 8; ++j) r[j] = a[j];
+    std::size_t i = 8;
+    for (; i < n - n % 8; i += 8)
+      for (std::size_t j = 0; j < 8; ++j) r[j] += a[i + j];
+    double sum = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+    for (; i < n; ++i) sum += a[i];
+    return sum;
+  }
+  std::size_t half = n / 2;
+  half -= half % 8;
+  return pairwise_sum(a, half) + pairwise_sum(a + half, n - half);
+}
+
+void check_finite(const Eigen::Ref<const WeightMatrix>& population) {
+  for (Eigen::Index r = 0; r < population.rows(); ++r)
+    for (Eigen::Index c = 0; c < population.cols(); ++c)
+      if (!std::isfinite(population(r, c)))
+        throw std::invalid_argument("population[" + std::to_string(r) + "][" + std::to_string(c) + "] is " +
+                                    std::to_string(population(r, c)) + ": weights must be finite");
+}
+
+std::string describe(const ActionSpace& s) {
+  return s.is_discrete() ? "the discrete actions " + std::to_string(s.start()) + ".." +
+                               std::to_string(s.start() + s.n() - 1)
+                         : "a box of " + std::to_string(s.tree_outputs()) + " values";
+}
+
+void check_inputs(const Tree& tree, const Env& env, const std::string& what) {
+  if (tree.inputs() != env.observation_dim())
+    throw std::invalid_argument(what + " for " + std::string(env.id()) + " must take " +
+                                std::to_string(env.observation_dim()) + " observation values; this tree takes " +
+                                std::to_string(tree.inputs()));
+}
+
+int thread_count(int requested, Eigen::Index rows) {
+  if (requested < 0)
+    throw std::invalid_argument("threads must be >= 0 (0: one per hardware thread), got " +
+                                std::to_string(requested));
+  const int available =
+      requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return static_cast<int>(std::min<Eigen::Index>(available, std::max<Eigen::Index>(rows, 1)));
+}
+
+}  // namespace
+
+int episode_limit(const Env& env, int max_steps) {
+  if (max_steps < 1) throw std::invalid_argument("max_steps must be >= 1, got " + std::to_string(max_steps));
+  const int registered = env.max_episode_steps();
+  return registered > 0 ? std::min(max_steps, registered) : max_steps;
+}
+
+void check_compatible(const Tree& tree, const Env& env) {
+  check_inputs(tree, env, "a tree");
+  const ActionSpace space = env.action_space();
+  if (tree.outputs() != space.tree_outputs())
+    throw std::invalid_argument("a tree for " + std::string(env.id()) + " must have " +
+                                std::to_string(space.tree_outputs()) + " outputs to act in " + describe(space) +
+                                "; this tree has " + std::to_string(tree.outputs()));
+}
+
+void check_compatible(const Policy& policy, const Env& env) {
+  check_inputs(policy.tree(), env, "a policy");
+  const ActionSpace space = env.action_space();
+  const ActionSpace& own = policy.action_space();
+  if (own.is_discrete() != space.is_discrete() || own.tree_outputs() != space.tree_outputs() ||
+      own.start() != space.start())
+    throw std::invalid_argument("a policy for " + std::string(env.id()) + " must act in " + describe(space) +
+                                "; this policy acts in " + describe(own));
+}
+
+EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_steps) {
+  check_compatible(policy, env);
+  Buffers buffers(policy);
+  return play(policy, env, seed, episode_limit(env, max_steps), buffers);
+}
+
+std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
+                                        int max_steps) {
+  check_compatible(policy, env);
+  const int limit = episode_limit(env, max_steps);
+  Buffers buffers(policy);
+  std::vector<EpisodeResult> out;
+  out.reserve(seeds.size());
+  for (const std::uint64_t seed : seeds) out.push_back(play(policy, env, seed, limit, buffers));
+  return out;
+}
+
+double numpy_mean(std::span<const double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return pairwise_sum(values.data(), values.size()) / static_cast<double>(values.size());
+}
+
+PopulationResult evaluate_population(const Tree& tree, const Env& env,
+                                     const Eigen::Ref<const WeightMatrix>& population,
+                                     std::span<const std::uint64_t> seeds, int max_steps, int threads) {
+  // Every check happens here, before any thread starts, so a bad call fails
+  // with one clear message and workers can only fail on the unexpected.
+  if (seeds.empty()) throw std::invalid_argument("a population evaluation needs at least one episode seed");
+  if (population.cols() != tree.num_weights())
+    throw std::invalid_argument("the population has " + std::to_string(population.cols()) +
+                                " weights per individual, the tree has " + std::to_string(tree.num_weights()));
+  check_finite(population);
+  check_compatible(tree, env);
+  const ActionSpace space = env.action_space();
+  const int limit = episode_limit(env, max_steps);
+  const Eigen::Index rows = population.rows();
+  const int workers = thread_count(threads, rows);
+
+  PopulationResult result{std::vector<double>(static_cast<std::size_t>(rows)),
+                          std::vector<std::int64_t>(static_cast<std::size_t>(rows))};
+  // Individuals go to whichever worker is free; each writes only its own
+  // individuals' entries, so the order of work never changes a result.
+  std::atomic<Eigen::Index> next{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+
+  const auto work = [&](int slot) {
+    try {
+      Policy policy(std::make_shared<Tree>(tree), space);
+      const std::unique_ptr<Env> own_env = env.clone();
+      Buffers buffers(policy);
+      std::vector<double> returns(seeds.size());
+      for (Eigen::Index i = next++; i < rows && !failed; i = next++) {
+        policy.tree().set_weights(std::span<const double>(population.data() + i * population.outerStride(),
+                                                          static_cast<std::size_t>(population.cols())));
+        std::int64_t steps = 0;
+        for (std::size_t k = 0; k < seeds.size(); ++k) {
+          const EpisodeResult episode = play(policy, *own_env, seeds[k], limit, buffers);
+          returns[k] = episode.ret;
+          steps += episode.steps;
+        }
+        result.fitness[static_cast<std::size_t>(i)] = numpy_mean(returns);
+        result.steps[static_cast<std::size_t>(i)] = steps;
+      }
+    } catch (...) {
+      errors[static_cast<std::size_t>(slot)] = std::current_exception();
+      failed = true;
+    }
+  };
+
+  // The calling thread is one of the workers. If the system refuses a
+  // thread, the ones running still finish every individual.
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(workers - 1));
+  for (int slot = 1; slot < workers; ++slot) {
+    try {
+      pool.emplace_back(work, slot);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  work(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
+  return result;
+}
+
+}  // namespace treevo

@@ -1,0 +1,166 @@
+"""Gymnasium envs on treevo's native C++ environments, registered as ``treevo/<Id>``.
+
+Importing treevo registers ``treevo/CartPole-v1``, ``treevo/Acrobot-v1``,
+``treevo/MountainCar-v0``, ``treevo/MountainCarContinuous-v0``,
+``treevo/Pendulum-v1`` and ``treevo/CartPoleSwingUp-v1`` (C++, see
+``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1`` (the pure-Python
+swing-up in ``treevo.swingup``), each with its time limit and reward threshold.
+
+They behave as Gymnasium's own envs of the same name: the same spaces, the
+same dynamics (matched to 1e-6 over whole episodes by the tests), float32
+observations, ``truncated`` always False (the registered TimeLimit truncates).
+Seeding follows Gymnasium's API and matches the native env's: ``reset(seed=s)``
+seeds ``self.np_random`` and starts the native episode ``NativeEnv.reset(s)``, so
+a seed plays the same episode here, in native rollouts and in treevo-eval;
+``reset()`` without a seed starts from a native seed drawn from
+``self.np_random``, so a seeded sequence of resets is reproducible. The start
+states come from Gymnasium's distributions, not its numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _core
+from .swingup import CartPoleSwingUpEnv
+
+NAMESPACE = "treevo"
+
+
+def _gym_action_space(space: _core.ActionSpace) -> spaces.Space:
+    if space.type == "discrete":
+        return spaces.Discrete(space.n, start=space.start)
+    return spaces.Box(np.array(space.low, dtype=np.float32), np.array(space.high, dtype=np.float32), dtype=np.float32)
+
+
+def _symmetric_box(high: list[float]) -> spaces.Box:
+    h = np.array(high, dtype=np.float32)
+    return spaces.Box(-h, h, dtype=np.float32)
+
+
+class NativeGymEnv(gym.Env[np.ndarray, Any]):
+    """A native C++ environment (``self.native``, a ``treevo._core.NativeEnv``) as a Gymnasium env.
+
+    Subclasses name the native id and Gymnasium's observation bounds.
+    ``get_state``/``set_state`` reach the full simulator state, e.g. to start
+    from the state of Gymnasium's own env.
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+    native_id: ClassVar[str]
+
+    def __init__(self, render_mode: str | None = None):
+        if render_mode is not None:
+            raise ValueError(
+                f"treevo/{self.native_id} does not render (render_mode={render_mode!r}); "
+                "use Gymnasium's own env for videos"
+            )
+        self.native = _core.NativeEnv(self.native_id)
+        self.action_space = _gym_action_space(self.native.action_space)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if seed is not None and not 0 <= seed < 2**64:
+            raise ValueError(f"treevo/{self.native_id} takes seeds from 0 to 2**64 - 1, got {seed}")
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"treevo/{self.native_id} takes no reset options, got {options!r}")
+        # A given seed is the native seed itself, so this episode is NativeEnv.reset(seed)'s.
+        native_seed = seed if seed is not None else int(self.np_random.integers(0, 2**64, dtype=np.uint64))
+        return self.native.reset(native_seed).astype(np.float32), {}
+
+    def step(self, action):
+        obs, reward, terminated = self.native.step(action)
+        return obs.astype(np.float32), reward, terminated, False, {}
+
+    def get_state(self) -> np.ndarray:
+        return self.native.get_state()
+
+    def set_state(self, state) -> np.ndarray:
+        """Continues from ``state``; returns the (float32) observation there."""
+        return self.native.set_state(state).astype(np.float32)
+
+
+class NativeCartPole(NativeGymEnv):
+    """CartPole-v1 in C++: Gymnasium's dynamics; state (x, x_dot, theta, theta_dot)."""
+
+    native_id = "CartPole-v1"
+    observation_space = _symmetric_box([2.4 * 2, np.inf, 12 * 2 * math.pi / 360 * 2, np.inf])
+
+
+class NativeAcrobot(NativeGymEnv):
+    """Acrobot-v1 in C++ (book dynamics, RK4); state (theta1, theta2, dtheta1, dtheta2)."""
+
+    native_id = "Acrobot-v1"
+    observation_space = _symmetric_box([1.0, 1.0, 1.0, 1.0, 4 * math.pi, 9 * math.pi])
+
+
+class NativeMountainCar(NativeGymEnv):
+    """MountainCar-v0 in C++; state (position, velocity)."""
+
+    native_id = "MountainCar-v0"
+    observation_space = spaces.Box(
+        np.array([-1.2, -0.07], dtype=np.float32), np.array([0.6, 0.07], dtype=np.float32), dtype=np.float32
+    )
+
+
+class NativeMountainCarContinuous(NativeGymEnv):
+    """MountainCarContinuous-v0 in C++, with Gymnasium's float32 state; state (position, velocity)."""
+
+    native_id = "MountainCarContinuous-v0"
+    observation_space = spaces.Box(
+        np.array([-1.2, -0.07], dtype=np.float32), np.array([0.6, 0.07], dtype=np.float32), dtype=np.float32
+    )
+
+
+class NativePendulum(NativeGymEnv):
+    """Pendulum-v1 in C++ (g = 10); state (th, thdot)."""
+
+    native_id = "Pendulum-v1"
+    observation_space = _symmetric_box([1.0, 1.0, 8.0])
+
+
+class NativeCartPoleSwingUp(NativeGymEnv):
+    native_id = "CartPoleSwingUp-v1"
+    observation_space = CartPoleSwingUpEnv().observation_space
+
+
+NativeCartPoleSwingUp.__doc__ = (
+    "CartPoleSwingUp-v1 in C++; the same task as treevo.swingup.CartPoleSwingUpEnv:\n\n"
+    + (CartPoleSwingUpEnv.__doc__ or "")
+)
+
+NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
+    NativeCartPole,
+    NativeAcrobot,
+    NativeMountainCar,
+    NativeMountainCarContinuous,
+    NativePendulum,
+    NativeCartPoleSwingUp,
+)
+
+
+def register_envs() -> None:
+    """Registers the ``treevo/`` ids with Gymnasium (again is a no-op)."""
+    for cls in NATIVE_ENVS:
+        native = _core.NativeEnv(cls.native_id)
+        _register(cls.native_id, f"{__name__}:{cls.__name__}", native.max_episode_steps, native.reward_threshold)
+    swingup = _core.NativeEnv("CartPoleSwingUp-v1")
+    _register(
+        "CartPoleSwingUpPy-v1", "treevo.swingup:CartPoleSwingUpEnv", swingup.max_episode_steps, swingup.reward_threshold
+    )
+
+
+def _register(name: str, entry_point: str, max_episode_steps: int, reward_threshold: float | None) -> None:
+    env_id = f"{NAMESPACE}/{name}"
+    if env_id not in gym.registry:
+        gym.register(
+            id=env_id, entry_point=entry_point, max_episode_steps=max_episode_steps, reward_threshold=reward_threshold
+        )
+
+
+register_envs()
