@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test, from a fresh Debian machine: installs the Debian packages that are
-# missing, pip-installs treevo with its test extras into .venv, then runs one
+# missing, pip-installs treevo with its test and ray extras into .venv, then runs one
 # ctest, which runs the GoogleTest units and the pytest suite.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -23,6 +23,6 @@ python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q ".[test]"
+python -m pip install -q ".[test,ray]"
 
 cmake --workflow --preset dev

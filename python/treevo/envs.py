@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -63,6 +64,33 @@ def held_out_seeds(seed: int, episodes: int) -> list[int]:
     return [HELD_OUT_SEED_BASE + seed + i for i in range(episodes)]
 
 
+def _reuses_its_box2d_world(core: gym.Env) -> bool:
+    # An env can only be a BipedalWalker once its module is loaded: looking it
+    # up, not importing it, keeps Box2D out of every other run.
+    module = sys.modules.get("gymnasium.envs.box2d.bipedal_walker")
+    return module is not None and isinstance(core, module.BipedalWalker)
+
+
+def reset_episode(env: gym.Env, seed: int) -> np.ndarray:
+    """Reset the unwrapped env for an episode that depends on `seed` alone; the first observation.
+
+    BipedalWalker keeps one Box2D world for its whole life, and the world's
+    bookkeeping (body and contact order) carries over from one episode to the
+    next: the same seed and actions then give a different episode depending on
+    what the instance ran before, so a fitness would depend on which worker
+    evaluated it after which individuals. A fresh world per episode, as
+    LunarLander makes itself, removes that.
+    """
+    core = env.unwrapped
+    if _reuses_its_box2d_world(core):
+        import Box2D
+
+        core._destroy()  # the old world left empty, its contact listener unhooked: freeing it is safe
+        core.world = Box2D.b2World()  # as BipedalWalker.__init__ makes it
+    obs, _ = core.reset(seed=seed)
+    return obs
+
+
 @dataclass
 class Episode:
     ret: float  # the summed (shaped) reward
@@ -81,7 +109,7 @@ def run_episode(
     """One episode (Algorithm 5) on the unwrapped env: Gymnasium's wrappers add
     per-step cost, so the time limit is enforced here instead (see episode_limit)."""
     core = env.unwrapped
-    obs, _ = core.reset(seed=seed)
+    obs = reset_episode(env, seed)
     step, act = core.step, policy.act
     raw = 0.0
     steps = 0

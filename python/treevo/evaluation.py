@@ -204,5 +204,14 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
     if backend == "process":
         return ProcessEvaluator(settings, workers)
     if backend == "ray":
-        raise ValueError("evaluation.backend: 'ray' is not implemented yet; use 'process' (local cores) or 'serial'")
+        try:  # imported only here: Ray is an optional extra
+            from .ray_backend import RayEvaluator
+        except ModuleNotFoundError as e:
+            if e.name is None or e.name.split(".")[0] != "ray":
+                raise
+            raise ValueError(
+                "evaluation.backend = 'ray' needs the Ray package: install with `pip install .[ray]` "
+                "(or `pip install 'ray>=2.9'`), or use 'process' (local cores)"
+            ) from None
+        return RayEvaluator(settings, workers, address)
     raise ValueError(f"unknown evaluation backend {backend!r}: expected 'serial', 'process' or 'ray'")

@@ -1,0 +1,330 @@
+"""Env steps per second: the bare simulator beside treevo's evaluation backends, and the CMA-ES share.
+
+    python benchmarks/throughput.py [--repeats 3] [--nodes 7] [--workers 2] [--no-ray]
+
+For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
+leaf, popsize, episodes (BipedalWalker: 1, not 2, to keep the run short) and
+max_steps (configs/*.toml), one population of
+random weights at --nodes nodes and one list of episode seeds is measured as
+
+  (a) raw: `env.unwrapped.step` in a plain loop (reset with the same seeds,
+      stop at termination, sum the rewards), with actions from a table drawn
+      before timing: the actions the population's own policies take, so (a)
+      simulates exactly the episodes (b)-(d) simulate, resets included;
+  (b) serial: SerialEvaluator.evaluate on the population, the training loop's
+      per-step path with one worker;
+  (c) process: ProcessEvaluator with --workers persistent workers;
+  (d) ray: RayEvaluator with --workers actors on a local Ray of --workers CPUs;
+
+interleaved within each repeat (a, b, c, d, a, b, ...) so that a change of
+machine load hits all four alike. A measurement repeats the generation until
+--min-seconds have passed. Printed: medians of steps/s over repeats and the
+medians of the per-repeat ratios b/a, c/a, d/a. Goals (issue #5): b/a >= 0.90,
+c/a >= 1.8 with 2 workers.
+
+Then the share of a generation's time spent in CMA-ES ask/tell
+(treevo.optimizers.make_optimizer at the config's popsize) at every tree size
+up to 15 nodes, against the generation times measured above, beside pycma's
+separable (diagonal) variant. Goal: <= 10 %. Compare ratios from one run: the
+absolute numbers depend on the machine and its load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cma
+import numpy as np
+
+import treevo
+from treevo.config import load_config
+from treevo.envs import episode_limit, generation_seeds, make_env, reset_episode
+from treevo.evaluation import EpisodeSettings, Evaluator, ProcessEvaluator, SerialEvaluator
+from treevo.optimizers import _cma_options, make_optimizer
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+ENVS = {"LunarLander-v3": "lunar_lander.toml", "BipedalWalker-v3": "bipedal_walker.toml",
+        "CartPole-v1": "cartpole.toml"}
+SIZES = (1, 3, 5, 7, 9, 11, 13, 15)
+# Episodes per individual where the benchmark departs from the config: the
+# walker's 2 x 1600 steps would make the run twice as long, and a ratio of two
+# rates over the same episodes does not depend on how many there are.
+EPISODES = {"BipedalWalker-v3": 1}
+
+
+@dataclass
+class Case:
+    """One environment's benchmark population, and the actions its policies take."""
+
+    env_id: str
+    env: object  # the env the actions were recorded on; (a) replays them on it
+    settings: EpisodeSettings
+    tree: treevo.Tree
+    population: np.ndarray
+    seeds: list[int]
+    popsize: int
+    actions: list[list[list]]  # [individual][seed] -> the episode's actions
+    returns: list[list[float]]
+    steps: int  # env steps in one generation
+
+
+def grown_tree(inputs: int, outputs: int, leaf: str, split: str, nodes: int) -> treevo.Tree:
+    tree = treevo.Tree(inputs, outputs, leaf=leaf, split=split, seed=0)
+    growth = 0
+    while tree.num_nodes < nodes:
+        tree.add_node(growth)
+        growth += 1
+    return tree
+
+
+def record(env, policy: treevo.Policy, seed: int, max_steps: int) -> tuple[list, float]:
+    """The actions of one episode, as run_episode plays it (untimed)."""
+    core = env.unwrapped
+    obs = reset_episode(env, seed)
+    actions, ret = [], 0.0
+    for _ in range(max_steps):
+        action = policy.act(obs)
+        actions.append(action)
+        obs, reward, terminated, truncated, _ = core.step(action)
+        ret += reward
+        if terminated or truncated:
+            break
+    return actions, ret
+
+
+def make_case(env_id: str, nodes: int, episodes: int | None, popsize: int | None) -> Case:
+    config = load_config(CONFIGS / ENVS[env_id])
+    env = make_env(env_id)
+    space = env.action_space
+    outputs = int(space.n) if hasattr(space, "n") else int(np.prod(space.shape))
+    tree = grown_tree(int(np.prod(env.observation_space.shape)), outputs, config.tree.leaf, config.tree.split, nodes)
+    popsize = popsize or config.optimizer.popsize
+    population = np.random.default_rng(1).uniform(-1, 1, (popsize, tree.num_weights))
+    seeds = generation_seeds(0, 0, episodes or EPISODES.get(env_id, config.env.episodes))
+    settings = EpisodeSettings(env_id, config.env.max_steps)
+    max_steps = episode_limit(env, config.env.max_steps)
+    policy = treevo.Policy(tree, space)
+    actions, returns = [], []
+    for weights in population:
+        tree.set_weights(weights)
+        episodes_ = [record(env, policy, s, max_steps) for s in seeds]
+        actions.append([a for a, _ in episodes_])
+        returns.append([r for _, r in episodes_])
+    steps = sum(len(a) for per_seed in actions for a in per_seed)
+    return Case(env_id, env, settings, tree, population, seeds, config.optimizer.popsize, actions, returns, steps)
+
+
+def raw_generation(case: Case) -> int:
+    """(a): the same episodes with the env alone; returns the env steps taken.
+
+    Gymnasium's own reset, not reset_episode: its fresh Box2D world for
+    BipedalWalker is treevo's cost, so it belongs in (b)-(d) only. (Without it
+    the walker's episodes may drift from the recorded ones, hence the steps
+    are counted, not assumed.)
+    """
+    core = case.env.unwrapped
+    reset, step = core.reset, core.step
+    steps = 0
+    for per_seed in case.actions:
+        for seed, actions in zip(case.seeds, per_seed):
+            reset(seed=seed)
+            ret = 0.0
+            for action in actions:
+                _, reward, terminated, truncated, _ = step(action)
+                steps += 1
+                ret += reward
+                if terminated or truncated:
+                    break
+    return steps
+
+
+def timed(generation, min_seconds: float) -> tuple[float, float]:
+    """(steps per second, seconds per generation), repeating the generation for min_seconds."""
+    steps, runs = 0, 0
+    start = time.perf_counter()
+    while True:
+        steps += generation()
+        runs += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= min_seconds:
+            return steps / elapsed, elapsed / runs
+
+
+def check_same_episodes(case: Case, results) -> None:
+    """The replayed table and the evaluators must simulate the same episodes."""
+    expected = np.array([np.mean(r) for r in case.returns])
+    if int(results.steps.sum()) != case.steps or not np.array_equal(results.fitness, expected):
+        sys.exit(f"{case.env_id}: the evaluator's episodes differ from the recorded ones")
+
+
+def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
+    """steps/s and s/generation ("MODE_s") per mode for one env, one list entry per repeat.
+
+    One env at a time: each backend holds --workers CPUs while it exists, and a
+    second Ray evaluator on the same CPUs would wait for them.
+    """
+    evaluators: dict[str, Evaluator] = {}
+    try:
+        evaluators["serial"] = SerialEvaluator(case.settings)
+        evaluators["process"] = ProcessEvaluator(case.settings, args.workers)
+        if not args.no_ray:
+            from treevo.ray_backend import RayEvaluator
+
+            evaluators["ray"] = RayEvaluator(case.settings, args.workers)
+        for ev in evaluators.values():
+            ev.set_tree(case.tree)
+            check_same_episodes(case, ev.evaluate(case.population, case.seeds))  # also warms up the workers
+        runs = {"raw": lambda: raw_generation(case)}
+        for mode, ev in evaluators.items():
+            runs[mode] = lambda ev=ev: int(ev.evaluate(case.population, case.seeds).steps.sum())
+        out: dict[str, list[float]] = {}
+        for _ in range(args.repeats):
+            for mode, run in runs.items():
+                rate, per_generation = timed(run, args.min_seconds)
+                out.setdefault(mode, []).append(rate)
+                out.setdefault(mode + "_s", []).append(per_generation)
+        return out
+    finally:
+        for ev in evaluators.values():
+            ev.close()
+        case.env.close()
+
+
+def cma_seconds(dim: int, popsize: int, generations: int, diagonal: bool = False) -> float:
+    """Mean seconds of one ask + tell, over enough generations to include pycma's
+    lazy eigendecompositions (it decomposes C only every few generations)."""
+    rng = np.random.default_rng(0)
+    x0 = rng.uniform(-1, 1, dim)
+    if diagonal:  # pycma's separable CMA-ES with the options treevo uses
+        es = cma.CMAEvolutionStrategy(x0, 0.3, {**_cma_options(popsize, np.random.default_rng(0)),
+                                                "CMA_diagonal": True})
+        ask, tell = es.ask, lambda X, f: es.tell(list(X), (-f).tolist())
+    else:
+        opt = make_optimizer("cma", x0, popsize=popsize, sigma0=0.3, x0_range=(-1.0, 1.0), seed=0)
+        ask, tell = opt.ask, opt.tell
+    target = rng.standard_normal(dim)
+    start = time.perf_counter()
+    for _ in range(generations):
+        X = np.asarray(ask())
+        tell(X, -((X - target) ** 2).sum(axis=1))  # cheap synthetic fitness: only ask/tell is timed
+    return (time.perf_counter() - start) / generations
+
+
+def weights_at(env_id: str, nodes: int) -> int:
+    """Learnable weights of a full tree of `nodes` nodes with the config's leaves."""
+    leaves, splits = (nodes + 1) // 2, (nodes - 1) // 2
+    if env_id == "LunarLander-v3":  # perceptron leaves: 8 inputs -> 4 outputs = 36; splits 8 + 1
+        return leaves * 36 + splits * 9
+    return leaves * 4 + splits * 25  # BipedalWalker, constant leaves: 4 outputs; splits 24 + 1
+
+
+def cma_timings(dims: list[int], popsize: int, generations: int) -> dict[int, tuple[float, float]]:
+    """dim -> (full, separable) seconds per generation, in this process."""
+    return {n: (cma_seconds(n, popsize, generations), cma_seconds(n, popsize, generations, diagonal=True))
+            for n in dims}
+
+
+def cma_timings_one_blas_thread(dims: list[int], popsize: int, generations: int) -> dict[int, tuple[float, float]]:
+    """cma_timings in a fresh interpreter whose BLAS runs one thread: the thread
+    count is fixed when numpy loads, so it cannot be changed in this process."""
+    one = {v: "1" for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
+    command = [sys.executable, __file__, "--cma-json", *map(str, dims), "--popsize", str(popsize),
+               "--cma-generations", str(generations)]
+    out = subprocess.run(command, env={**os.environ, **one}, check=True, capture_output=True, text=True).stdout
+    return {int(k): tuple(v) for k, v in json.loads(out).items()}
+
+
+def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], args: argparse.Namespace) -> None:
+    print(f"\nCMA-ES ask+tell per generation (mean over {args.cma_generations} generations) and its share of a "
+          "generation's time.")
+    print("Generation time: the median measured above for this population (random weights, short episodes:")
+    print("an upper bound on the share for a run whose policies last longer). full = treevo's CMA-ES with")
+    print("numpy's default BLAS threads (what a run gets today), 1 thr = the same with one BLAS thread,")
+    print("sep = pycma's separable (diagonal) CMA-ES, one BLAS thread.")
+    for case in cases:
+        if case.env_id == "CartPole-v1":  # at most 115 weights and generations of milliseconds
+            continue
+        gen = {mode: statistics.median(results[case.env_id][mode + "_s"]) for mode in ("serial", "process")}
+        dims = [weights_at(case.env_id, nodes) for nodes in SIZES]
+        default = cma_timings(dims, case.popsize, args.cma_generations)
+        single = cma_timings_one_blas_thread(dims, case.popsize, args.cma_generations)
+        print(f"\n{case.env_id}: popsize {case.popsize}; generation {gen['serial'] * 1e3:.0f} ms serial, "
+              f"{gen['process'] * 1e3:.0f} ms with {args.workers} process workers")
+        columns = " ".join(f"{c:>8}" for c in ("full", "1 thr", "sep"))
+        print(f"{'nodes':>5} {'weights':>7} | {columns} | " + " ".join(f"{c:>6}" for c in ("full", "1 thr", "sep")))
+        print(f"{'':>13} | {'ms per generation':^26} | share of a {args.workers}-worker generation")
+        for nodes, n in zip(SIZES, dims):
+            times = (default[n][0], single[n][0], single[n][1])
+            ms = " ".join(f"{t * 1e3:>8.2f}" for t in times)
+            shares = " ".join(f"{100 * t / (t + gen['process']):>5.1f}%" for t in times)
+            print(f"{nodes:>5} {n:>7} | {ms} | {shares}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--envs", nargs="+", default=list(ENVS), choices=list(ENVS))
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--nodes", type=int, default=7, help="tree size of the population (odd)")
+    parser.add_argument("--workers", type=int, default=2, help="workers for (c) and (d)")
+    parser.add_argument("--popsize", type=int, default=None, help="individuals (default: the config's)")
+    parser.add_argument("--episodes", type=int, default=None, help="episodes per individual (default: the config's)")
+    parser.add_argument("--min-seconds", type=float, default=0.5, help="minimum duration of one measurement")
+    parser.add_argument("--cma-generations", type=int, default=40)
+    parser.add_argument("--no-ray", action="store_true", help="skip (d)")
+    # Internal: the child process of cma_timings_one_blas_thread.
+    parser.add_argument("--cma-json", type=int, nargs="+", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.cma_json:
+        json.dump(cma_timings(args.cma_json, args.popsize, args.cma_generations), sys.stdout)
+        return
+
+    print(f"treevo, Python {platform.python_version()}, numpy {np.__version__}, cma {cma.__version__}, "
+          f"{platform.machine()}, {os.cpu_count()} CPUs, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    cases, results = [], {}
+    ray_started = False
+    if not args.no_ray:
+        from treevo.ray_backend import init_ray
+
+        ray_started = init_ray(args.workers)  # once: starting Ray takes seconds
+    try:
+        for env_id in args.envs:
+            started = time.perf_counter()
+            case = make_case(env_id, args.nodes, args.episodes, args.popsize)
+            cases.append(case)
+            results[env_id] = measure(case, args)
+            print(f"  {env_id}: {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
+    finally:
+        if ray_started:
+            import ray
+
+            ray.shutdown()
+    modes = ["raw", "serial", "process"] + ([] if args.no_ray else ["ray"])
+    print(f"\nenv steps per second, medians of {args.repeats} repeats; tree of {args.nodes} nodes; "
+          f"{args.workers} workers for process and ray")
+    header = (f"{'env':<17} {'pop x ep':>8} {'steps':>6} | " + " ".join(f"{m:>8}" for m in modes) + " | "
+              + " ".join(f"{r:>5}" for r in ("b/a", "c/a", "d/a")[: len(modes) - 1]))
+    print(header)
+    print("-" * len(header))
+    for case in cases:
+        r = results[case.env_id]
+        rates = " ".join(f"{statistics.median(r[m]):>8.0f}" for m in modes)
+        ratios = " ".join(f"{statistics.median(np.array(r[m]) / np.array(r['raw'])):>5.2f}" for m in modes[1:])
+        shape = f"{len(case.population)}x{len(case.seeds)}"
+        print(f"{case.env_id:<17} {shape:>8} {case.steps:>6} | {rates} | {ratios}")
+    print("\ngoals: b/a >= 0.90, c/a >= 1.8")
+    if any(c.env_id != "CartPole-v1" for c in cases):
+        cma_share(cases, results, args)
+    print(f"\nload average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+if __name__ == "__main__":
+    main()
