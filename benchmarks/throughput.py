@@ -4,29 +4,30 @@
 
 For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
 leaf, popsize, episodes (BipedalWalker: 1, not 2, to keep the run short) and
-max_steps (configs/*.toml), one population of
-random weights at --nodes nodes and one list of episode seeds is measured as
+max_steps (configs/*.toml), one population of random weights at --nodes nodes
+and one list of episode seeds is measured as
 
-  (a) raw: `env.unwrapped.step` in a plain loop (reset with the same seeds,
-      stop at termination, sum the rewards), with actions from a table drawn
-      before timing: the actions the population's own policies take, so (a)
-      simulates exactly the episodes (b)-(d) simulate, resets included;
+  (a) raw: `env.unwrapped.step` in a plain loop (Gymnasium's reset with the
+      same seeds, stop at termination, sum the rewards), with actions from a
+      table made before timing: the actions the population's own policies
+      take, so (a) simulates the episodes (b)-(d) simulate, resets included;
   (b) serial: SerialEvaluator.evaluate on the population, the training loop's
       per-step path with one worker;
   (c) process: ProcessEvaluator with --workers persistent workers;
   (d) ray: RayEvaluator with --workers actors on a local Ray of --workers CPUs;
 
-interleaved within each repeat (a, b, c, d, a, b, ...) so that a change of
-machine load hits all four alike. A measurement repeats the generation until
---min-seconds have passed. Printed: medians of steps/s over repeats and the
-medians of the per-repeat ratios b/a, c/a, d/a. Goals (issue #5): b/a >= 0.90,
-c/a >= 1.8 with 2 workers.
+one env at a time, the four interleaved within each repeat (a, b, c, d, a, b,
+...) so that a change of machine load hits them alike. A measurement repeats
+the generation until --min-seconds have passed. Printed: medians of steps/s
+over repeats and the medians of the per-repeat ratios b/a, c/a, d/a. Goals
+(issue #5): b/a >= 0.90, c/a >= 1.8 with 2 workers.
 
 Then the share of a generation's time spent in CMA-ES ask/tell
 (treevo.optimizers.make_optimizer at the config's popsize) at every tree size
-up to 15 nodes, against the generation times measured above, beside pycma's
-separable (diagonal) variant. Goal: <= 10 %. Compare ratios from one run: the
-absolute numbers depend on the machine and its load.
+up to 15 nodes, against the 2-worker generation time measured above: with
+numpy's default BLAS threads, with one BLAS thread, and pycma's separable
+(diagonal) variant. Goal: <= 10 %. Compare ratios from one run: the absolute
+numbers depend on the machine and its load. benchmarks/README.md has results.
 """
 
 from __future__ import annotations
