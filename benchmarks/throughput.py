@@ -33,11 +33,9 @@ numbers depend on the machine and its load. benchmarks/README.md has results.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import statistics
-import subprocess
 import sys
 import time
 from dataclasses import dataclass
@@ -45,6 +43,7 @@ from pathlib import Path
 
 import cma
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 import treevo
 from treevo.config import load_config
@@ -228,20 +227,17 @@ def weights_at(env_id: str, nodes: int) -> int:
     return leaves * 4 + splits * 25  # BipedalWalker, constant leaves: 4 outputs; splits 24 + 1
 
 
-def cma_timings(dims: list[int], popsize: int, generations: int) -> dict[int, tuple[float, float]]:
-    """dim -> (full, separable) seconds per generation, in this process."""
-    return {n: (cma_seconds(n, popsize, generations), cma_seconds(n, popsize, generations, diagonal=True))
-            for n in dims}
-
-
-def cma_timings_one_blas_thread(dims: list[int], popsize: int, generations: int) -> dict[int, tuple[float, float]]:
-    """cma_timings in a fresh interpreter whose BLAS runs one thread: the thread
-    count is fixed when numpy loads, so it cannot be changed in this process."""
-    one = {v: "1" for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
-    command = [sys.executable, __file__, "--cma-json", *map(str, dims), "--popsize", str(popsize),
-               "--cma-generations", str(generations)]
-    out = subprocess.run(command, env={**os.environ, **one}, check=True, capture_output=True, text=True).stdout
-    return {int(k): tuple(v) for k, v in json.loads(out).items()}
+def cma_timings(dims: list[int], popsize: int, generations: int) -> dict[int, tuple[float, float, float]]:
+    """dim -> seconds per generation: full CMA-ES with numpy's default BLAS threads,
+    the same on one BLAS thread (what treevo's training loop uses), and pycma's
+    separable variant on one BLAS thread."""
+    out = {}
+    for n in dims:
+        default = cma_seconds(n, popsize, generations)
+        with threadpool_limits(limits=1, user_api="blas"):
+            out[n] = (default, cma_seconds(n, popsize, generations),
+                      cma_seconds(n, popsize, generations, diagonal=True))
+    return out
 
 
 def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], args: argparse.Namespace) -> None:
@@ -249,22 +245,21 @@ def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], arg
           "generation's time.")
     print("Generation time: the median measured above for this population (random weights, short episodes:")
     print("an upper bound on the share for a run whose policies last longer). full = treevo's CMA-ES with")
-    print("numpy's default BLAS threads (what a run gets today), 1 thr = the same with one BLAS thread,")
+    print("numpy's default BLAS threads, 1 thr = the same with one BLAS thread (what a training run uses),")
     print("sep = pycma's separable (diagonal) CMA-ES, one BLAS thread.")
     for case in cases:
         if case.env_id == "CartPole-v1":  # at most 115 weights and generations of milliseconds
             continue
         gen = {mode: statistics.median(results[case.env_id][mode + "_s"]) for mode in ("serial", "process")}
         dims = [weights_at(case.env_id, nodes) for nodes in SIZES]
-        default = cma_timings(dims, case.popsize, args.cma_generations)
-        single = cma_timings_one_blas_thread(dims, case.popsize, args.cma_generations)
+        timings = cma_timings(dims, case.popsize, args.cma_generations)
         print(f"\n{case.env_id}: popsize {case.popsize}; generation {gen['serial'] * 1e3:.0f} ms serial, "
               f"{gen['process'] * 1e3:.0f} ms with {args.workers} process workers")
         columns = " ".join(f"{c:>8}" for c in ("full", "1 thr", "sep"))
         print(f"{'nodes':>5} {'weights':>7} | {columns} | " + " ".join(f"{c:>6}" for c in ("full", "1 thr", "sep")))
         print(f"{'':>13} | {'ms per generation':^26} | share of a {args.workers}-worker generation")
         for nodes, n in zip(SIZES, dims):
-            times = (default[n][0], single[n][0], single[n][1])
+            times = timings[n]
             ms = " ".join(f"{t * 1e3:>8.2f}" for t in times)
             shares = " ".join(f"{100 * t / (t + gen['process']):>5.1f}%" for t in times)
             print(f"{nodes:>5} {n:>7} | {ms} | {shares}")
@@ -281,12 +276,7 @@ def main() -> None:
     parser.add_argument("--min-seconds", type=float, default=0.5, help="minimum duration of one measurement")
     parser.add_argument("--cma-generations", type=int, default=40)
     parser.add_argument("--no-ray", action="store_true", help="skip (d)")
-    # Internal: the child process of cma_timings_one_blas_thread.
-    parser.add_argument("--cma-json", type=int, nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    if args.cma_json:
-        json.dump(cma_timings(args.cma_json, args.popsize, args.cma_generations), sys.stdout)
-        return
 
     print(f"treevo, Python {platform.python_version()}, numpy {np.__version__}, cma {cma.__version__}, "
           f"{platform.machine()}, {os.cpu_count()} CPUs, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

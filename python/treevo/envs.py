@@ -20,12 +20,21 @@ HELD_OUT_SEED_BASE = 2**31
 OBSERVATION_NAMES: dict[str, list[str]] = {
     "LunarLander-v3": ["x", "y", "vx", "vy", "angle", "angular_velocity", "left_leg", "right_leg"],
     "CartPole-v1": ["cart_position", "cart_velocity", "pole_angle", "pole_angular_velocity"],
+    "Acrobot-v1": ["cos_theta1", "sin_theta1", "cos_theta2", "sin_theta2", "theta1_velocity", "theta2_velocity"],
+    "MountainCar-v0": ["position", "velocity"],
+    "MountainCarContinuous-v0": ["position", "velocity"],
+    "Pendulum-v1": ["cos_theta", "sin_theta", "angular_velocity"],
     "BipedalWalker-v3": [
         "hull_angle", "hull_angular_velocity", "vx", "vy",
         "hip1_angle", "hip1_speed", "knee1_angle", "knee1_speed", "leg1_contact",
         "hip2_angle", "hip2_speed", "knee2_angle", "knee2_speed", "leg2_contact",
     ] + [f"lidar{i}" for i in range(10)],
 }
+# The native envs observe what Gymnasium's do; the swing-up is treevo's own.
+OBSERVATION_NAMES |= {f"treevo/{env_id}": names for env_id, names in OBSERVATION_NAMES.items()
+                      if env_id not in ("LunarLander-v3", "BipedalWalker-v3")}
+_SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "pole_angular_velocity"]
+OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
 
 Shaping = Callable[[float, bool, np.ndarray], float]
 

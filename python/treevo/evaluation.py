@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+from collections import Counter, deque
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
 import numpy as np
 
-from ._core import Tree
+from ._core import Tree, native_env_ids, native_population
 from .envs import episode_limit, make_env, run_episode, shaping_for
 from .policy import Policy
 
@@ -43,6 +44,11 @@ class Evaluator(Protocol):
     def close(self) -> None: ...
 
 
+def mean_return(returns: list[float] | np.ndarray) -> float:
+    """An individual's fitness from its episode returns in seed order; every backend uses this."""
+    return float(np.mean(returns))
+
+
 class _Rollouts:
     """An environment and a tree in one process, evaluating weight vectors."""
 
@@ -55,11 +61,17 @@ class _Rollouts:
     def set_structure(self, spec: dict[str, Any]) -> None:
         self.policy = Policy(Tree.from_dict(spec), self.env.action_space)
 
-    def evaluate(self, weights: np.ndarray, seeds: list[int]) -> tuple[float, int]:
+    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int]:
+        """One episode's (shaped) return and length."""
         assert self.policy is not None, "set_structure first"
         self.policy.tree.set_weights(weights)
-        episodes = [run_episode(self.env, self.policy, s, self.max_steps, self.shaping) for s in seeds]
-        return float(np.mean([e.ret for e in episodes])), sum(e.steps for e in episodes)
+        e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
+        return e.ret, e.steps
+
+    def evaluate(self, weights: np.ndarray, seeds: list[int]) -> tuple[float, int]:
+        """An individual's fitness and env steps over all `seeds`."""
+        episodes = [self.episode(weights, s) for s in seeds]
+        return mean_return([r for r, _ in episodes]), sum(n for _, n in episodes)
 
 
 class SerialEvaluator:
@@ -77,9 +89,49 @@ class SerialEvaluator:
         self._rollouts.env.close()
 
 
+NATIVE_PREFIX = "treevo/"
+
+
+def runs_natively(settings: EpisodeSettings) -> bool:
+    """Whether the episodes can run entirely in C++: a ``treevo/`` id, and no shaping
+    (a shaping hook is Python, called per step)."""
+    return (settings.shaping == "none" and settings.env_id.startswith(NATIVE_PREFIX)
+            and settings.env_id.removeprefix(NATIVE_PREFIX) in native_env_ids())
+
+
+class NativeEvaluator:
+    """Whole populations in C++ (``_core.native_population``) on a thread pool with
+    the GIL released: the path for ``treevo/`` ids, with no Python per step.
+
+    Its fitness values are the step-by-step Python path's for the same weights
+    and seeds, bit for bit, whatever the thread count.
+    """
+
+    def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
+        if not runs_natively(settings):
+            raise ValueError(f"{settings.env_id!r} with shaping {settings.shaping!r} cannot run natively: "
+                             f"expected a {NATIVE_PREFIX} id of {native_env_ids()} and shaping 'none'")
+        self._settings = settings
+        self.threads = threads or os.cpu_count() or 1
+        self._tree: Tree | None = None
+
+    def set_tree(self, tree: Tree) -> None:
+        self._tree = Tree.from_dict(tree.to_dict())  # a snapshot: the trainer keeps changing its own
+
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
+        if self._tree is None:
+            raise RuntimeError("set_tree before evaluate")
+        fitness, steps = native_population(self._tree, self._settings.env_id, population, seeds,
+                                           self._settings.max_steps, self.threads)
+        return Results(fitness, steps)
+
+    def close(self) -> None:
+        self._tree = None
+
+
 def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
     # Keeps its env and tree between generations; receives only the structure
-    # when it changes, then weight vectors and seeds.
+    # when it changes, then (task, weights, seed) per episode.
     rollouts = _Rollouts(settings)
     while True:
         message = conn.recv()
@@ -89,8 +141,17 @@ def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
         if kind == "structure":
             rollouts.set_structure(payload)
         else:
-            index, weights, seeds = payload
-            conn.send((index, *rollouts.evaluate(weights, seeds)))
+            task, weights, seed = payload
+            conn.send((task, *rollouts.episode(weights, seed)))
+
+
+# Episodes queued on one worker at a time. Two hide the round trip to the
+# parent (the next episode is already in the pipe when one finishes), and a
+# single episode is the most a slow worker holds the generation back.
+IN_FLIGHT_PER_WORKER = 2
+# An episode that has taken down this many workers is not bad luck but a
+# failure to report (e.g. the env cannot be built in a worker).
+MAX_ATTEMPTS = 3
 
 
 class _Worker:
@@ -100,7 +161,7 @@ class _Worker:
         self.process.start()
         child.close()
         self.version = -1  # structure version this worker holds
-        self.task: int | None = None  # individual in flight
+        self.tasks: list[int] = []  # episodes in flight, in the order the worker runs them
 
     def stop(self) -> None:
         try:
@@ -114,10 +175,12 @@ class _Worker:
 
 
 class ProcessEvaluator:
-    """Persistent local workers, one individual at a time to whichever is free.
+    """Persistent local workers, balanced by episode: each episode (individual ×
+    seed) goes to whichever worker has room, so a generation waits at most one
+    episode for its slowest worker.
 
-    A worker that dies is replaced and its individual evaluated again, so no
-    generation is lost.
+    A worker that dies is replaced and its episodes run again, so no generation
+    is lost.
     """
 
     def __init__(self, settings: EpisodeSettings, workers: int = 0) -> None:
@@ -137,56 +200,70 @@ class ProcessEvaluator:
         self._spec = tree.to_dict()
         self._version += 1
 
-    def _send(self, worker: _Worker, index: int, weights: np.ndarray, seeds: list[int]) -> None:
+    def _send(self, worker: _Worker, task: int, weights: np.ndarray, seed: int) -> None:
         if worker.version != self._version:
             worker.conn.send(("structure", self._spec))
             worker.version = self._version
-        worker.conn.send(("evaluate", (index, weights, seeds)))
-        worker.task = index
+        worker.conn.send(("episode", (task, weights, seed)))
+        worker.tasks.append(task)
 
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
         if self._spec is None:
             raise RuntimeError("set_tree before evaluate")
-        n = len(population)
-        fitness = np.empty(n)
-        steps = np.zeros(n, dtype=np.int64)
-        pending = list(range(n - 1, -1, -1))  # popped from the end: individual 0 first
-        done = 0
-        while done < n:
-            for worker in self._workers:
-                if worker.task is None and pending:
-                    i = pending.pop()
-                    try:
-                        self._send(worker, i, population[i], seeds)
-                    except (BrokenPipeError, OSError):
-                        pending.append(i)
-                        self._replace(worker)
-            busy = {w.conn: w for w in self._workers if w.task is not None}
-            sentinels = {w.process.sentinel: w for w in busy.values()}
-            for ready in wait(list(busy) + list(sentinels)):
-                worker = busy.get(ready) or sentinels[ready]
-                if worker.task is None:
-                    continue
-                try:
-                    if ready is worker.conn or worker.conn.poll():
-                        index, f, s = worker.conn.recv()
-                        fitness[index], steps[index] = f, s
-                        worker.task = None
-                        done += 1
-                        continue
-                except (EOFError, OSError):
-                    pass
-                pending.append(worker.task)  # died mid-task: do it again elsewhere
-                self._replace(worker)
-        return Results(fitness, steps)
+        n, k = len(population), len(seeds)
+        returns = np.empty((n, k))
+        lengths = np.zeros((n, k), dtype=np.int64)
+        pending = deque(range(n * k))  # task t: individual t // k on seed t % k
+        failures: Counter[int] = Counter()
 
-    def _replace(self, worker: _Worker) -> None:
-        worker.task = None
+        def replace(worker: _Worker) -> None:
+            lost = self._replace(worker)
+            failures.update(lost)
+            for t in lost:
+                if failures[t] >= MAX_ATTEMPTS:
+                    raise RuntimeError(
+                        f"the episode of individual {t // k} on seed {seeds[t % k]} took down {MAX_ATTEMPTS} "
+                        f"workers (the last exited with code {worker.process.exitcode}); run it with "
+                        "evaluation.backend = 'serial' to see the error")
+            pending.extendleft(reversed(lost))  # first in line again
+
+        done = 0
+        while done < n * k:
+            for worker in list(self._workers):
+                while len(worker.tasks) < IN_FLIGHT_PER_WORKER and pending:
+                    t = pending.popleft()
+                    try:
+                        self._send(worker, t, population[t // k], seeds[t % k])
+                    except (BrokenPipeError, OSError):
+                        pending.appendleft(t)
+                        replace(worker)
+                        break
+            busy = [w for w in self._workers if w.tasks]
+            ready = set(wait([w.conn for w in busy] + [w.process.sentinel for w in busy]))
+            for worker in busy:
+                if worker.conn not in ready and worker.process.sentinel not in ready:
+                    continue
+                try:  # results first: a worker may have sent some before it died
+                    while worker.tasks and worker.conn.poll():
+                        t, ret, length = worker.conn.recv()
+                        worker.tasks.remove(t)
+                        returns.flat[t], lengths.flat[t] = ret, length
+                        done += 1
+                except (EOFError, OSError):
+                    replace(worker)
+                    continue
+                if worker.process.sentinel in ready:
+                    replace(worker)
+        fitness = np.array([mean_return(row) for row in returns])
+        return Results(fitness, lengths.sum(axis=1))
+
+    def _replace(self, worker: _Worker) -> list[int]:
+        """A fresh worker in a dead one's place; the episodes the dead one left unfinished."""
         worker.process.join(timeout=1)
         worker.conn.close()
-        fresh = _Worker(self._context, self._settings)
-        worker.__dict__.update(fresh.__dict__)
+        self._workers[self._workers.index(worker)] = _Worker(self._context, self._settings)
         self.restarts += 1
+        return worker.tasks
 
     def close(self) -> None:
         for worker in self._workers:
@@ -199,6 +276,13 @@ class ProcessEvaluator:
 
 
 def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, address: str = "") -> Evaluator:
+    """The evaluator for a backend. Episodes that can run natively (`runs_natively`)
+    always do, on `workers` threads (one for 'serial'): the C++ path is far
+    faster than any pool of Python workers, and gives the same numbers."""
+    if backend not in ("serial", "process", "ray"):
+        raise ValueError(f"unknown evaluation backend {backend!r}: expected 'serial', 'process' or 'ray'")
+    if runs_natively(settings):
+        return NativeEvaluator(settings, 1 if backend == "serial" else workers)
     if backend == "serial":
         return SerialEvaluator(settings)
     if backend == "process":
@@ -214,4 +298,4 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
                 "(or `pip install 'ray>=2.9'`), or use 'process' (local cores)"
             ) from None
         return RayEvaluator(settings, workers, address)
-    raise ValueError(f"unknown evaluation backend {backend!r}: expected 'serial', 'process' or 'ray'")
+    raise AssertionError(backend)  # checked above

@@ -13,11 +13,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
-from ._core import Tree
+from ._core import Tree, native_rollouts
 from .config import Config, dump_config
 from .envs import episode_limit, generation_seeds, make_env, run_episode, shaping_for
-from .evaluation import EpisodeSettings, Evaluator, make_evaluator
+from .evaluation import EpisodeSettings, Evaluator, make_evaluator, runs_natively
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .progress import Progress
@@ -102,6 +103,7 @@ class Trainer:
         self.max_steps = episode_limit(self.env, config.env.max_steps)
         self.shaping = shaping_for(config.env.shaping)
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping)
+        self.native = runs_natively(settings)
         self.evaluator: Evaluator = make_evaluator(
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
@@ -112,6 +114,10 @@ class Trainer:
     def run_loop(self) -> Summary:
         s = self.state
         started = time.monotonic() - s.elapsed_s
+        # One BLAS thread for CMA-ES's linear algebra: its matrices (a few hundred
+        # rows) gain nothing from threads, and extra threads would wait on the
+        # cores the evaluation workers use (benchmarks/README.md).
+        blas = threadpool_limits(limits=1, user_api="blas")
         try:
             while s.stop_reason is None:
                 self.confirmed = None
@@ -130,6 +136,7 @@ class Trainer:
                 if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0:
                     self._checkpoint(started)
         finally:
+            blas.restore_original_limits()
             self.evaluator.close()
             self.run.close()
             self.progress.close()
@@ -248,8 +255,15 @@ class Trainer:
     def _profile(self, seeds: list[int]) -> None:
         """Run the tree's current weights on `seeds` here, to count activations."""
         self.tree.reset_activation_counts()
-        for seed in seeds:
-            run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
+        self._play(self.policy, seeds)
+
+    def _play(self, policy: Policy, seeds: list[int]) -> None:
+        """Episodes of `policy` on `seeds`, for its activation counts."""
+        if self.native:
+            native_rollouts(policy, self.config.env.id, seeds, self.max_steps)
+        else:
+            for seed in seeds:
+                run_episode(self.env, policy, seed, self.max_steps, self.shaping)
 
     def _checkpoint(self, started: float) -> None:
         self.state.elapsed_s = time.monotonic() - started
@@ -262,8 +276,7 @@ class Trainer:
             return
         best = Policy.from_dict(s.overall_policy)
         best.tree.reset_activation_counts()
-        for seed in s.overall_seeds:  # the episodes it was selected on
-            run_episode(self.env, best, seed, self.max_steps, self.shaping)
+        self._play(best, s.overall_seeds)  # the episodes it was selected on
         best.save(self.run.policies / "best.json")
         self.run.write_json("activations.json", {"nodes": best.tree.num_nodes,
                                                  "counts": best.tree.activation_counts().tolist()})

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 
 import treevo
-from treevo.envs import (HELD_OUT_SEED_BASE, TRAIN_SEED_LIMIT, episode_limit, generation_seeds, held_out_seeds,
-                         make_env, run_episode, shaping_for)
-from treevo.evaluation import EpisodeSettings, ProcessEvaluator, SerialEvaluator, make_evaluator
+from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
+                         held_out_seeds, make_env, run_episode, shaping_for)
+from treevo.evaluation import (EpisodeSettings, NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator,
+                               runs_natively)
 
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
 
@@ -90,3 +91,49 @@ def test_unknown_backend_and_env_are_clear_errors():
         make_evaluator("gpu", SETTINGS)
     with pytest.raises(ValueError, match="cannot make environment 'Nope-v0'"):
         make_env("Nope-v0")
+
+
+@pytest.mark.parametrize("env_id", ["treevo/CartPole-v1", "treevo/Pendulum-v1", "treevo/MountainCarContinuous-v0"])
+def test_native_evaluator_equals_the_step_by_step_python_path(env_id):
+    settings = EpisodeSettings(env_id, 150)
+    env = make_env(env_id)
+    space = env.action_space
+    tree = treevo.Tree(env.observation_space.shape[0], int(space.n) if hasattr(space, "n") else space.shape[0],
+                       seed=2)
+    tree.add_node(3)
+    tree.add_node(4)
+    pop, seeds = population(tree, 6, seed=5), generation_seeds(1, 0, 3)
+    serial, native = SerialEvaluator(settings), NativeEvaluator(settings, threads=2)
+    for evaluator in (serial, native):
+        evaluator.set_tree(tree)
+    expected, got = serial.evaluate(pop, seeds), native.evaluate(pop, seeds)
+    np.testing.assert_array_equal(got.fitness, expected.fitness)
+    np.testing.assert_array_equal(got.steps, expected.steps)
+    assert len(set(got.fitness)) > 1, "the individuals must differ for the comparison to mean anything"
+
+
+def test_make_evaluator_runs_treevo_ids_natively_unless_shaped():
+    for backend in ("serial", "process"):
+        assert isinstance(make_evaluator(backend, EpisodeSettings("treevo/CartPole-v1", 100)), NativeEvaluator)
+    assert make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100)).threads == 1
+    shaped = make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100, "bipedal"))
+    assert isinstance(shaped, SerialEvaluator)  # a shaping hook is Python: the step-by-step path
+    assert not runs_natively(EpisodeSettings("CartPole-v1", 100))  # Gymnasium's own env stays Gymnasium's
+    with pytest.raises(ValueError, match="cannot run natively"):
+        NativeEvaluator(SETTINGS)
+
+
+def test_an_episode_that_keeps_killing_workers_is_reported():
+    pool = ProcessEvaluator(EpisodeSettings("Nope-v0", 10), workers=1)  # the env cannot be built in a worker
+    try:
+        pool.set_tree(treevo.Tree(4, 2, seed=0))
+        with pytest.raises(RuntimeError, match=r"individual 0 on seed 1 took down 3 workers \(the last exited with"):
+            pool.evaluate(np.zeros((1, 20)), [1])
+    finally:
+        pool.close()
+
+
+@pytest.mark.parametrize("env_id", sorted(OBSERVATION_NAMES))
+def test_observation_names_fit_their_envs(env_id):
+    names = OBSERVATION_NAMES[env_id]
+    assert len(names) == make_env(env_id).observation_space.shape[0] and len(set(names)) == len(names)

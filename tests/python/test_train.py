@@ -4,10 +4,13 @@ import json
 import math
 
 import numpy as np
-import pytest
+from threadpoolctl import threadpool_info
 
+import treevo.evaluation
+import treevo.train
 from treevo.config import load_config
 from treevo.envs import generation_seeds
+from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import read_metrics
 from treevo.train import Trainer, train
 
@@ -127,3 +130,36 @@ def test_metrics_are_finite_numbers(tmp_path):
     train(config(generations=4), tmp_path)
     for row in read_metrics(tmp_path):
         assert np.isfinite([row["mean"], row["median"], row["worst"], row["sigma"]]).all()
+
+
+def test_native_env_ids_train_in_cpp_and_give_the_python_paths_run(tmp_path, monkeypatch):
+    native = config("env.id=treevo/CartPole-v1", "growth.strategy=most-activated", generations=14)
+    trainer = Trainer(native, tmp_path / "native")
+    assert isinstance(trainer.evaluator, NativeEvaluator)
+    trainer.run_loop()
+    monkeypatch.setattr(treevo.train, "runs_natively", lambda settings: False)
+    monkeypatch.setattr(treevo.evaluation, "runs_natively", lambda settings: False)
+    python = Trainer(native, tmp_path / "python")
+    assert isinstance(python.evaluator, SerialEvaluator)
+    python.run_loop()
+    rows = strip_time(read_metrics(tmp_path / "native"))
+    assert rows == strip_time(read_metrics(tmp_path / "python"))
+    assert any(r["grew"] for r in rows)
+    for name in ("policies/best.json", "activations.json"):
+        assert json.loads((tmp_path / "native" / name).read_text()) == json.loads(
+            (tmp_path / "python" / name).read_text())
+
+
+def test_the_optimiser_runs_on_one_blas_thread_and_the_setting_is_restored(tmp_path, monkeypatch):
+    def blas_threads():
+        return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+
+    before = blas_threads()
+    assert before, "numpy should load a BLAS that threadpoolctl controls"
+    trainer = Trainer(config(generations=3), tmp_path)
+    optimizer_class = type(trainer.state.optimizer)
+    ask, seen = optimizer_class.ask, []
+    monkeypatch.setattr(optimizer_class, "ask", lambda self: (seen.append(blas_threads()), ask(self))[1])
+    trainer.run_loop()
+    assert len(seen) == 3 and all(threads == [1] * len(before) for threads in seen)
+    assert blas_threads() == before
