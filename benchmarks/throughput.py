@@ -3,7 +3,7 @@
     python benchmarks/throughput.py [--repeats 3] [--nodes 7] [--workers 2] [--no-ray]
 
 For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
-leaf, popsize, episodes (BipedalWalker: 1, not 2, to keep the run short) and
+leaf, popsize, episodes per individual and
 max_steps (configs/*.toml), one population of random weights at --nodes nodes
 and one list of episode seeds is measured as
 
@@ -55,10 +55,6 @@ CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 ENVS = {"LunarLander-v3": "lunar_lander.toml", "BipedalWalker-v3": "bipedal_walker.toml",
         "CartPole-v1": "cartpole.toml"}
 SIZES = (1, 3, 5, 7, 9, 11, 13, 15)
-# Episodes per individual where the benchmark departs from the config: the
-# walker's 2 x 1600 steps would make the run twice as long, and a ratio of two
-# rates over the same episodes does not depend on how many there are.
-EPISODES = {"BipedalWalker-v3": 1}
 
 
 @dataclass
@@ -109,7 +105,7 @@ def make_case(env_id: str, nodes: int, episodes: int | None, popsize: int | None
     tree = grown_tree(int(np.prod(env.observation_space.shape)), outputs, config.tree.leaf, config.tree.split, nodes)
     popsize = popsize or config.optimizer.popsize
     population = np.random.default_rng(1).uniform(-1, 1, (popsize, tree.num_weights))
-    seeds = generation_seeds(0, 0, episodes or EPISODES.get(env_id, config.env.episodes))
+    seeds = generation_seeds(0, 0, episodes or config.env.episodes)
     settings = EpisodeSettings(env_id, config.env.max_steps)
     max_steps = episode_limit(env, config.env.max_steps)
     policy = treevo.Policy(tree, space)

@@ -29,13 +29,47 @@ py::ssize_t check_batch(const Array& obs, int inputs) {
   return obs.shape(0);
 }
 
-// Registers `name` twice: float32 read in place (no conversion allowed), then
-// float64 (converting anything else).
+// A numpy array already checked to hold C-contiguous T: what the observation
+// methods read, in place. Checked by hand rather than through array_t's caster,
+// which builds a new array reference per call (numpy's PyArray_FromAny): most
+// of a Policy.act call's cost before, the hot path of every Python episode.
+template <class T>
+class ObservationArray {
+ public:
+  explicit ObservationArray(const py::array& array) : array_(array) {}
+  const T* data() const { return static_cast<const T*>(array_.data()); }
+  py::ssize_t ndim() const { return array_.ndim(); }
+  py::ssize_t shape(py::ssize_t axis) const { return array_.shape(axis); }
+  py::object attr(const char* name) const { return array_.attr(name); }
+
+ private:
+  const py::array& array_;
+};
+
+template <class T>
+bool holds(const py::array& obs) {
+  return py::isinstance<py::array_t<T, py::array::c_style>>(obs);
+}
+
+// Registers `name` twice: numpy arrays (float32 or float64 C-contiguous read in
+// place, anything else converted once to float64), then anything else numpy
+// can convert (lists, scalars) as float64.
 template <class Class, class Fn>
 void def_observation_method(Class& cls, const char* name, Fn&& fn, const char* doc) {
-  cls.def(name, [fn](typename Class::type& self, const Float32Array& obs) { return fn(self, obs); },
-          py::arg("obs").noconvert(), doc);
-  cls.def(name, [fn](typename Class::type& self, const Float64Array& obs) { return fn(self, obs); },
+  using Self = typename Class::type;
+  cls.def(
+      name,
+      [fn](Self& self, const py::array& obs) {
+        if (holds<float>(obs)) return fn(self, ObservationArray<float>(obs));
+        if (holds<double>(obs)) return fn(self, ObservationArray<double>(obs));
+        const py::array converted = Float64Array::ensure(obs);  // null (error cleared) if numpy cannot
+        if (!converted)
+          throw std::invalid_argument("the observation has dtype " + std::string(py::str(obs.dtype())) +
+                                      ", which does not convert to float64");
+        return fn(self, ObservationArray<double>(converted));
+      },
+      py::arg("obs"), doc);
+  cls.def(name, [fn](Self& self, const Float64Array& obs) { return fn(self, ObservationArray<double>(obs)); },
           py::arg("obs"), doc);
 }
 

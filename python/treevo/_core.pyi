@@ -34,7 +34,7 @@ class Tree:
     def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
         ...
     @typing.overload
-    def activate(self, obs: numpy.typing.NDArray[numpy.float32]) -> numpy.typing.NDArray[numpy.float64]:
+    def activate(self, obs: numpy.ndarray) -> numpy.typing.NDArray[numpy.float64]:
         """
         The leaf output for one observation (float32 or float64, read in place).
         """
@@ -44,7 +44,7 @@ class Tree:
         The leaf output for one observation (float32 or float64, read in place).
         """
     @typing.overload
-    def activate_batch(self, obs: numpy.typing.NDArray[numpy.float32]) -> numpy.typing.NDArray[numpy.float64]:
+    def activate_batch(self, obs: numpy.ndarray) -> numpy.typing.NDArray[numpy.float64]:
         """
         Leaf outputs (n, outputs) for observations (n, inputs); releases the GIL.
         """
@@ -187,7 +187,7 @@ class Policy:
     def __init__(self, tree: Tree, action_space: ActionSpace, env_id: str | None = None) -> None:
         ...
     @typing.overload
-    def act(self, obs: numpy.typing.NDArray[numpy.float32]) -> typing.Any:
+    def act(self, obs: numpy.ndarray) -> typing.Any:
         """
         The action for one observation: an int (discrete) or a float64 array (box).
         """

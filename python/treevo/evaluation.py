@@ -146,8 +146,9 @@ def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
 
 
 # Episodes queued on one worker at a time. Two hide the round trip to the
-# parent (the next episode is already in the pipe when one finishes), and a
-# single episode is the most a slow worker holds the generation back.
+# parent (the next episode is already in the pipe when one finishes); near the
+# end of a generation (fewer episodes left than workers) each worker gets only
+# one, so no episode waits behind another while a worker is idle.
 IN_FLIGHT_PER_WORKER = 2
 # An episode that has taken down this many workers is not bad luck but a
 # failure to report (e.g. the env cannot be built in a worker).
@@ -230,7 +231,8 @@ class ProcessEvaluator:
         done = 0
         while done < n * k:
             for worker in list(self._workers):
-                while len(worker.tasks) < IN_FLIGHT_PER_WORKER and pending:
+                while pending and (not worker.tasks or (len(worker.tasks) < IN_FLIGHT_PER_WORKER
+                                                        and len(pending) > len(self._workers))):
                     t = pending.popleft()
                     try:
                         self._send(worker, t, population[t // k], seeds[t % k])

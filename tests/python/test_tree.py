@@ -56,6 +56,18 @@ def test_non_contiguous_observation_is_read_correctly():
     np.testing.assert_array_equal(tree.activate(wide[::2]), tree.activate(np.ascontiguousarray(wide[::2])))
 
 
+def test_other_dtypes_and_byte_orders_are_read_as_their_values():
+    tree = grown_tree()
+    obs = np.random.default_rng(4).standard_normal(8).astype(np.float32)
+    expected = tree.activate(obs.astype(np.float64))
+    for swapped in (obs.astype(">f4"), obs.astype(">f8")):  # not the native layout: never read as raw bytes
+        np.testing.assert_array_equal(tree.activate(swapped), expected)
+    ints = np.arange(8, dtype=np.int32) - 3
+    np.testing.assert_array_equal(tree.activate(ints), tree.activate(ints.astype(np.float64)))
+    with pytest.raises(ValueError, match="the observation has dtype <U1, which does not convert to float64"):
+        tree.activate(np.array(["x"] * 8))
+
+
 @pytest.mark.parametrize("obs", [np.zeros(7), np.zeros(9, np.float32), np.zeros((1, 8))])
 def test_wrong_observation_shape_names_the_shapes(obs):
     with pytest.raises(ValueError, match=r"shape \(.*\).*takes \(8,\)"):
