@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import time
 from collections import Counter, deque
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
@@ -142,14 +143,21 @@ def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
             rollouts.set_structure(payload)
         else:
             task, weights, seed = payload
-            conn.send((task, *rollouts.episode(weights, seed)))
+            started = time.perf_counter()
+            ret, steps = rollouts.episode(weights, seed)
+            conn.send((task, ret, steps, time.perf_counter() - started))
 
 
-# Episodes queued on one worker at a time. Two hide the round trip to the
-# parent (the next episode is already in the pipe when one finishes); near the
-# end of a generation (fewer episodes left than workers) each worker gets only
-# one, so no episode waits behind another while a worker is idle.
+# Episodes queued on one worker at a time. A second one hides the round trip
+# to the parent (the next episode is already in the pipe when one finishes:
+# about a millisecond when the parent must wait for a core the workers hold),
+# but commits that episode to this worker, so a long one may wait while another
+# worker idles. So two only while episodes are short (the previous
+# generation's mean below SHORT_EPISODE_S: LunarLander's, CartPole's) and
+# fewer episodes than workers are not yet all that is left; one otherwise
+# (BipedalWalker's walks of 1 600 steps).
 IN_FLIGHT_PER_WORKER = 2
+SHORT_EPISODE_S = 0.02
 # An episode that has taken down this many workers is not bad luck but a
 # failure to report (e.g. the env cannot be built in a worker).
 MAX_ATTEMPTS = 3
@@ -192,6 +200,7 @@ class ProcessEvaluator:
         self._spec: dict[str, Any] | None = None
         self._version = 0
         self.restarts = 0
+        self._mean_episode_s = 0.0  # compute time per episode in the last generation
 
     @property
     def workers(self) -> int:
@@ -228,10 +237,12 @@ class ProcessEvaluator:
                         "evaluation.backend = 'serial' to see the error")
             pending.extendleft(reversed(lost))  # first in line again
 
+        depth = IN_FLIGHT_PER_WORKER if self._mean_episode_s < SHORT_EPISODE_S else 1
+        compute_s = 0.0
         done = 0
         while done < n * k:
             for worker in list(self._workers):
-                while pending and (not worker.tasks or (len(worker.tasks) < IN_FLIGHT_PER_WORKER
+                while pending and (not worker.tasks or (len(worker.tasks) < depth
                                                         and len(pending) > len(self._workers))):
                     t = pending.popleft()
                     try:
@@ -247,15 +258,17 @@ class ProcessEvaluator:
                     continue
                 try:  # results first: a worker may have sent some before it died
                     while worker.tasks and worker.conn.poll():
-                        t, ret, length = worker.conn.recv()
+                        t, ret, length, seconds = worker.conn.recv()
                         worker.tasks.remove(t)
                         returns.flat[t], lengths.flat[t] = ret, length
+                        compute_s += seconds
                         done += 1
                 except (EOFError, OSError):
                     replace(worker)
                     continue
                 if worker.process.sentinel in ready:
                     replace(worker)
+        self._mean_episode_s = compute_s / (n * k)
         fitness = np.array([mean_return(row) for row in returns])
         return Results(fitness, lengths.sum(axis=1))
 

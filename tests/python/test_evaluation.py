@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import treevo
+from treevo import evaluation
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
                          held_out_seeds, make_env, run_episode, shaping_for)
 from treevo.evaluation import (EpisodeSettings, NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator,
@@ -137,3 +138,28 @@ def test_an_episode_that_keeps_killing_workers_is_reported():
 def test_observation_names_fit_their_envs(env_id):
     names = OBSERVATION_NAMES[env_id]
     assert len(names) == make_env(env_id).observation_space.shape[0] and len(set(names)) == len(names)
+
+
+@pytest.mark.parametrize("short_episode_s, expected_depth", [(float("inf"), 2), (0.0, 1)])
+def test_a_second_episode_is_queued_only_while_episodes_are_short(monkeypatch, short_episode_s, expected_depth):
+    monkeypatch.setattr(evaluation, "SHORT_EPISODE_S", short_episode_s)
+    depths = []
+
+    class Recording(ProcessEvaluator):
+        def _send(self, worker, task, weights, seed):
+            super()._send(worker, task, weights, seed)
+            depths.append(len(worker.tasks))
+
+    tree = treevo.Tree(4, 2, seed=0)
+    pop, seeds = population(tree, 8), generation_seeds(0, 2, 3)
+    serial = SerialEvaluator(SETTINGS)
+    serial.set_tree(tree)
+    pool = Recording(SETTINGS, workers=2)
+    try:
+        pool.set_tree(tree)
+        pool.evaluate(pop, seeds)  # measures the episodes
+        depths.clear()
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds).fitness, serial.evaluate(pop, seeds).fitness)
+        assert max(depths) == expected_depth
+    finally:
+        pool.close()
