@@ -92,16 +92,6 @@ StepResult Acrobot::step(const double* action, double* obs) {
   return {terminated ? 0.0 : -1.0, terminated};
 }
 
-std::vector<double> Acrobot::get_state() const { return {state_.begin(), state_.end()}; }
-
-void Acrobot::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  observe(obs);
-}
-
-std::unique_ptr<Env> Acrobot::clone() const { return std::make_unique<Acrobot>(*this); }
-
 void Acrobot::observe(double* obs) const {
   obs[0] = std::cos(state_[0]);
   obs[1] = std::sin(state_[0]);

@@ -30,17 +30,6 @@ StepResult CartPole::step(const double* action, double* obs) {
   return {reward, terminated};
 }
 
-std::vector<double> CartPole::get_state() const { return {state_.begin(), state_.end()}; }
-
-void CartPole::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  terminated_ = false;
-  observe(obs);
-}
-
-std::unique_ptr<Env> CartPole::clone() const { return std::make_unique<CartPole>(*this); }
-
 void CartPole::observe(double* obs) const { std::copy(state_.begin(), state_.end(), obs); }
 
 }  // namespace treevo

@@ -29,16 +29,6 @@ StepResult CartPoleSwingUp::step(const double* action, double* obs) {
   return {reward, terminated};
 }
 
-std::vector<double> CartPoleSwingUp::get_state() const { return {state_.begin(), state_.end()}; }
-
-void CartPoleSwingUp::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  observe(obs);
-}
-
-std::unique_ptr<Env> CartPoleSwingUp::clone() const { return std::make_unique<CartPoleSwingUp>(*this); }
-
 void CartPoleSwingUp::observe(double* obs) const {
   const auto [x, x_dot, theta, theta_dot] = state_;
   obs[0] = x;

@@ -1,7 +1,6 @@
 #pragma once
 // Helpers shared by the native environment implementations (private to cpp/src/envs).
 #include <cmath>
-#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -28,12 +27,6 @@ inline int discrete_action(std::string_view env_id, const double* action, int n)
     throw std::invalid_argument(message.str());
   }
   return static_cast<int>(a);
-}
-
-inline void check_state_size(std::string_view env_id, std::span<const double> state, std::size_t size) {
-  if (state.size() != size)
-    throw std::invalid_argument(std::string(env_id) + ": a state has " + std::to_string(size) + " values, got " +
-                                std::to_string(state.size()));
 }
 
 // Python's float modulo (the sign of the divisor), which NumPy's % also uses.

@@ -42,16 +42,6 @@ StepResult MountainCar::step(const double* action, double* obs) {
   return {-1.0, terminated};
 }
 
-std::vector<double> MountainCar::get_state() const { return {state_.begin(), state_.end()}; }
-
-void MountainCar::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  observe(obs);
-}
-
-std::unique_ptr<Env> MountainCar::clone() const { return std::make_unique<MountainCar>(*this); }
-
 void MountainCar::observe(double* obs) const { std::copy(state_.begin(), state_.end(), obs); }
 
 }  // namespace treevo

@@ -78,16 +78,6 @@ StepResult MountainCarContinuous::step(const double* action, double* obs) {
   return {reward, terminated};
 }
 
-std::vector<double> MountainCarContinuous::get_state() const { return {state_.begin(), state_.end()}; }
-
-void MountainCarContinuous::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  observe(obs);
-}
-
-std::unique_ptr<Env> MountainCarContinuous::clone() const { return std::make_unique<MountainCarContinuous>(*this); }
-
 void MountainCarContinuous::observe(double* obs) const { std::copy(state_.begin(), state_.end(), obs); }
 
 }  // namespace treevo

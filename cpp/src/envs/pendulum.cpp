@@ -48,16 +48,6 @@ StepResult Pendulum::step(const double* action, double* obs) {
   return {-costs, false};
 }
 
-std::vector<double> Pendulum::get_state() const { return {state_.begin(), state_.end()}; }
-
-void Pendulum::set_state(std::span<const double> state, double* obs) {
-  check_state_size(kId, state, state_.size());
-  std::copy(state.begin(), state.end(), state_.begin());
-  observe(obs);
-}
-
-std::unique_ptr<Env> Pendulum::clone() const { return std::make_unique<Pendulum>(*this); }
-
 void Pendulum::observe(double* obs) const {
   obs[0] = std::cos(state_[0]);
   obs[1] = std::sin(state_[0]);

@@ -14,17 +14,14 @@
 // float32 (the dynamics then run in float64). Observation: (cos theta1,
 // sin theta1, cos theta2, sin theta2, dtheta1, dtheta2) in float64; Gymnasium
 // returns it rounded to float32.
-#include "treevo/env.hpp"
-
-#include <array>
+#include "treevo/envs/state_env.hpp"
 
 namespace treevo {
 
-class Acrobot final : public Env {
+class Acrobot final : public StateEnv<Acrobot, 4> {
  public:
   static constexpr std::string_view kId = "Acrobot-v1";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 6; }
   ActionSpace action_space() const override { return ActionSpace::discrete(3); }
   int max_episode_steps() const override { return 500; }
@@ -32,15 +29,12 @@ class Acrobot final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (theta1, theta2, dtheta1, dtheta2): Gymnasium's env.unwrapped.state.
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (theta1, theta2, dtheta1, dtheta2), Gymnasium's env.unwrapped.state.
 
  private:
+  friend StateEnv<Acrobot, 4>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 4> state_{};
 };
 
 }  // namespace treevo

@@ -12,17 +12,16 @@
 //
 // As in Gymnasium, a step after termination gives reward 0 (it warns that such
 // steps are undefined); reset and set_state clear that.
-#include "treevo/env.hpp"
+#include "treevo/envs/state_env.hpp"
 
-#include <array>
+#include <span>
 
 namespace treevo {
 
-class CartPole final : public Env {
+class CartPole final : public StateEnv<CartPole, 4> {
  public:
   static constexpr std::string_view kId = "CartPole-v1";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 4; }
   ActionSpace action_space() const override { return ActionSpace::discrete(2); }
   int max_episode_steps() const override { return 500; }
@@ -30,15 +29,16 @@ class CartPole final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (x, x_dot, theta, theta_dot): Gymnasium's env.unwrapped.state.
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (x, x_dot, theta, theta_dot), Gymnasium's env.unwrapped.state.
+  void set_state(std::span<const double> state, double* obs) override {
+    StateEnv::set_state(state, obs);
+    terminated_ = false;  // a state set from outside has not terminated yet
+  }
 
  private:
+  friend StateEnv<CartPole, 4>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 4> state_{};
   bool terminated_ = false;  // Gymnasium's steps_beyond_terminated is not None
 };
 

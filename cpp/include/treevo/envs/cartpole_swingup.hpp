@@ -23,17 +23,14 @@
 //
 // python/treevo/swingup.py is the same task in pure Python
 // (treevo/CartPoleSwingUpPy-v1) for comparison.
-#include "treevo/env.hpp"
-
-#include <array>
+#include "treevo/envs/state_env.hpp"
 
 namespace treevo {
 
-class CartPoleSwingUp final : public Env {
+class CartPoleSwingUp final : public StateEnv<CartPoleSwingUp, 4> {
  public:
   static constexpr std::string_view kId = "CartPoleSwingUp-v1";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 5; }
   ActionSpace action_space() const override { return ActionSpace::discrete(2); }
   int max_episode_steps() const override { return 500; }
@@ -41,15 +38,12 @@ class CartPoleSwingUp final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (x, x_dot, theta, theta_dot).
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (x, x_dot, theta, theta_dot).
 
  private:
+  friend StateEnv<CartPoleSwingUp, 4>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 4> state_{};
 };
 
 }  // namespace treevo

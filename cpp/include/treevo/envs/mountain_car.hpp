@@ -10,17 +10,14 @@
 // State and observation: (position, velocity). reset draws position from
 // U(-0.6, -0.4) with velocity 0. Gymnasium computes in float64 and returns the
 // state rounded to float32; the observation here is the float64 state.
-#include "treevo/env.hpp"
-
-#include <array>
+#include "treevo/envs/state_env.hpp"
 
 namespace treevo {
 
-class MountainCar final : public Env {
+class MountainCar final : public StateEnv<MountainCar, 2> {
  public:
   static constexpr std::string_view kId = "MountainCar-v0";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 2; }
   ActionSpace action_space() const override { return ActionSpace::discrete(3); }
   int max_episode_steps() const override { return 200; }
@@ -28,15 +25,12 @@ class MountainCar final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (position, velocity): Gymnasium's env.unwrapped.state.
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (position, velocity), Gymnasium's env.unwrapped.state.
 
  private:
+  friend StateEnv<MountainCar, 2>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 2> state_{};
 };
 
 }  // namespace treevo

@@ -20,17 +20,14 @@
 //
 // State and observation: (position, velocity). reset draws position from
 // U(-0.6, -0.4) with velocity 0.
-#include "treevo/env.hpp"
-
-#include <array>
+#include "treevo/envs/state_env.hpp"
 
 namespace treevo {
 
-class MountainCarContinuous final : public Env {
+class MountainCarContinuous final : public StateEnv<MountainCarContinuous, 2> {
  public:
   static constexpr std::string_view kId = "MountainCarContinuous-v0";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 2; }
   ActionSpace action_space() const override { return ActionSpace::box({-1.0}, {1.0}); }
   int max_episode_steps() const override { return 999; }
@@ -38,15 +35,12 @@ class MountainCarContinuous final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (position, velocity): Gymnasium's env.unwrapped.state.
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (position, velocity), Gymnasium's env.unwrapped.state.
 
  private:
+  friend StateEnv<MountainCarContinuous, 2>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 2> state_{};
 };
 
 }  // namespace treevo

@@ -15,17 +15,14 @@
 // State: (th, thdot), th unnormalised. reset draws th from U(-pi, pi) and
 // thdot from U(-1, 1). Observation: (cos th, sin th, thdot) in float64;
 // Gymnasium returns it rounded to float32.
-#include "treevo/env.hpp"
-
-#include <array>
+#include "treevo/envs/state_env.hpp"
 
 namespace treevo {
 
-class Pendulum final : public Env {
+class Pendulum final : public StateEnv<Pendulum, 2> {
  public:
   static constexpr std::string_view kId = "Pendulum-v1";
 
-  std::string_view id() const override { return kId; }
   int observation_dim() const override { return 3; }
   ActionSpace action_space() const override { return ActionSpace::box({-2.0}, {2.0}); }
   int max_episode_steps() const override { return 200; }
@@ -33,15 +30,12 @@ class Pendulum final : public Env {
 
   void reset(std::uint64_t seed, double* obs) override;
   StepResult step(const double* action, double* obs) override;
-  // (th, thdot): Gymnasium's env.unwrapped.state.
-  std::vector<double> get_state() const override;
-  void set_state(std::span<const double> state, double* obs) override;
-  std::unique_ptr<Env> clone() const override;
+  // get_state() / set_state(): (th, thdot), Gymnasium's env.unwrapped.state.
 
  private:
+  friend StateEnv<Pendulum, 2>;  // calls observe
   void observe(double* obs) const;
 
-  std::array<double, 2> state_{};
 };
 
 }  // namespace treevo
