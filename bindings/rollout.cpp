@@ -70,6 +70,12 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
 }  // namespace
 
 void init_rollout(py::module_& m) {
+  m.attr("HELD_OUT_SEED_BASE") = kHeldOutSeedBase;
+  m.def("held_out_seeds", &held_out_seeds, "seed"_a, "episodes"_a, R"doc(
+The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
+(2**31) + seed + i for episode i. Training seeds stay below HELD_OUT_SEED_BASE.
+ValueError for episodes < 0 or a seed whose seeds would pass 2**64 - 1.
+)doc");
   m.def(
       "native_rollouts",
       [](Policy& policy, const std::string& env_id, const std::vector<std::uint64_t>& seeds,

@@ -120,6 +120,17 @@ int thread_count(int requested, Eigen::Index rows) {
 
 }  // namespace
 
+std::vector<std::uint64_t> held_out_seeds(std::uint64_t seed, int episodes) {
+  if (episodes < 0) throw std::invalid_argument("episodes must be >= 0, got " + std::to_string(episodes));
+  if (seed > std::numeric_limits<std::uint64_t>::max() - kHeldOutSeedBase - static_cast<std::uint64_t>(episodes))
+    throw std::invalid_argument("seed " + std::to_string(seed) + " is too large: the held-out seeds 2^31 + seed + i " +
+                                "must fit in 64 bits");
+  std::vector<std::uint64_t> seeds;
+  seeds.reserve(static_cast<std::size_t>(episodes));
+  for (int i = 0; i < episodes; ++i) seeds.push_back(kHeldOutSeedBase + seed + static_cast<std::uint64_t>(i));
+  return seeds;
+}
+
 int episode_limit(const Env& env, int max_steps) {
   if (max_steps < 1) throw std::invalid_argument("max_steps must be >= 1, got " + std::to_string(max_steps));
   const int registered = env.max_episode_steps();

@@ -23,17 +23,6 @@ namespace treevo::eval {
 
 namespace {
 
-// python/treevo/envs.py: held-out seed i is HELD_OUT_SEED_BASE + seed + i.
-constexpr std::uint64_t kHeldOutSeedBase = std::uint64_t{1} << 31;
-
-std::vector<std::uint64_t> held_out_seeds(std::uint64_t seed, int episodes) {
-  if (seed > std::numeric_limits<std::uint64_t>::max() - kHeldOutSeedBase - static_cast<std::uint64_t>(episodes))
-    throw std::invalid_argument("--seed " + std::to_string(seed) + " is too large for 64-bit episode seeds");
-  std::vector<std::uint64_t> seeds;
-  for (int i = 0; i < episodes; ++i) seeds.push_back(kHeldOutSeedBase + seed + static_cast<std::uint64_t>(i));
-  return seeds;
-}
-
 struct Report {
   std::string env_id;
   std::vector<std::uint64_t> seeds;

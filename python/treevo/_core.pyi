@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'NativeEnv', 'Policy', 'Tree', 'native_env_ids', 'native_population', 'native_rollouts']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -278,6 +278,12 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
+def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
+    """
+    The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
+    (2**31) + seed + i for episode i. Training seeds stay below HELD_OUT_SEED_BASE.
+    ValueError for episodes < 0 or a seed whose seeds would pass 2**64 - 1.
+    """
 def native_env_ids() -> list[str]:
     """
     The ids of the native environments (without the treevo/ namespace).
@@ -321,3 +327,4 @@ def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typ
     """
     native_rollouts with a bare tree, acting in the env's own action space.
     """
+HELD_OUT_SEED_BASE: int = 2147483648

@@ -9,12 +9,14 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
+from . import _core
 from .policy import Policy
 
 # Training episodes use seeds below 2**31, held-out evaluation seeds from
-# 2**31 up, so an evaluation never replays an episode the run trained on.
-TRAIN_SEED_LIMIT = 2**31
-HELD_OUT_SEED_BASE = 2**31
+# 2**31 up (the C++ core's, shared with treevo-eval), so an evaluation never
+# replays an episode the run trained on.
+HELD_OUT_SEED_BASE: int = _core.HELD_OUT_SEED_BASE
+TRAIN_SEED_LIMIT = HELD_OUT_SEED_BASE
 
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
@@ -31,8 +33,8 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
     ] + [f"lidar{i}" for i in range(10)],
 }
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
-OBSERVATION_NAMES |= {f"treevo/{env_id}": names for env_id, names in OBSERVATION_NAMES.items()
-                      if env_id not in ("LunarLander-v3", "BipedalWalker-v3")}
+OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
+                      if env_id in OBSERVATION_NAMES}
 _SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "pole_angular_velocity"]
 OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
 
@@ -69,8 +71,8 @@ def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]
 
 
 def held_out_seeds(seed: int, episodes: int) -> list[int]:
-    """Seeds for evaluation, disjoint from every training seed."""
-    return [HELD_OUT_SEED_BASE + seed + i for i in range(episodes)]
+    """Seeds for evaluation, disjoint from every training seed: the ones treevo-eval plays."""
+    return _core.held_out_seeds(seed, episodes)
 
 
 def _reuses_its_box2d_world(core: gym.Env) -> bool:

@@ -8,7 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ._core import native_rollouts
 from .envs import episode_limit, held_out_seeds, make_env, run_episode
+from .native_envs import is_native
 from .policy import Policy
 
 
@@ -50,14 +52,15 @@ def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 1
     seeds = held_out_seeds(seed, episodes)
     if gif:  # the first held-out episode, replayed on a rendering env
         _record_gif(policy, env_id, seeds[0], limit, gif)
-    returns, lengths = [], []
-    for s in seeds:
-        episode = run_episode(env, policy, s, limit)
-        returns.append(episode.raw_return)
-        lengths.append(episode.steps)
+    if is_native(env_id):  # the same episodes, in C++
+        returns, lengths = native_rollouts(policy, env_id, seeds, limit)
+    else:
+        played = [run_episode(env, policy, s, limit) for s in seeds]
+        returns = np.array([e.raw_return for e in played])
+        lengths = np.array([e.steps for e in played])
     env.close()
     threshold = env.spec.reward_threshold if env.spec is not None else None
-    return EvalReport(env_id, episodes, np.array(returns), np.array(lengths), threshold)
+    return EvalReport(env_id, episodes, returns, lengths, threshold)
 
 
 GIF_FRAME_EVERY = 2  # steps per frame: keeps rendering time and file size down

@@ -18,6 +18,7 @@ import numpy as np
 
 from ._core import Tree, native_env_ids, native_population
 from .envs import episode_limit, make_env, run_episode, shaping_for
+from .native_envs import is_native
 from .policy import Policy
 
 
@@ -90,14 +91,10 @@ class SerialEvaluator:
         self._rollouts.env.close()
 
 
-NATIVE_PREFIX = "treevo/"
-
-
 def runs_natively(settings: EpisodeSettings) -> bool:
-    """Whether the episodes can run entirely in C++: a ``treevo/`` id, and no shaping
-    (a shaping hook is Python, called per step)."""
-    return (settings.shaping == "none" and settings.env_id.startswith(NATIVE_PREFIX)
-            and settings.env_id.removeprefix(NATIVE_PREFIX) in native_env_ids())
+    """Whether the episodes can run entirely in C++: a native ``treevo/`` id, and
+    no shaping (a shaping hook is Python, called per step)."""
+    return settings.shaping == "none" and is_native(settings.env_id)
 
 
 class NativeEvaluator:
@@ -111,7 +108,7 @@ class NativeEvaluator:
     def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
         if not runs_natively(settings):
             raise ValueError(f"{settings.env_id!r} with shaping {settings.shaping!r} cannot run natively: "
-                             f"expected a {NATIVE_PREFIX} id of {native_env_ids()} and shaping 'none'")
+                             f"expected treevo/ and one of {list(native_env_ids())}, and shaping 'none'")
         self._settings = settings
         self.threads = threads or os.cpu_count() or 1
         self._tree: Tree | None = None

@@ -32,6 +32,14 @@ from .swingup import CartPoleSwingUpEnv
 NAMESPACE = "treevo"
 
 
+def is_native(env_id: str) -> bool:
+    """Whether ``env_id`` is a ``treevo/`` id whose episodes the C++ core can run
+    (``treevo/CartPole-v1``: yes; ``CartPole-v1`` and the pure-Python
+    ``treevo/CartPoleSwingUpPy-v1``: no)."""
+    prefix = f"{NAMESPACE}/"
+    return env_id.startswith(prefix) and env_id.removeprefix(prefix) in _core.native_env_ids()
+
+
 def _gym_action_space(space: _core.ActionSpace) -> spaces.Space:
     if space.type == "discrete":
         return spaces.Discrete(space.n, start=space.start)

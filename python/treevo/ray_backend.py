@@ -191,8 +191,7 @@ class RayEvaluator:
 
     def _replace(self, actor: _Actor) -> None:
         ray.kill(actor.handle, no_restart=True)  # in case it is only unreachable, not dead
-        fresh = self._new_actor()
-        actor.handle, actor.version, actor.in_flight = fresh.handle, fresh.version, fresh.in_flight
+        self._actors[self._actors.index(actor)] = self._new_actor()
         self.restarts += 1
 
     def close(self) -> None:

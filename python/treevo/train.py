@@ -18,7 +18,7 @@ from threadpoolctl import threadpool_limits
 from ._core import Tree, native_rollouts
 from .config import Config, dump_config
 from .envs import episode_limit, generation_seeds, make_env, run_episode, shaping_for
-from .evaluation import EpisodeSettings, Evaluator, make_evaluator, runs_natively
+from .evaluation import EpisodeSettings, Evaluator, NativeEvaluator, make_evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .progress import Progress
@@ -103,7 +103,6 @@ class Trainer:
         self.max_steps = episode_limit(self.env, config.env.max_steps)
         self.shaping = shaping_for(config.env.shaping)
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping)
-        self.native = runs_natively(settings)
         self.evaluator: Evaluator = make_evaluator(
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
@@ -259,7 +258,7 @@ class Trainer:
 
     def _play(self, policy: Policy, seeds: list[int]) -> None:
         """Episodes of `policy` on `seeds`, for its activation counts."""
-        if self.native:
+        if isinstance(self.evaluator, NativeEvaluator):  # the same episodes in C++
             native_rollouts(policy, self.config.env.id, seeds, self.max_steps)
         else:
             for seed in seeds:

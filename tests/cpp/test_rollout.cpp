@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -121,6 +122,17 @@ TEST(Rollout, EpisodeLimitCapsAtTheRegisteredTimeLimit) {
   EXPECT_EQ(episode_limit(env, 60), 60);
   EXPECT_EQ(episode_limit(env, 7), 7);
   EXPECT_THROW(episode_limit(env, 0), std::invalid_argument);
+}
+
+TEST(Rollout, HeldOutSeedsStartAtTheBaseAndNeverPassSixtyFourBits) {
+  EXPECT_EQ(held_out_seeds(0, 3),
+            (std::vector<std::uint64_t>{kHeldOutSeedBase, kHeldOutSeedBase + 1, kHeldOutSeedBase + 2}));
+  EXPECT_EQ(held_out_seeds(5, 1), std::vector<std::uint64_t>{kHeldOutSeedBase + 5});
+  EXPECT_TRUE(held_out_seeds(7, 0).empty());
+  const std::uint64_t last = std::numeric_limits<std::uint64_t>::max() - kHeldOutSeedBase - 2;
+  EXPECT_EQ(held_out_seeds(last, 2).back(), std::numeric_limits<std::uint64_t>::max() - 1);
+  EXPECT_THROW(held_out_seeds(last + 1, 2), std::invalid_argument);
+  EXPECT_THROW(held_out_seeds(0, -1), std::invalid_argument);
 }
 
 TEST(Rollout, AnEndlessEpisodeRunsToTheCappedLimit) {

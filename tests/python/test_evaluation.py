@@ -8,6 +8,7 @@ import treevo
 from treevo import evaluation
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
                          held_out_seeds, make_env, run_episode, shaping_for)
+from treevo.evaluate import evaluate_policy
 from treevo.evaluation import (EpisodeSettings, NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator,
                                runs_natively)
 
@@ -163,3 +164,22 @@ def test_a_second_episode_is_queued_only_while_episodes_are_short(monkeypatch, s
         assert max(depths) == expected_depth
     finally:
         pool.close()
+
+
+def test_held_out_evaluation_of_a_native_id_equals_the_step_by_step_episodes():
+    env_id = "treevo/Pendulum-v1"
+    tree = treevo.Tree(3, 1, seed=6)
+    tree.add_node(1)
+    policy = treevo.Policy(tree, make_env(env_id).action_space, env_id=env_id)
+    report = evaluate_policy(policy, episodes=4, seed=2, max_steps=120)
+    env = make_env(env_id)
+    played = [run_episode(env, policy, s, 120) for s in held_out_seeds(2, 4)]
+    np.testing.assert_array_equal(report.returns, [e.raw_return for e in played])
+    np.testing.assert_array_equal(report.lengths, [e.steps for e in played])
+    assert len(set(report.returns)) == 4
+
+
+def test_held_out_seeds_follow_the_base_and_reject_seeds_past_64_bits():
+    assert held_out_seeds(5, 2) == [2**31 + 5, 2**31 + 6]
+    with pytest.raises(ValueError, match="is too large"):
+        held_out_seeds(2**64 - 2**31, 1)

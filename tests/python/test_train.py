@@ -7,7 +7,6 @@ import numpy as np
 from threadpoolctl import threadpool_info
 
 import treevo.evaluation
-import treevo.train
 from treevo.config import load_config
 from treevo.envs import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
@@ -137,7 +136,6 @@ def test_native_env_ids_train_in_cpp_and_give_the_python_paths_run(tmp_path, mon
     trainer = Trainer(native, tmp_path / "native")
     assert isinstance(trainer.evaluator, NativeEvaluator)
     trainer.run_loop()
-    monkeypatch.setattr(treevo.train, "runs_natively", lambda settings: False)
     monkeypatch.setattr(treevo.evaluation, "runs_natively", lambda settings: False)
     python = Trainer(native, tmp_path / "python")
     assert isinstance(python.evaluator, SerialEvaluator)

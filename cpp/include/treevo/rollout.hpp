@@ -25,6 +25,14 @@ struct EpisodeResult {
   std::int64_t steps = 0;  // steps taken
 };
 
+// Held-out evaluation seeds (treevo-eval and Python's `treevo eval`): episode
+// i of an evaluation with `seed` plays seed kHeldOutSeedBase + seed + i.
+// Training seeds stay below kHeldOutSeedBase, so an evaluation never replays
+// an episode a run trained on. std::invalid_argument for episodes < 0 or a
+// seed whose seeds would pass 2^64 - 1.
+inline constexpr std::uint64_t kHeldOutSeedBase = std::uint64_t{1} << 31;
+std::vector<std::uint64_t> held_out_seeds(std::uint64_t seed, int episodes);
+
 // max_steps, but never beyond the env's registered time limit (Python's
 // envs.episode_limit). std::invalid_argument when max_steps < 1.
 int episode_limit(const Env& env, int max_steps);
