@@ -11,16 +11,20 @@ and one list of episode seeds is measured as
       same seeds, stop at termination, sum the rewards), with actions from a
       table made before timing: the actions the population's own policies
       take, so (a) simulates the episodes (b)-(d) simulate, resets included;
+  (a2) raw in parallel: (a) in --workers processes at once, each on its own
+      copy of the population, with nothing shared: what the machine itself
+      gives for parallel simulation, the ceiling of (c) and (d);
   (b) serial: SerialEvaluator.evaluate on the population, the training loop's
       per-step path with one worker;
   (c) process: ProcessEvaluator with --workers persistent workers;
   (d) ray: RayEvaluator with --workers actors on a local Ray of --workers CPUs;
 
-one env at a time, the four interleaved within each repeat (a, b, c, d, a, b,
-...) so that a change of machine load hits them alike. A measurement repeats
-the generation until --min-seconds have passed. Printed: medians of steps/s
-over repeats and the medians of the per-repeat ratios b/a, c/a, d/a. Goals
-(issue #5): b/a >= 0.90, c/a >= 1.8 with 2 workers.
+one env at a time, the five interleaved within each repeat (a, a2, b, c, d,
+a, ...) so that a change of machine load hits them alike. A measurement
+repeats the generation until --min-seconds have passed. Printed: medians of
+steps/s over repeats and the medians of the per-repeat ratios b/a, c/a, d/a,
+a2/a (the machine's own parallel speed-up) and c/a2 (the pool's share of
+it). Goals (issue #5): b/a >= 0.90, c/a >= 1.8 with 2 workers.
 
 Then the share of a generation's time spent in CMA-ES ask/tell
 (treevo.optimizers.make_optimizer at the config's popsize) at every tree size
@@ -33,12 +37,14 @@ numbers depend on the machine and its load. benchmarks/README.md has results.
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import os
 import platform
 import statistics
 import sys
 import time
 from dataclasses import dataclass
+from multiprocessing.connection import Connection
 from pathlib import Path
 
 import cma
@@ -143,6 +149,41 @@ def raw_generation(case: Case) -> int:
     return steps
 
 
+def _parallel_raw_main(conn: Connection, env_id: str, nodes: int, episodes: int | None, popsize: int | None) -> None:
+    case = make_case(env_id, nodes, episodes, popsize)  # the same population: make_case is deterministic
+    conn.send(case.steps)
+    while (min_seconds := conn.recv()) is not None:
+        conn.send(timed(lambda: raw_generation(case), min_seconds)[0])
+
+
+class ParallelRaw:
+    """(a2): (a) in several processes at once, each on its own copy of the case."""
+
+    def __init__(self, case: Case, args: argparse.Namespace) -> None:
+        context = mp.get_context("spawn")
+        self._conns, self._processes = [], []
+        for _ in range(args.workers):
+            conn, child = context.Pipe()
+            process = context.Process(target=_parallel_raw_main, daemon=True,
+                                      args=(child, case.env_id, args.nodes, args.episodes, args.popsize))
+            process.start()
+            self._conns.append(conn)
+            self._processes.append(process)
+        if any(conn.recv() != case.steps for conn in self._conns):
+            sys.exit(f"{case.env_id}: the parallel raw processes recorded other episodes")
+
+    def timed(self, min_seconds: float) -> tuple[float, float]:
+        """Total steps per second of all the processes, started together."""
+        for conn in self._conns:
+            conn.send(min_seconds)
+        return sum(conn.recv() for conn in self._conns), float("nan")
+
+    def close(self) -> None:
+        for conn, process in zip(self._conns, self._processes):
+            conn.send(None)
+            process.join(timeout=10)
+
+
 def timed(generation, min_seconds: float) -> tuple[float, float]:
     """(steps per second, seconds per generation), repeating the generation for min_seconds."""
     steps, runs = 0, 0
@@ -169,6 +210,7 @@ def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
     second Ray evaluator on the same CPUs would wait for them.
     """
     evaluators: dict[str, Evaluator] = {}
+    parallel_raw = ParallelRaw(case, args)
     try:
         evaluators["serial"] = SerialEvaluator(case.settings)
         evaluators["process"] = ProcessEvaluator(case.settings, args.workers)
@@ -179,19 +221,22 @@ def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
         for ev in evaluators.values():
             ev.set_tree(case.tree)
             check_same_episodes(case, ev.evaluate(case.population, case.seeds))  # also warms up the workers
-        runs = {"raw": lambda: raw_generation(case)}
+        runs = {"raw": lambda: timed(lambda: raw_generation(case), args.min_seconds),
+                "raw2": lambda: parallel_raw.timed(args.min_seconds)}
         for mode, ev in evaluators.items():
-            runs[mode] = lambda ev=ev: int(ev.evaluate(case.population, case.seeds).steps.sum())
+            runs[mode] = lambda ev=ev: timed(lambda: int(ev.evaluate(case.population, case.seeds).steps.sum()),
+                                             args.min_seconds)
         out: dict[str, list[float]] = {}
         for _ in range(args.repeats):
             for mode, run in runs.items():
-                rate, per_generation = timed(run, args.min_seconds)
+                rate, per_generation = run()
                 out.setdefault(mode, []).append(rate)
                 out.setdefault(mode + "_s", []).append(per_generation)
         return out
     finally:
         for ev in evaluators.values():
             ev.close()
+        parallel_raw.close()
         case.env.close()
 
 
@@ -294,20 +339,24 @@ def main() -> None:
             import ray
 
             ray.shutdown()
-    modes = ["raw", "serial", "process"] + ([] if args.no_ray else ["ray"])
+    modes = ["raw", "raw2", "serial", "process"] + ([] if args.no_ray else ["ray"])
+    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "d/a": ("ray", "raw"), "a2/a": ("raw2", "raw"),
+              "c/a2": ("process", "raw2")}
+    ratios = {name: pair for name, pair in ratios.items() if pair[0] in modes}
     print(f"\nenv steps per second, medians of {args.repeats} repeats; tree of {args.nodes} nodes; "
-          f"{args.workers} workers for process and ray")
+          f"{args.workers} workers for process and ray, {args.workers} processes for raw2")
     header = (f"{'env':<17} {'pop x ep':>8} {'steps':>6} | " + " ".join(f"{m:>8}" for m in modes) + " | "
-              + " ".join(f"{r:>5}" for r in ("b/a", "c/a", "d/a")[: len(modes) - 1]))
+              + " ".join(f"{r:>5}" for r in ratios))
     print(header)
     print("-" * len(header))
     for case in cases:
         r = results[case.env_id]
         rates = " ".join(f"{statistics.median(r[m]):>8.0f}" for m in modes)
-        ratios = " ".join(f"{statistics.median(np.array(r[m]) / np.array(r['raw'])):>5.2f}" for m in modes[1:])
+        shown = " ".join(f"{statistics.median(np.array(r[top]) / np.array(r[bottom])):>5.2f}"
+                         for top, bottom in ratios.values())
         shape = f"{len(case.population)}x{len(case.seeds)}"
-        print(f"{case.env_id:<17} {shape:>8} {case.steps:>6} | {rates} | {ratios}")
-    print("\ngoals: b/a >= 0.90, c/a >= 1.8")
+        print(f"{case.env_id:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
+    print("\ngoals: b/a >= 0.90, c/a >= 1.8; a2/a is the most any pool of that many workers can reach here")
     if any(c.env_id != "CartPole-v1" for c in cases):
         cma_share(cases, results, args)
     print(f"\nload average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

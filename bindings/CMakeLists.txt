@@ -7,7 +7,8 @@ pybind11_add_module(_core MODULE
   envs.cpp
   policy.cpp
   rollout.cpp
-  tree.cpp)
+  tree.cpp
+  work_counter.cpp)
 target_link_libraries(_core PRIVATE treevo::core treevo_warnings)
 # scikit-build-core places this relative to the wheel's platlib.
 install(TARGETS _core LIBRARY DESTINATION treevo)

@@ -6,6 +6,7 @@ void init_action_space(pybind11::module_& m);
 void init_policy(pybind11::module_& m);
 void init_envs(pybind11::module_& m);
 void init_rollout(pybind11::module_& m);
+void init_work_counter(pybind11::module_& m);
 }  // namespace treevo::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -15,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   treevo::bindings::init_policy(m);
   treevo::bindings::init_envs(m);
   treevo::bindings::init_rollout(m);
+  treevo::bindings::init_work_counter(m);
 }

@@ -51,22 +51,28 @@ bool holds(const py::array& obs) {
   return py::isinstance<py::array_t<T, py::array::c_style>>(obs);
 }
 
-// Registers `name` twice: numpy arrays (float32 or float64 C-contiguous read in
-// place, anything else converted once to float64), then anything else numpy
-// can convert (lists, scalars) as float64.
+// Calls fn(ObservationArray<float or double>) on a numpy array: float32 or
+// float64 C-contiguous read in place, anything else converted once to float64.
+template <class Fn>
+decltype(auto) with_observation(const py::array& obs, Fn&& fn) {
+  if (holds<float>(obs)) return fn(ObservationArray<float>(obs));
+  if (holds<double>(obs)) return fn(ObservationArray<double>(obs));
+  const py::array converted = Float64Array::ensure(obs);  // null (error cleared) if numpy cannot
+  if (!converted)
+    throw std::invalid_argument("the observation has dtype " + std::string(py::str(obs.dtype())) +
+                                ", which does not convert to float64");
+  return fn(ObservationArray<double>(converted));
+}
+
+// Registers `name` twice: numpy arrays (with_observation), then anything else
+// numpy can convert (lists, scalars) as float64.
 template <class Class, class Fn>
 void def_observation_method(Class& cls, const char* name, Fn&& fn, const char* doc) {
   using Self = typename Class::type;
   cls.def(
       name,
       [fn](Self& self, const py::array& obs) {
-        if (holds<float>(obs)) return fn(self, ObservationArray<float>(obs));
-        if (holds<double>(obs)) return fn(self, ObservationArray<double>(obs));
-        const py::array converted = Float64Array::ensure(obs);  // null (error cleared) if numpy cannot
-        if (!converted)
-          throw std::invalid_argument("the observation has dtype " + std::string(py::str(obs.dtype())) +
-                                      ", which does not convert to float64");
-        return fn(self, ObservationArray<double>(converted));
+        return with_observation(obs, [&](const auto& array) { return fn(self, array); });
       },
       py::arg("obs"), doc);
   cls.def(name, [fn](Self& self, const Float64Array& obs) { return fn(self, ObservationArray<double>(obs)); },

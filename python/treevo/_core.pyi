@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -196,6 +196,14 @@ class Policy:
         """
         The action for one observation: an int (discrete) or a float64 array (box).
         """
+    def actor(self) -> collections.abc.Callable:
+        """
+        ``act`` for an episode loop: a function obs -> action that gives the same
+        actions, but writes a box action into one float64 array that it returns again
+        at the next call unless something still holds it, so a step allocates nothing.
+        Keeping an action (or an env keeping it) is safe: the next call then fills a
+        fresh array.
+        """
     def to_dict(self) -> dict[str, typing.Any]:
         """
         The whole policy file as plain data.
@@ -278,6 +286,12 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
+def claim_next(counter: numpy.ndarray) -> int:
+    """
+    Atomically increment ``counter[0]`` and return its previous value. The
+    counter is an int64 array, typically over shared memory, so that processes
+    take tasks 0, 1, 2, ... in turn with no lock.
+    """
 def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
     """
     The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE

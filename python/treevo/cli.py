@@ -8,8 +8,10 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
+from .evaluation import EvaluationError
 
 EXIT_USAGE = 2
+EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that raises)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -131,6 +133,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ConfigError, ValueError, OSError) as e:
         print(f"treevo {args.command}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
+    except EvaluationError as e:
+        print(f"treevo {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         print(f"\ntreevo {args.command}: interrupted", file=sys.stderr)
         return 130

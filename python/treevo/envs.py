@@ -121,7 +121,7 @@ def run_episode(
     per-step cost, so the time limit is enforced here instead (see episode_limit)."""
     core = env.unwrapped
     obs = reset_episode(env, seed)
-    step, act = core.step, policy.act
+    step, act = core.step, policy.actor()  # no allocation per step for box actions either
     raw = 0.0
     steps = 0
     if shaping is None and on_step is None:  # the training path: nothing but the env and the tree

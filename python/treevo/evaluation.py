@@ -8,15 +8,15 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import time
-from collections import Counter, deque
+import traceback
+from collections import Counter
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
 import numpy as np
 
-from ._core import Tree, native_env_ids, native_population
+from ._core import Tree, claim_next, native_env_ids, native_population
 from .envs import episode_limit, make_env, run_episode, shaping_for
 from .native_envs import is_native
 from .policy import Policy
@@ -35,6 +35,11 @@ class EpisodeSettings:
 class Results:
     fitness: np.ndarray  # mean (shaped) return per individual
     steps: np.ndarray  # env steps per individual, over all its episodes
+
+
+class EvaluationError(RuntimeError):
+    """Episodes that could not be evaluated: a worker's exception, or workers
+    that keep dying on the same episode. Names the episode (individual and seed)."""
 
 
 class Evaluator(Protocol):
@@ -127,10 +132,18 @@ class NativeEvaluator:
         self._tree = None
 
 
-def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
-    # Keeps its env and tree between generations; receives only the structure
-    # when it changes, then (task, weights, seed) per episode.
-    rollouts = _Rollouts(settings)
+def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter: Any, running: Any) -> None:
+    # Keeps its env and tree between generations; receives the structure only
+    # when it changes, then per generation the weights and seeds of all the
+    # episodes, and takes episodes one at a time from the shared counter until
+    # none are left. `running[slot]` names the episode it is in, so that the
+    # parent knows which one was under way if this process dies.
+    claimed, current = np.frombuffer(counter, dtype=np.int64), np.frombuffer(running, dtype=np.int64)
+    try:
+        rollouts = _Rollouts(settings)
+    except Exception as e:  # noqa: BLE001 - reported to the parent, which raises it
+        conn.send(("error", f"the worker could not set up {settings.env_id!r}: {type(e).__name__}: {e}"))
+        return
     while True:
         message = conn.recv()
         if message is None:
@@ -138,36 +151,40 @@ def _worker_main(conn: Connection, settings: EpisodeSettings) -> None:
         kind, payload = message
         if kind == "structure":
             rollouts.set_structure(payload)
-        else:
-            task, weights, seed = payload
-            started = time.perf_counter()
-            ret, steps = rollouts.episode(weights, seed)
-            conn.send((task, ret, steps, time.perf_counter() - started))
+            continue
+        conn.send(_take_episodes(rollouts, claimed, current, slot, *payload))
 
 
-# Episodes queued on one worker at a time. A second one hides the round trip
-# to the parent (the next episode is already in the pipe when one finishes:
-# about a millisecond when the parent must wait for a core the workers hold),
-# but commits that episode to this worker, so a long one may wait while another
-# worker idles. So two only while episodes are short (the previous
-# generation's mean below SHORT_EPISODE_S: LunarLander's, CartPole's) and
-# fewer episodes than workers are not yet all that is left; one otherwise
-# (BipedalWalker's walks of 1 600 steps).
-IN_FLIGHT_PER_WORKER = 2
-SHORT_EPISODE_S = 0.02
-# An episode that has taken down this many workers is not bad luck but a
-# failure to report (e.g. the env cannot be built in a worker).
+def _take_episodes(rollouts: _Rollouts, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
+                   seeds: list[int], tasks: range | list[int]) -> tuple[str, Any]:
+    """Episodes from the shared counter until none are left; the message for the parent."""
+    k = len(seeds)
+    results = []
+    try:
+        while (i := claim_next(claimed)) < len(tasks):
+            t = current[slot] = tasks[i]
+            results.append((t, *rollouts.episode(population[t // k], seeds[t % k])))
+    except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
+        return "error", f"the episode of individual {t // k} on seed {seeds[t % k]} raised:\n{traceback.format_exc()}"
+    finally:
+        current[slot] = -1
+    return "results", results
+
+
+# A worker death that recurs this many times on the same episode (or before
+# any episode runs) is not bad luck: the run stops with an error instead.
 MAX_ATTEMPTS = 3
 
 
 class _Worker:
-    def __init__(self, context: Any, settings: EpisodeSettings) -> None:
+    def __init__(self, context: Any, settings: EpisodeSettings, slot: int, counter: Any, running: Any) -> None:
         self.conn, child = context.Pipe()
-        self.process = context.Process(target=_worker_main, args=(child, settings), daemon=True)
+        self.process = context.Process(target=_worker_main, args=(child, settings, slot, counter, running),
+                                       daemon=True)
         self.process.start()
         child.close()
+        self.slot = slot
         self.version = -1  # structure version this worker holds
-        self.tasks: list[int] = []  # episodes in flight, in the order the worker runs them
 
     def stop(self) -> None:
         try:
@@ -181,23 +198,35 @@ class _Worker:
 
 
 class ProcessEvaluator:
-    """Persistent local workers, balanced by episode: each episode (individual ×
-    seed) goes to whichever worker has room, so a generation waits at most one
-    episode for its slowest worker.
+    """Persistent local workers that share out the episodes (individual × seed)
+    themselves: each takes the next one from a counter in shared memory
+    (``_core.claim_next``) whenever it finishes one. The parent sends one
+    message per worker per generation and receives one back, so it neither
+    balances episode by episode nor competes with the workers for the cores;
+    a generation waits at most one episode for its slowest worker.
 
-    A worker that dies is replaced and its episodes run again, so no generation
-    is lost.
+    A worker that dies is replaced and the episodes it had not reported are
+    run again, so no generation is lost. An exception in a worker (the env
+    cannot be built, an episode raises) is raised here, with its traceback.
     """
 
     def __init__(self, settings: EpisodeSettings, workers: int = 0) -> None:
         self._settings = settings
         self._context = mp.get_context("spawn")
         count = workers or os.cpu_count() or 1
-        self._workers = [_Worker(self._context, settings) for _ in range(count)]
+        # Inherited by every worker at its start, replacements included.
+        self._counter = self._context.RawArray("q", 1)
+        self._running = self._context.RawArray("q", count)
+        self._claimed = np.frombuffer(self._counter, dtype=np.int64)
+        self._current = np.frombuffer(self._running, dtype=np.int64)
+        self._current[:] = -1
+        self._workers = [self._start(slot) for slot in range(count)]
         self._spec: dict[str, Any] | None = None
         self._version = 0
         self.restarts = 0
-        self._mean_episode_s = 0.0  # compute time per episode in the last generation
+
+    def _start(self, slot: int) -> _Worker:
+        return _Worker(self._context, self._settings, slot, self._counter, self._running)
 
     @property
     def workers(self) -> int:
@@ -207,75 +236,82 @@ class ProcessEvaluator:
         self._spec = tree.to_dict()
         self._version += 1
 
-    def _send(self, worker: _Worker, task: int, weights: np.ndarray, seed: int) -> None:
-        if worker.version != self._version:
-            worker.conn.send(("structure", self._spec))
-            worker.version = self._version
-        worker.conn.send(("episode", (task, weights, seed)))
-        worker.tasks.append(task)
-
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
         if self._spec is None:
             raise RuntimeError("set_tree before evaluate")
+        if not self._workers:
+            raise RuntimeError("the evaluator is closed")
+        population = np.ascontiguousarray(population, dtype=np.float64)
         n, k = len(population), len(seeds)
         returns = np.empty((n, k))
         lengths = np.zeros((n, k), dtype=np.int64)
-        pending = deque(range(n * k))  # task t: individual t // k on seed t % k
-        failures: Counter[int] = Counter()
-
-        def replace(worker: _Worker) -> None:
-            lost = self._replace(worker)
-            failures.update(lost)
-            for t in lost:
-                if failures[t] >= MAX_ATTEMPTS:
-                    raise RuntimeError(
-                        f"the episode of individual {t // k} on seed {seeds[t % k]} took down {MAX_ATTEMPTS} "
-                        f"workers (the last exited with code {worker.process.exitcode}); run it with "
-                        "evaluation.backend = 'serial' to see the error")
-            pending.extendleft(reversed(lost))  # first in line again
-
-        depth = IN_FLIGHT_PER_WORKER if self._mean_episode_s < SHORT_EPISODE_S else 1
-        compute_s = 0.0
-        done = 0
-        while done < n * k:
-            for worker in list(self._workers):
-                while pending and (not worker.tasks or (len(worker.tasks) < depth
-                                                        and len(pending) > len(self._workers))):
-                    t = pending.popleft()
-                    try:
-                        self._send(worker, t, population[t // k], seeds[t % k])
-                    except (BrokenPipeError, OSError):
-                        pending.appendleft(t)
-                        replace(worker)
-                        break
-            busy = [w for w in self._workers if w.tasks]
-            ready = set(wait([w.conn for w in busy] + [w.process.sentinel for w in busy]))
-            for worker in busy:
-                if worker.conn not in ready and worker.process.sentinel not in ready:
-                    continue
-                try:  # results first: a worker may have sent some before it died
-                    while worker.tasks and worker.conn.poll():
-                        t, ret, length, seconds = worker.conn.recv()
-                        worker.tasks.remove(t)
-                        returns.flat[t], lengths.flat[t] = ret, length
-                        compute_s += seconds
-                        done += 1
-                except (EOFError, OSError):
-                    replace(worker)
-                    continue
-                if worker.process.sentinel in ready:
-                    replace(worker)
-        self._mean_episode_s = compute_s / (n * k)
+        tasks: range | list[int] = range(n * k)  # task t: individual t // k on seed t % k
+        failures: Counter[int] = Counter()  # deaths per episode under way, -1: before any episode
+        while tasks:
+            reported = self._round(population, list(seeds), tasks, returns, lengths, failures)
+            tasks = [t for t in tasks if t not in reported]
         fitness = np.array([mean_return(row) for row in returns])
         return Results(fitness, lengths.sum(axis=1))
 
-    def _replace(self, worker: _Worker) -> list[int]:
-        """A fresh worker in a dead one's place; the episodes the dead one left unfinished."""
+    def _round(self, population: np.ndarray, seeds: list[int], tasks: range | list[int], returns: np.ndarray,
+               lengths: np.ndarray, failures: Counter[int]) -> set[int]:
+        """Every worker takes `tasks` from the counter until none are left; the tasks reported."""
+        self._claimed[0] = 0  # no worker is claiming: each has reported or died
+        waiting: list[_Worker] = []
+        dead: list[_Worker] = []
+        for worker in self._workers:
+            try:
+                if worker.version != self._version:
+                    worker.conn.send(("structure", self._spec))
+                    worker.version = self._version
+                worker.conn.send(("episodes", (population, seeds, tasks)))
+                waiting.append(worker)
+            except (BrokenPipeError, OSError):
+                dead.append(worker)
+        reported: set[int] = set()
+        error: str | None = None
+        while waiting:
+            ready = set(wait([w.conn for w in waiting] + [w.process.sentinel for w in waiting]))
+            for worker in [w for w in waiting if w.conn in ready or w.process.sentinel in ready]:
+                try:  # a message first: a worker may have sent its results just before it died
+                    message = worker.conn.recv() if worker.conn.poll() else None
+                except (EOFError, OSError):  # it died: the pipe's end is closed
+                    message = None
+                if message is None:
+                    if worker.process.sentinel in ready or not worker.process.is_alive():
+                        waiting.remove(worker)
+                        dead.append(worker)
+                    continue
+                kind, payload = message
+                waiting.remove(worker)
+                if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
+                    error = error or payload
+                    continue
+                for t, ret, steps in payload:
+                    returns.flat[t], lengths.flat[t] = ret, steps
+                    reported.add(t)
+        for worker in dead:
+            self._replace(worker, seeds, failures)
+        if error is not None:  # raised once every worker is idle again, so the pool stays usable
+            raise EvaluationError(f"{self._settings.env_id}: {error}")
+        return reported
+
+    def _replace(self, worker: _Worker, seeds: list[int], failures: Counter[int]) -> None:
+        """A fresh worker in a dead one's place; counts the death against the episode it was running."""
         worker.process.join(timeout=1)
         worker.conn.close()
-        self._workers[self._workers.index(worker)] = _Worker(self._context, self._settings)
+        episode = int(self._current[worker.slot])
+        failures[episode] += 1
+        if failures[episode] >= MAX_ATTEMPTS:
+            what = (f"the episode of individual {episode // len(seeds)} on seed {seeds[episode % len(seeds)]} took "
+                    f"down {MAX_ATTEMPTS} workers" if episode >= 0 else
+                    f"{MAX_ATTEMPTS} workers died before they took an episode")
+            self.close()
+            raise EvaluationError(f"{self._settings.env_id}: {what} (the last exited with code "
+                               f"{worker.process.exitcode}); run it with evaluation.backend = 'serial' to see why")
+        self._current[worker.slot] = -1
+        self._workers[self._workers.index(worker)] = self._start(worker.slot)
         self.restarts += 1
-        return worker.tasks
 
     def close(self) -> None:
         for worker in self._workers:

@@ -31,7 +31,7 @@ except ModuleNotFoundError as e:  # pragma: no cover - exercised only without ra
     ) from e
 
 from ._core import Tree
-from .evaluation import EpisodeSettings, Results, _Rollouts
+from .evaluation import EpisodeSettings, EvaluationError, Results, _Rollouts
 
 # Individuals queued on one actor at a time. Two hide the driver round trip
 # (the next individual is already there when one finishes) while keeping the
@@ -180,8 +180,8 @@ class RayEvaluator:
                 for i in lost:
                     attempts[i] += 1
                     if attempts[i] >= MAX_ATTEMPTS:
-                        raise RuntimeError(f"individual {i}: {MAX_ATTEMPTS} actors died evaluating it; "
-                                           f"the last one: {e}") from e
+                        raise EvaluationError(f"{self._settings.env_id}: individual {i}: {MAX_ATTEMPTS} actors died "
+                                              f"evaluating it; the last one: {e}") from e
                 pending.extend(sorted(lost, reverse=True))  # redone first
                 self._replace(actor)
                 continue

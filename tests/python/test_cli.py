@@ -4,9 +4,11 @@ import json
 import subprocess
 import sys
 
+import failing_env
 import pytest
 
 from treevo.cli import main
+from treevo.envs import generation_seeds
 
 
 def run(*args):
@@ -78,3 +80,13 @@ def test_unknown_env_is_a_clear_error(tmp_path, capsys):
     assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--set", "env.id=NoSuchEnv-v0",
                  "--set", "evaluation.backend=serial"]) == 2
     assert "cannot make environment 'NoSuchEnv-v0'" in capsys.readouterr().err
+
+
+def test_an_episode_that_raises_stops_training_with_its_traceback(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv(failing_env.RAISE_SEED, str(generation_seeds(0, 0, 2)[1]))  # configs/cartpole.toml's seed 0
+    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path / "run"), "--quiet",
+                 "--set", f"env.id={failing_env.ENV_ID}", "--set", "evaluation.backend=process",
+                 "--set", "evaluation.workers=2"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("treevo train: error: failing_env:FailingCartPole-v1: the episode of individual ")
+    assert f"on seed {generation_seeds(0, 0, 2)[1]} raised:" in err and "is cursed" in err

@@ -1,16 +1,22 @@
 """Episodes, seeds and evaluation backends."""
 
+import contextlib
+import multiprocessing
+import weakref
+
+import failing_env
 import gymnasium as gym
 import numpy as np
 import pytest
+from claiming import claim_until
 
 import treevo
-from treevo import evaluation
+from treevo._core import claim_next
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
                          held_out_seeds, make_env, run_episode, shaping_for)
 from treevo.evaluate import evaluate_policy
-from treevo.evaluation import (EpisodeSettings, NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator,
-                               runs_natively)
+from treevo.evaluation import (EpisodeSettings, EvaluationError, NativeEvaluator, ProcessEvaluator, SerialEvaluator,
+                               make_evaluator, runs_natively)
 
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
 
@@ -41,6 +47,36 @@ def test_run_episode_matches_a_plain_gymnasium_loop():
         obs, reward, terminated, truncated, _ = reference.step(policy.act(obs))
         total, steps, done = total + reward, steps + 1, terminated or truncated
     assert (episode.ret, episode.steps) == (total, steps)
+
+
+class RecordingEnv(gym.Env):
+    """Notes whether each action is the very array of the step before; ends after 30 steps."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (3,))
+    action_space = gym.spaces.Box(-2.0, 2.0, (2,))
+
+    def __init__(self):
+        self.same_array, self.previous, self.steps = [], None, 0
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.steps = 0
+        return self.np_random.uniform(-1, 1, 3).astype(np.float32), {}
+
+    def step(self, action):
+        self.same_array.append(self.previous is not None and self.previous() is action)
+        self.previous = weakref.ref(action)  # weak: holding it would make the policy allocate a fresh one
+        self.steps += 1
+        return self.np_random.uniform(-1, 1, 3).astype(np.float32), float(action[0]), self.steps == 30, False, {}
+
+
+def test_run_episode_gives_box_envs_one_action_array_throughout():
+    env = RecordingEnv()
+    tree = treevo.Tree(3, 2, seed=1)
+    tree.add_node(0)
+    episode = run_episode(env, treevo.Policy(tree, env.action_space), seed=4, max_steps=100)
+    assert episode.steps == 30
+    assert env.same_array == [False] + [True] * 29  # one array for the whole episode: no allocation per step
 
 
 def test_bipedal_shaping_removes_only_the_fall_penalty():
@@ -125,45 +161,100 @@ def test_make_evaluator_runs_treevo_ids_natively_unless_shaped():
         NativeEvaluator(SETTINGS)
 
 
-def test_an_episode_that_keeps_killing_workers_is_reported():
-    pool = ProcessEvaluator(EpisodeSettings("Nope-v0", 10), workers=1)  # the env cannot be built in a worker
+def test_a_worker_that_cannot_build_its_env_reports_why():
+    pool = ProcessEvaluator(EpisodeSettings("Nope-v0", 10), workers=1)
     try:
         pool.set_tree(treevo.Tree(4, 2, seed=0))
-        with pytest.raises(RuntimeError, match=r"individual 0 on seed 1 took down 3 workers \(the last exited with"):
+        with pytest.raises(RuntimeError, match=r"could not set up 'Nope-v0': ValueError: cannot make environment"):
             pool.evaluate(np.zeros((1, 20)), [1])
     finally:
         pool.close()
+
+
+FAILING = EpisodeSettings(failing_env.ENV_ID, 200)
+
+
+def failing_case(tree_seed=0):
+    tree = treevo.Tree(4, 2, seed=tree_seed)
+    return tree, population(tree, 5), generation_seeds(0, 3, 3)
+
+
+@contextlib.contextmanager
+def failing_pool(tree):
+    """Two workers on the failing env (set its variables first: the workers inherit them at start)."""
+    pool = ProcessEvaluator(FAILING, workers=2)
+    try:
+        pool.set_tree(tree)
+        yield pool
+    finally:
+        pool.close()
+
+
+def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(monkeypatch, tmp_path):
+    tree, pop, seeds = failing_case()
+    serial = SerialEvaluator(EpisodeSettings("CartPole-v1", 200))  # the same episodes, without the failure
+    serial.set_tree(tree)
+    monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
+    monkeypatch.setenv(failing_env.KILL_ONCE_MARKER, str(tmp_path / "killed"))
+    with failing_pool(tree) as pool:
+        got = pool.evaluate(pop, seeds)
+        assert (tmp_path / "killed").exists() and pool.restarts == 1
+        expected = serial.evaluate(pop, seeds)
+        np.testing.assert_array_equal(got.fitness, expected.fitness)
+        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds).fitness, expected.fitness)  # the pool goes on
+
+
+def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch):
+    tree, pop, seeds = failing_case()
+    monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
+    with failing_pool(tree) as pool, pytest.raises(
+            EvaluationError, match=rf"individual 0 on seed {seeds[2]} took down 3 workers \(the last exited with code -9\)"):
+        pool.evaluate(pop, seeds)
+
+
+def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypatch):
+    tree, pop, seeds = failing_case()
+    monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[0]))
+    with failing_pool(tree) as pool:
+        with pytest.raises(EvaluationError, match=rf"(?s)individual \d on seed {seeds[0]} raised:.*Traceback.*"
+                                                  rf"seed {seeds[0]} is cursed"):
+            pool.evaluate(pop, seeds)
+        serial = SerialEvaluator(EpisodeSettings("CartPole-v1", 200))
+        serial.set_tree(tree)
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds[1:]).fitness,  # the pool is still whole
+                                      serial.evaluate(pop, seeds[1:]).fitness)
+        assert pool.restarts == 0
+
+
+def test_claim_next_hands_out_each_number_once_across_processes():
+    context = multiprocessing.get_context("spawn")
+    counter, hits, start = context.RawArray("q", 1), context.RawArray("b", 400_000), context.Barrier(2)
+    processes = [context.Process(target=claim_until, args=(counter, hits, start)) for _ in range(2)]
+    for process in processes:
+        process.start()
+    for process in processes:
+        process.join(timeout=60)
+    assert [p.exitcode for p in processes] == [0, 0]
+    assert np.all(np.frombuffer(hits, dtype=np.int8) == 1)  # none lost, none twice
+    assert np.frombuffer(counter, dtype=np.int64)[0] == 400_002  # each process's last claim was past the end
+
+
+def test_claim_next_rejects_what_is_not_a_writeable_int64_counter():
+    with pytest.raises(ValueError, match="non-empty int64 array, got dtype int32"):
+        claim_next(np.zeros(1, dtype=np.int32))
+    with pytest.raises(ValueError, match="got dtype int64 with 0 elements"):
+        claim_next(np.zeros(0, dtype=np.int64))
+    frozen = np.zeros(1, dtype=np.int64)
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="must be writeable"):
+        claim_next(frozen)
 
 
 @pytest.mark.parametrize("env_id", sorted(OBSERVATION_NAMES))
 def test_observation_names_fit_their_envs(env_id):
     names = OBSERVATION_NAMES[env_id]
     assert len(names) == make_env(env_id).observation_space.shape[0] and len(set(names)) == len(names)
-
-
-@pytest.mark.parametrize("short_episode_s, expected_depth", [(float("inf"), 2), (0.0, 1)])
-def test_a_second_episode_is_queued_only_while_episodes_are_short(monkeypatch, short_episode_s, expected_depth):
-    monkeypatch.setattr(evaluation, "SHORT_EPISODE_S", short_episode_s)
-    depths = []
-
-    class Recording(ProcessEvaluator):
-        def _send(self, worker, task, weights, seed):
-            super()._send(worker, task, weights, seed)
-            depths.append(len(worker.tasks))
-
-    tree = treevo.Tree(4, 2, seed=0)
-    pop, seeds = population(tree, 8), generation_seeds(0, 2, 3)
-    serial = SerialEvaluator(SETTINGS)
-    serial.set_tree(tree)
-    pool = Recording(SETTINGS, workers=2)
-    try:
-        pool.set_tree(tree)
-        pool.evaluate(pop, seeds)  # measures the episodes
-        depths.clear()
-        np.testing.assert_array_equal(pool.evaluate(pop, seeds).fitness, serial.evaluate(pop, seeds).fitness)
-        assert max(depths) == expected_depth
-    finally:
-        pool.close()
 
 
 def test_held_out_evaluation_of_a_native_id_equals_the_step_by_step_episodes():

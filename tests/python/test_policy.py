@@ -1,6 +1,7 @@
 """Policy: decoding actions for Gymnasium spaces, saving and loading policy files."""
 
 import json
+import weakref
 
 import gymnasium as gym
 import numpy as np
@@ -48,6 +49,46 @@ def test_box_perceptron_actions_stay_inside_the_space():
     policy = treevo.Policy(tree, space)
     for obs in np.random.default_rng(2).standard_normal((50, 24)).astype(np.float32) * 5:
         assert space.contains(policy.act(obs).astype(np.float32))
+
+
+def walker_policy():
+    tree = treevo.Tree(24, 4, seed=3)
+    for k in range(4):
+        tree.add_node(k)
+    return treevo.Policy(tree, gym.make("BipedalWalker-v3").action_space)
+
+
+@pytest.mark.parametrize("make_policy", [lander_policy, walker_policy])
+def test_actor_acts_as_act_does(make_policy):
+    policy = make_policy()
+    act = policy.actor()
+    for obs in np.random.default_rng(4).standard_normal((50, policy.observation_dim)) * 3:
+        for given in (obs, obs.astype(np.float32), obs.tolist()):
+            action, expected = act(given), policy.act(given)
+            assert type(action) is type(expected)
+            np.testing.assert_array_equal(action, expected)
+
+
+def test_actor_reuses_its_box_action_while_nothing_else_holds_it():
+    policy = walker_policy()
+    act = policy.actor()
+    observations = np.random.default_rng(5).standard_normal((20, 24))
+    returned = []
+    for obs in observations:
+        returned.append(weakref.ref(act(obs)))  # a weak reference does not hold it
+    assert all(ref() is returned[0]() is not None for ref in returned), "one array, alive in the actor"
+    kept = [act(obs) for obs in observations]  # held: each call must fill a fresh array
+    assert len({id(a) for a in kept}) == len(kept)
+    for obs, action in zip(observations, kept):
+        np.testing.assert_array_equal(action, policy.act(obs))
+
+
+def test_actor_rejects_what_is_not_an_observation():
+    act = walker_policy().actor()
+    with pytest.raises(ValueError, match="must be an array of numbers, got str"):
+        act("abc")
+    with pytest.raises(ValueError, match=r"has shape \(3,\), the tree takes \(24,\)"):
+        act(np.zeros(3))
 
 
 def test_policy_shares_its_tree():
