@@ -43,6 +43,7 @@ import platform
 import statistics
 import sys
 import time
+import timeit
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -232,12 +233,35 @@ def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
                 rate, per_generation = run()
                 out.setdefault(mode, []).append(rate)
                 out.setdefault(mode + "_s", []).append(per_generation)
+        out["acting_us"] = list(acting_us(case))
         return out
     finally:
         for ev in evaluators.values():
             ev.close()
         parallel_raw.close()
         case.env.close()
+
+
+def acting_us(case: Case, calls: int = 20_000, repeats: int = 5) -> tuple[float, float]:
+    """Microseconds per Policy.act and per call of Policy.actor (the episode loop's) on
+    the benchmark tree and a real observation (medians of `repeats` timings)."""
+    policy = treevo.Policy(case.tree, case.env.action_space)
+    case.tree.set_weights(case.population[0])
+    obs = reset_episode(case.env, case.seeds[0])
+    actor = policy.actor()
+    return tuple(statistics.median(timeit.repeat(lambda f=f: f(obs), number=calls, repeat=repeats)) / calls * 1e6
+                 for f in (policy.act, actor))
+
+
+def print_acting_costs(cases: list[Case], results: dict[str, dict[str, list[float]]]) -> None:
+    print("\nWhat acting adds to a step: Policy.act and Policy.actor (what run_episode calls) per call, against the")
+    print("env's own step time in (a) (its steps per second inverted, resets included):")
+    print(f"{'env':<17} | {'step us':>8} | {'act us':>7} {'share':>6} | {'actor us':>8} {'share':>6}")
+    for case in cases:
+        act_us, actor_us = results[case.env_id]["acting_us"]
+        step_us = 1e6 / statistics.median(results[case.env_id]["raw"])
+        print(f"{case.env_id:<17} | {step_us:>8.2f} | {act_us:>7.3f} {100 * act_us / step_us:>5.1f}% | "
+              f"{actor_us:>8.3f} {100 * actor_us / step_us:>5.1f}%")
 
 
 def cma_seconds(dim: int, popsize: int, generations: int, diagonal: bool = False) -> float:
@@ -357,6 +381,7 @@ def main() -> None:
         shape = f"{len(case.population)}x{len(case.seeds)}"
         print(f"{case.env_id:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
     print("\ngoals: b/a >= 0.90, c/a >= 1.8; a2/a is the most any pool of that many workers can reach here")
+    print_acting_costs(cases, results)
     if any(c.env_id != "CartPole-v1" for c in cases):
         cma_share(cases, results, args)
     print(f"\nload average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

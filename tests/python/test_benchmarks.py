@@ -1,0 +1,24 @@
+"""The benchmark scripts run end to end on tiny budgets (their numbers are not checked: timing
+belongs in benchmarks/, not in tests)."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
+
+
+def test_throughput_prints_every_ratio_for_every_env():
+    result = subprocess.run(
+        [sys.executable, str(BENCHMARKS / "throughput.py"), "--envs", "CartPole-v1", "LunarLander-v3",
+         "--popsize", "3", "--episodes", "1", "--repeats", "1", "--min-seconds", "0.01", "--cma-generations", "2",
+         "--no-ray"], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert re.search(r"\|\s+b/a\s+c/a\s+a2/a\s+c/a2\n", result.stdout), result.stdout
+    for env_id in ("CartPole-v1", "LunarLander-v3"):
+        row = re.search(rf"^{env_id}\s+3x1\s+\d+ \|((?:\s+\d+){{4}}) \|((?:\s+[\d.]+){{4}})$", result.stdout, re.M)
+        assert row, f"no throughput row for {env_id}:\n{result.stdout}"
+        assert all(float(x) > 0 for x in row.group(1).split() + row.group(2).split())
+        assert re.search(rf"^{env_id}\s+\|\s+[\d.]+ \|\s+[\d.]+\s+[\d.]+% \|\s+[\d.]+\s+[\d.]+%$", result.stdout, re.M)
+    assert re.search(r"^\s+15\s+351 \|", result.stdout, re.M), "the CMA-ES table reaches 15 nodes"
