@@ -5,6 +5,7 @@ pybind11_add_module(_core MODULE
   module.cpp
   action_space.cpp
   envs.cpp
+  episode.cpp
   policy.cpp
   rollout.cpp
   tree.cpp

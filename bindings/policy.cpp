@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "actor.hpp"
 #include "observation.hpp"
 #include "value_caster.hpp"
 
@@ -27,31 +28,6 @@ py::object act(Policy& p, const Array& obs) {
   return action;
 }
 
-// Policy.actor(): act for an episode loop. A box action goes into one array
-// the function keeps and returns again while nothing else holds it, so a step
-// allocates nothing; if the caller or the env kept the previous action (its
-// reference count says so), the next one goes into a fresh array instead.
-class Actor {
- public:
-  explicit Actor(std::shared_ptr<Policy> policy) : policy_(std::move(policy)) {
-    if (!policy_->action_space().is_discrete()) action_ = py::array_t<double>(policy_->action_space().tree_outputs());
-  }
-
-  py::object operator()(const py::array& obs) {
-    return with_observation(obs, [this](const auto& array) -> py::object {
-      check_observation(array, policy_->tree().inputs());
-      if (policy_->action_space().is_discrete()) return py::int_(policy_->act_discrete(array.data()));
-      if (action_.ref_count() > 1) action_ = py::array_t<double>(action_.size());
-      policy_->act_box(array.data(), action_.mutable_data());
-      return action_;
-    });
-  }
-
- private:
-  std::shared_ptr<Policy> policy_;
-  py::array_t<double> action_;
-};
-
 }  // namespace
 
 void init_policy(py::module_& m) {
@@ -70,16 +46,9 @@ file). The tree is shared, not copied: setting its weights changes the policy.
   cls.def(
       "actor",
       [](const std::shared_ptr<Policy>& self) {
-        return py::cpp_function(
-            [actor = std::make_shared<Actor>(self)](const py::object& obs) {
-              if (py::isinstance<py::array>(obs)) return (*actor)(py::reinterpret_borrow<py::array>(obs));
-              const py::array converted = Float64Array::ensure(obs);  // lists, scalars
-              if (!converted)
-                throw std::invalid_argument("the observation must be an array of numbers, got " +
-                                            std::string(py::str(py::type::of(obs).attr("__name__"))));
-              return (*actor)(converted);
-            },
-            py::name("act"), py::arg("obs"), py::doc("Policy.act, reusing its box action array (see Policy.actor)."));
+        return py::cpp_function([actor = std::make_shared<Actor>(self)](const py::object& obs) { return (*actor)(obs); },
+                                py::name("act"), py::arg("obs"),
+                                py::doc("Policy.act, reusing its box action array (see Policy.actor)."));
       },
       R"doc(
 ``act`` for an episode loop: a function obs -> action that gives the same

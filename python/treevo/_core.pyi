@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -340,5 +340,14 @@ def native_rollouts(policy: Policy, env_id: str, seeds: collections.abc.Sequence
 def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
     native_rollouts with a bare tree, acting in the env's own action space.
+    """
+def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typing.SupportsInt | typing.SupportsIndex, shaping: typing.Any = None, on_step: typing.Any = None) -> tuple[float, int, float]:
+    """
+    Steps an env from observation ``obs`` until it terminates, truncates or has
+    taken ``max_steps`` steps, acting with ``policy`` (as ``Policy.actor`` does).
+    ``step`` is the env's step function; ``shaping(reward, terminated, obs)``, if
+    given, gives the shaped reward of each step, and ``on_step()`` is called after
+    each step. Returns (shaped return, steps, raw return); without shaping the two
+    returns are equal.
     """
 HELD_OUT_SEED_BASE: int = 2147483648

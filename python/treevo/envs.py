@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -118,31 +119,15 @@ def run_episode(
     on_step: Callable[[gym.Env], None] | None = None,
 ) -> Episode:
     """One episode (Algorithm 5) on the unwrapped env: Gymnasium's wrappers add
-    per-step cost, so the time limit is enforced here instead (see episode_limit)."""
+    per-step cost, so the time limit is enforced here instead (see episode_limit).
+
+    The step loop runs in C++ (``_core.play_steps``): the interpreter runs only
+    the env's own step (and the shaping and on_step hooks, if given)."""
     core = env.unwrapped
     obs = reset_episode(env, seed)
-    step, act = core.step, policy.actor()  # no allocation per step for box actions either
-    raw = 0.0
-    steps = 0
-    if shaping is None and on_step is None:  # the training path: nothing but the env and the tree
-        while steps < max_steps:
-            obs, reward, terminated, truncated, _ = step(act(obs))
-            steps += 1
-            raw += reward
-            if terminated or truncated:
-                break
-        return Episode(ret=raw, steps=steps, raw_return=raw)
-    shaped = 0.0
-    while steps < max_steps:
-        obs, reward, terminated, truncated, _ = step(act(obs))
-        steps += 1
-        raw += reward
-        shaped += shaping(reward, terminated, obs) if shaping is not None else reward
-        if on_step is not None:
-            on_step(core)
-        if terminated or truncated:
-            break
-    return Episode(ret=shaped, steps=steps, raw_return=raw)
+    hook = None if on_step is None else functools.partial(on_step, core)
+    ret, steps, raw = _core.play_steps(policy, core.step, obs, max_steps, shaping, hook)
+    return Episode(ret=ret, steps=steps, raw_return=raw)
 
 
 def shaping_for(name: str) -> Shaping | None:

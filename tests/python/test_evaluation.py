@@ -79,6 +79,54 @@ def test_run_episode_gives_box_envs_one_action_array_throughout():
     assert env.same_array == [False] + [True] * 29  # one array for the whole episode: no allocation per step
 
 
+class Float32RewardEnv(RecordingEnv):
+    """Rewards as numpy float32 scalars, as some envs give them."""
+
+    def step(self, action):
+        obs, _, terminated, truncated, info = super().step(action)
+        return obs, np.float32(0.1), terminated, truncated, info
+
+
+def test_run_episode_sums_rewards_in_double_whatever_their_type():
+    env = Float32RewardEnv()
+    episode = run_episode(env, treevo.Policy(treevo.Tree(3, 2, seed=0), env.action_space), seed=0, max_steps=100)
+    in_double = 0.0
+    for _ in range(30):
+        in_double += float(np.float32(0.1))
+    assert episode.raw_return == episode.ret == in_double
+    in_float32 = 0.0
+    for _ in range(30):
+        in_float32 += np.float32(0.1)  # numpy 2 keeps this sum in float32
+    assert in_float32 != in_double
+
+
+def test_run_episode_calls_the_shaping_and_step_hooks_once_per_step():
+    env = RecordingEnv()
+    calls, cores = [], []
+
+    def shaping(reward, terminated, obs):
+        calls.append((reward, terminated, obs.shape))
+        return 2.0 * reward
+
+    episode = run_episode(env, treevo.Policy(treevo.Tree(3, 2, seed=5), env.action_space), seed=1, max_steps=20,
+                          shaping=shaping, on_step=cores.append)
+    assert episode.steps == 20 and len(calls) == 20 and cores == [env] * 20  # cut off at max_steps
+    assert episode.ret == sum(2.0 * r for r, _, _ in calls) and episode.raw_return == sum(r for r, _, _ in calls)
+    assert calls[-1][1] is False and calls[0][2] == (3,)
+
+
+class BrokenEnv(RecordingEnv):
+    def step(self, action):
+        return super().step(action)[:4]  # the old Gym API: no info
+
+
+def test_a_step_that_does_not_return_five_values_is_a_clear_error():
+    env = BrokenEnv()
+    with pytest.raises(TypeError, match=r"env.step must return \(observation, reward, terminated, truncated, "
+                                        r"info\), got \(array"):
+        run_episode(env, treevo.Policy(treevo.Tree(3, 2, seed=0), env.action_space), seed=0, max_steps=5)
+
+
 def test_bipedal_shaping_removes_only_the_fall_penalty():
     shaping = shaping_for("bipedal")
     assert shaping(-100.0, True, np.zeros(24)) == 0.0 and shaping(0.25, False, np.zeros(24)) == 0.25

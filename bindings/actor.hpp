@@ -1,0 +1,52 @@
+#pragma once
+// Acting for an episode loop (Policy.actor, play_steps): a box action goes
+// into one array the actor keeps and returns again while nothing else holds
+// it, so a step allocates nothing; if the caller or the env kept the previous
+// action (its reference count says so), the next one goes into a fresh array.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "observation.hpp"
+#include "treevo/policy.hpp"
+
+namespace treevo::bindings {
+
+namespace py = pybind11;
+
+class Actor {
+ public:
+  explicit Actor(std::shared_ptr<Policy> policy) : policy_(std::move(policy)) {
+    if (!policy_->action_space().is_discrete()) action_ = py::array_t<double>(policy_->action_space().tree_outputs());
+  }
+
+  // Any observation: a numpy array is read in place, anything else converted once.
+  py::object operator()(const py::handle& obs) {
+    if (py::isinstance<py::array>(obs)) return act(py::reinterpret_borrow<py::array>(obs));
+    const py::array converted = Float64Array::ensure(obs);  // lists, scalars
+    if (!converted)
+      throw std::invalid_argument("the observation must be an array of numbers, got " +
+                                  std::string(py::str(py::type::of(obs).attr("__name__"))));
+    return act(converted);
+  }
+
+ private:
+  py::object act(const py::array& obs) {
+    return with_observation(obs, [this](const auto& array) -> py::object {
+      check_observation(array, policy_->tree().inputs());
+      if (policy_->action_space().is_discrete()) return py::int_(policy_->act_discrete(array.data()));
+      if (action_.ref_count() > 1) action_ = py::array_t<double>(action_.size());
+      policy_->act_box(array.data(), action_.mutable_data());
+      return action_;
+    });
+  }
+
+  std::shared_ptr<Policy> policy_;
+  py::array_t<double> action_;
+};
+
+}  // namespace treevo::bindings
