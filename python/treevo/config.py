@@ -10,7 +10,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     name = "lunar_lander"
     seed = 0
     [env]        id, max_steps, episodes, shaping
-    [tree]       leaf, split
+    [tree]       leaf, split, init
     [optimizer]  kind, popsize, sigma0, x0_range
     [growth]     strategy, cma, stagnation_factor, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
@@ -266,6 +266,9 @@ class TreeConfig(_Section):
     """leaf function: "constant", "linear" (W·x + b) or "perceptron" (logistic(W·x + b))"""
     split: str = _choice("linear", SplitKind)
     """split function at internal nodes; only linear splits exist"""
+    init: str = _str("", nonempty=False)
+    """a policy file to start from (its tree and weights; CMA-ES starts at its weights):
+    to continue from a trained policy. Empty: one leaf with weights drawn from optimizer.x0_range"""
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ._core import Tree, native_rollouts
-from .config import Config, dump_config
+from .config import Config, ConfigError, dump_config
 from .envs import episode_limit, generation_seeds, make_env, run_episode, shaping_for
 from .evaluation import EpisodeSettings, Evaluator, NativeEvaluator, make_evaluator
 from .optimizers import Optimizer, make_optimizer
@@ -62,11 +62,43 @@ class Summary:
     nodes: int
 
 
+def _functions(node: dict[str, Any]) -> tuple[set[str], set[str]]:
+    """The function kinds of a tree description's leaves and of its splits."""
+    if "left" not in node:
+        return {node["function"]}, set()
+    (left_leaves, left_splits), (right_leaves, right_splits) = _functions(node["left"]), _functions(node["right"])
+    return left_leaves | right_leaves, {node["function"]} | left_splits | right_splits
+
+
+def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
+    """The tree of `tree.init` (checked against the config and the env), or a new leaf."""
+    if not config.tree.init:
+        tree = Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
+        low, high = config.optimizer.x0_range
+        tree.set_weights(np.random.default_rng([config.seed, 0]).uniform(low, high, tree.num_weights))
+        return tree
+    policy = Policy.load(config.tree.init)  # ValueError names the file and the field
+    problem = f"tree.init: {config.tree.init} "
+    if policy.env_id is not None and policy.env_id != config.env.id:
+        raise ConfigError(problem + f"is a policy for {policy.env_id}, the config trains on {config.env.id}")
+    tree = policy.tree
+    if (tree.inputs, tree.outputs) != (inputs, outputs):
+        raise ConfigError(problem + f"has a tree of {tree.inputs} inputs and {tree.outputs} outputs, "
+                                    f"{config.env.id} needs {inputs} and {outputs}")
+    leaves, splits = _functions(tree.to_dict())
+    if leaves != {config.tree.leaf} or not splits <= {config.tree.split}:
+        raise ConfigError(problem + f"has {'/'.join(sorted(leaves))} leaves, the config says tree.leaf = "
+                                    f"{config.tree.leaf!r}")
+    if tree.num_nodes > config.growth.max_nodes:
+        raise ConfigError(problem + f"has {tree.num_nodes} nodes, more than growth.max_nodes = "
+                                    f"{config.growth.max_nodes}")
+    return tree
+
+
 def _initial_state(config: Config, inputs: int, outputs: int) -> TrainState:
-    tree = Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
+    tree = _initial_tree(config, inputs, outputs)
     low, high = config.optimizer.x0_range
-    x0 = np.random.default_rng([config.seed, 0]).uniform(low, high, tree.num_weights)
-    tree.set_weights(x0)
+    x0 = tree.get_weights()
     optimizer = make_optimizer(
         config.optimizer.kind,
         x0,

@@ -51,7 +51,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "name": "lunar_lander",
         "seed": 0,
         "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none"},
-        "tree": {"leaf": "perceptron", "split": "linear"},
+        "tree": {"leaf": "perceptron", "split": "linear", "init": ""},
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "x0_range": [-1.0, 1.0]},
         "growth": {"strategy": "random", "cma": "warm", "stagnation_factor": 2.0, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0, "confirm_episodes": 10},

@@ -2,12 +2,16 @@
 
 import json
 import math
+import re
 
+import gymnasium as gym
 import numpy as np
+import pytest
 from threadpoolctl import threadpool_info
 
+import treevo
 import treevo.evaluation
-from treevo.config import load_config
+from treevo.config import ConfigError, load_config
 from treevo.envs import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import read_metrics
@@ -161,3 +165,40 @@ def test_the_optimiser_runs_on_one_blas_thread_and_the_setting_is_restored(tmp_p
     trainer.run_loop()
     assert len(seen) == 3 and all(threads == [1] * len(before) for threads in seen)
     assert blas_threads() == before
+
+
+def test_a_run_can_start_from_a_saved_policy(tmp_path):
+    train(config(), tmp_path / "first")
+    grown = tmp_path / "first/policies/nodes-03.json"  # the best of the 3-node stage
+    best = treevo.Policy.load(grown)
+    trainer = Trainer(config(f"tree.init={grown}", generations=2), tmp_path / "second")
+    assert trainer.tree.to_dict() == best.tree.to_dict()
+    np.testing.assert_array_equal(trainer.state.optimizer.mean, best.tree.get_weights())  # the search starts there
+    trainer.run_loop()
+    assert read_metrics(tmp_path / "second")[0]["nodes"] == best.tree.num_nodes
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["env.id=Acrobot-v1"], r"is a policy for CartPole-v1, the config trains on Acrobot-v1"),
+        (["tree.leaf=constant"], r"has perceptron leaves, the config says tree.leaf = 'constant'"),
+        (["growth.max_nodes=1"], r"has 3 nodes, more than growth.max_nodes = 1"),
+    ],
+)
+def test_a_policy_to_start_from_must_fit_the_config(tmp_path, overrides, message):
+    tree = treevo.Tree(4, 2, seed=0)
+    tree.add_node(0)
+    path = tmp_path / "start.json"
+    treevo.Policy(tree, gym.make("CartPole-v1").action_space, env_id="CartPole-v1").save(path)
+    with pytest.raises(ConfigError, match=rf"tree.init: {re.escape(str(path))} {message}"):
+        Trainer(config(f"tree.init={path}", *overrides), tmp_path / "run")
+
+
+def test_a_policy_for_other_dimensions_is_rejected(tmp_path):
+    path = tmp_path / "lander.json"
+    treevo.Policy(treevo.Tree(8, 4, seed=0), gym.spaces.Discrete(4)).save(path)  # no env id: only the sizes tell
+    with pytest.raises(ConfigError, match="has a tree of 8 inputs and 4 outputs, CartPole-v1 needs 4 and 2"):
+        Trainer(config(f"tree.init={path}"), tmp_path / "run")
+    with pytest.raises(ValueError, match="missing.json: cannot read the policy file"):
+        Trainer(config(f"tree.init={tmp_path / 'missing.json'}"), tmp_path / "run2")
