@@ -254,8 +254,8 @@ def acting_us(case: Case, calls: int = 20_000, repeats: int = 5) -> tuple[float,
 
 
 def print_acting_costs(cases: list[Case], results: dict[str, dict[str, list[float]]]) -> None:
-    print("\nWhat acting adds to a step: Policy.act and Policy.actor (what run_episode calls) per call, against the")
-    print("env's own step time in (a) (its steps per second inverted, resets included):")
+    print("\nWhat acting adds to a step: Policy.act and Policy.actor (how run_episode's C++ loop acts) per call, against")
+    print("the env's own step time in (a) (its steps per second inverted, resets included):")
     print(f"{'env':<17} | {'step us':>8} | {'act us':>7} {'share':>6} | {'actor us':>8} {'share':>6}")
     for case in cases:
         act_us, actor_us = results[case.env_id]["acting_us"]
