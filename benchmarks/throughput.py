@@ -1,6 +1,6 @@
 """Env steps per second: the bare simulator beside treevo's evaluation backends, and the CMA-ES share.
 
-    python benchmarks/throughput.py [--repeats 3] [--nodes 7] [--workers 2] [--no-ray]
+    python benchmarks/throughput.py [--repeats 5] [--nodes 7] [--workers 2] [--no-ray]
 
 For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
 leaf, popsize, episodes per individual and
@@ -333,7 +333,7 @@ def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], arg
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", nargs="+", default=list(ENVS), choices=list(ENVS))
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--nodes", type=int, default=7, help="tree size of the population (odd)")
     parser.add_argument("--workers", type=int, default=2, help="workers for (c) and (d)")
     parser.add_argument("--popsize", type=int, default=None, help="individuals (default: the config's)")
