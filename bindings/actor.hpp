@@ -18,6 +18,23 @@ namespace treevo::bindings {
 
 namespace py = pybind11;
 
+// The action for one observation: an int for a discrete space; for a box, a
+// float64 array: `*reusable` again while nothing else holds it, else a new one.
+template <class Array>
+py::object act_on(Policy& policy, const Array& obs, py::array_t<double>* reusable = nullptr) {
+  check_observation(obs, policy.tree().inputs());
+  if (policy.action_space().is_discrete()) return py::int_(policy.act_discrete(obs.data()));
+  const int outputs = policy.action_space().tree_outputs();
+  if (reusable == nullptr) {
+    py::array_t<double> action(outputs);
+    policy.act_box(obs.data(), action.mutable_data());
+    return action;
+  }
+  if (reusable->ref_count() > 1) *reusable = py::array_t<double>(outputs);
+  policy.act_box(obs.data(), reusable->mutable_data());
+  return *reusable;
+}
+
 class Actor {
  public:
   explicit Actor(std::shared_ptr<Policy> policy) : policy_(std::move(policy)) {
@@ -36,13 +53,7 @@ class Actor {
 
  private:
   py::object act(const py::array& obs) {
-    return with_observation(obs, [this](const auto& array) -> py::object {
-      check_observation(array, policy_->tree().inputs());
-      if (policy_->action_space().is_discrete()) return py::int_(policy_->act_discrete(array.data()));
-      if (action_.ref_count() > 1) action_ = py::array_t<double>(action_.size());
-      policy_->act_box(array.data(), action_.mutable_data());
-      return action_;
-    });
+    return with_observation(obs, [this](const auto& array) { return act_on(*policy_, array, &action_); });
   }
 
   std::shared_ptr<Policy> policy_;

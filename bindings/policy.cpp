@@ -17,19 +17,6 @@ namespace treevo::bindings {
 namespace py = pybind11;
 using namespace pybind11::literals;
 
-namespace {
-
-template <class Array>
-py::object act(Policy& p, const Array& obs) {
-  check_observation(obs, p.tree().inputs());
-  if (p.action_space().is_discrete()) return py::int_(p.act_discrete(obs.data()));
-  py::array_t<double> action(p.action_space().tree_outputs());
-  p.act_box(obs.data(), action.mutable_data());
-  return action;
-}
-
-}  // namespace
-
 void init_policy(py::module_& m) {
   py::class_<Policy, std::shared_ptr<Policy>> cls(m, "Policy", R"doc(
 A tree together with the action space it acts in (the content of a policy
@@ -41,7 +28,7 @@ file). The tree is shared, not copied: setting its weights changes the policy.
   cls.def_property_readonly("action_space", &Policy::action_space);
   cls.def_property_readonly("env_id", &Policy::env_id);
   cls.def_property_readonly("observation_dim", [](const Policy& p) { return p.tree().inputs(); });
-  def_observation_method(cls, "act", [](Policy& p, const auto& obs) { return act(p, obs); },
+  def_observation_method(cls, "act", [](Policy& p, const auto& obs) { return act_on(p, obs); },
                          "The action for one observation: an int (discrete) or a float64 array (box).");
   cls.def(
       "actor",

@@ -62,12 +62,11 @@ class Summary:
     nodes: int
 
 
-def _functions(node: dict[str, Any]) -> tuple[set[str], set[str]]:
-    """The function kinds of a tree description's leaves and of its splits."""
+def _leaf_functions(node: dict[str, Any]) -> set[str]:
+    """The function kinds of a tree description's leaves."""
     if "left" not in node:
-        return {node["function"]}, set()
-    (left_leaves, left_splits), (right_leaves, right_splits) = _functions(node["left"]), _functions(node["right"])
-    return left_leaves | right_leaves, {node["function"]} | left_splits | right_splits
+        return {node["function"]}
+    return _leaf_functions(node["left"]) | _leaf_functions(node["right"])
 
 
 def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
@@ -85,8 +84,8 @@ def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     if (tree.inputs, tree.outputs) != (inputs, outputs):
         raise ConfigError(problem + f"has a tree of {tree.inputs} inputs and {tree.outputs} outputs, "
                                     f"{config.env.id} needs {inputs} and {outputs}")
-    leaves, splits = _functions(tree.to_dict())
-    if leaves != {config.tree.leaf} or not splits <= {config.tree.split}:
+    leaves = _leaf_functions(tree.to_dict())  # splits need no check: only linear splits exist
+    if leaves != {config.tree.leaf}:
         raise ConfigError(problem + f"has {'/'.join(sorted(leaves))} leaves, the config says tree.leaf = "
                                     f"{config.tree.leaf!r}")
     if tree.num_nodes > config.growth.max_nodes:
