@@ -3,9 +3,11 @@
     python benchmarks/throughput.py [--repeats 5] [--nodes 7] [--workers 2] [--no-ray]
 
 For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
-leaf, popsize, episodes per individual and
-max_steps (configs/*.toml), one population of random weights at --nodes nodes
-and one list of episode seeds is measured as
+leaf, popsize, episodes per individual and max_steps (configs/*.toml), one
+population of random weights at --nodes nodes (as early in a run) and one list
+of episode seeds is measured; "CartPole-v1 late" is CartPole with a
+population around weights that balance (as late in a run: episodes of up to
+500 steps instead of tens, so a generation lasts ten times longer). Each as
 
   (a) raw: `env.unwrapped.step` in a plain loop (Gymnasium's reset with the
       same seeds, stop at termination, sum the rewards), with actions from a
@@ -19,12 +21,16 @@ and one list of episode seeds is measured as
   (c) process: ProcessEvaluator with --workers persistent workers;
   (d) ray: RayEvaluator with --workers actors on a local Ray of --workers CPUs;
 
-one env at a time, the five interleaved within each repeat (a, a2, b, c, d,
-a, ...) so that a change of machine load hits them alike. A measurement
-repeats the generation until --min-seconds have passed. Printed: medians of
-steps/s over repeats and the medians of the per-repeat ratios b/a, c/a, d/a,
-a2/a (the machine's own parallel speed-up) and c/a2 (the pool's share of
-it). Goals (issue #5): b/a >= 0.90, c/a >= 1.8 with 2 workers.
+one env at a time, (a), (a2), (b) and (c) interleaved within each repeat
+(a, a2, b, c, a, ...) so that a change of machine load hits them alike, with
+Ray not running: its idle processes take CPU (about 0.08 of a core here),
+which would slow the two-process modes most. Then, with Ray started, (d)
+interleaved with (a) again ("raw_ray"), and d/a is taken against that. A
+measurement repeats the generation until --min-seconds have passed.
+Printed: medians of steps/s over repeats and the medians of the per-repeat
+ratios b/a, c/a, d/a, a2/a (the machine's own parallel speed-up) and c/a2
+(the pool's share of it). Goals (issue #5): b/a >= 0.90, c/a >= 1.8 with 2
+workers.
 
 Then the share of a generation's time spent in CMA-ES ask/tell
 (treevo.optimizers.make_optimizer at the config's popsize) at every tree size
@@ -59,8 +65,14 @@ from treevo.evaluation import EpisodeSettings, Evaluator, ProcessEvaluator, Seri
 from treevo.optimizers import _cma_options, make_optimizer
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
-ENVS = {"LunarLander-v3": "lunar_lander.toml", "BipedalWalker-v3": "bipedal_walker.toml",
-        "CartPole-v1": "cartpole.toml"}
+# name -> (env id, config, population). "random": uniform random weights, as
+# early in a run. "late": around a policy that balances, as late in a run,
+# where CartPole's episodes last 500 steps instead of tens.
+CASES = {"LunarLander-v3": ("LunarLander-v3", "lunar_lander.toml", "random"),
+         "BipedalWalker-v3": ("BipedalWalker-v3", "bipedal_walker.toml", "random"),
+         "CartPole-v1": ("CartPole-v1", "cartpole.toml", "random"),
+         "CartPole-v1 late": ("CartPole-v1", "cartpole.toml", "late")}
+LATE_SPREAD = 0.05  # the late population's spread around the balancing weights
 SIZES = (1, 3, 5, 7, 9, 11, 13, 15)
 
 
@@ -68,6 +80,7 @@ SIZES = (1, 3, 5, 7, 9, 11, 13, 15)
 class Case:
     """One environment's benchmark population, and the actions its policies take."""
 
+    name: str  # a key of CASES
     env_id: str
     env: object  # the env the actions were recorded on; (a) replays them on it
     settings: EpisodeSettings
@@ -104,18 +117,35 @@ def record(env, policy: treevo.Policy, seed: int, max_steps: int) -> tuple[list,
     return actions, ret
 
 
-def make_case(env_id: str, nodes: int, episodes: int | None, popsize: int | None) -> Case:
-    config = load_config(CONFIGS / ENVS[env_id])
+def balancing_weights(env, policy: treevo.Policy, seeds: list[int], max_steps: int) -> np.ndarray:
+    """Random search (the thesis' RWG) for weights that last `max_steps` on every seed."""
+    rng = np.random.default_rng(2)
+    for _ in range(100_000):
+        weights = rng.uniform(-1, 1, policy.tree.num_weights)
+        policy.tree.set_weights(weights)
+        if all(len(record(env, policy, s, max_steps)[0]) == max_steps for s in seeds):
+            return weights
+    sys.exit(f"{env.spec.id}: no balancing weights in 100 000 random draws")
+
+
+def make_case(name: str, nodes: int, episodes: int | None, popsize: int | None) -> Case:
+    env_id, config_file, kind = CASES[name]
+    config = load_config(CONFIGS / config_file)
     env = make_env(env_id)
     space = env.action_space
     outputs = int(space.n) if hasattr(space, "n") else int(np.prod(space.shape))
     tree = grown_tree(int(np.prod(env.observation_space.shape)), outputs, config.tree.leaf, config.tree.split, nodes)
     popsize = popsize or config.optimizer.popsize
-    population = np.random.default_rng(1).uniform(-1, 1, (popsize, tree.num_weights))
     seeds = generation_seeds(0, 0, episodes or config.env.episodes)
     settings = EpisodeSettings(env_id, config.env.max_steps)
     max_steps = episode_limit(env, config.env.max_steps)
     policy = treevo.Policy(tree, space)
+    rng = np.random.default_rng(1)
+    if kind == "late":
+        center = balancing_weights(env, policy, seeds, max_steps)
+        population = center + LATE_SPREAD * rng.standard_normal((popsize, tree.num_weights))
+    else:
+        population = rng.uniform(-1, 1, (popsize, tree.num_weights))
     actions, returns = [], []
     for weights in population:
         tree.set_weights(weights)
@@ -123,7 +153,8 @@ def make_case(env_id: str, nodes: int, episodes: int | None, popsize: int | None
         actions.append([a for a, _ in episodes_])
         returns.append([r for _, r in episodes_])
     steps = sum(len(a) for per_seed in actions for a in per_seed)
-    return Case(env_id, env, settings, tree, population, seeds, config.optimizer.popsize, actions, returns, steps)
+    return Case(name, env_id, env, settings, tree, population, seeds, config.optimizer.popsize, actions, returns,
+                steps)
 
 
 def raw_generation(case: Case) -> int:
@@ -150,8 +181,8 @@ def raw_generation(case: Case) -> int:
     return steps
 
 
-def _parallel_raw_main(conn: Connection, env_id: str, nodes: int, episodes: int | None, popsize: int | None) -> None:
-    case = make_case(env_id, nodes, episodes, popsize)  # the same population: make_case is deterministic
+def _parallel_raw_main(conn: Connection, name: str, nodes: int, episodes: int | None, popsize: int | None) -> None:
+    case = make_case(name, nodes, episodes, popsize)  # the same population: make_case is deterministic
     conn.send(case.steps)
     while (min_seconds := conn.recv()) is not None:
         conn.send(timed(lambda: raw_generation(case), min_seconds)[0])
@@ -166,12 +197,12 @@ class ParallelRaw:
         for _ in range(args.workers):
             conn, child = context.Pipe()
             process = context.Process(target=_parallel_raw_main, daemon=True,
-                                      args=(child, case.env_id, args.nodes, args.episodes, args.popsize))
+                                      args=(child, case.name, args.nodes, args.episodes, args.popsize))
             process.start()
             self._conns.append(conn)
             self._processes.append(process)
         if any(conn.recv() != case.steps for conn in self._conns):
-            sys.exit(f"{case.env_id}: the parallel raw processes recorded other episodes")
+            sys.exit(f"{case.name}: the parallel raw processes recorded other episodes")
 
     def timed(self, min_seconds: float) -> tuple[float, float]:
         """Total steps per second of all the processes, started together."""
@@ -201,45 +232,60 @@ def check_same_episodes(case: Case, results) -> None:
     """The replayed table and the evaluators must simulate the same episodes."""
     expected = np.array([np.mean(r) for r in case.returns])
     if int(results.steps.sum()) != case.steps or not np.array_equal(results.fitness, expected):
-        sys.exit(f"{case.env_id}: the evaluator's episodes differ from the recorded ones")
+        sys.exit(f"{case.name}: the evaluator's episodes differ from the recorded ones")
+
+
+def repeated(runs: dict, repeats: int) -> dict[str, list[float]]:
+    """steps/s and s/generation ("MODE_s") per mode, one entry per repeat, the modes interleaved."""
+    out: dict[str, list[float]] = {}
+    for _ in range(repeats):
+        for mode, run in runs.items():
+            rate, per_generation = run()
+            out.setdefault(mode, []).append(rate)
+            out.setdefault(mode + "_s", []).append(per_generation)
+    return out
+
+
+def evaluator_run(case: Case, ev: Evaluator, min_seconds: float):
+    ev.set_tree(case.tree)
+    check_same_episodes(case, ev.evaluate(case.population, case.seeds))  # also warms up the workers
+    return lambda: timed(lambda: int(ev.evaluate(case.population, case.seeds).steps.sum()), min_seconds)
+
+
+def raw_run(case: Case, min_seconds: float):
+    return lambda: timed(lambda: raw_generation(case), min_seconds)
 
 
 def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
-    """steps/s and s/generation ("MODE_s") per mode for one env, one list entry per repeat.
-
-    One env at a time: each backend holds --workers CPUs while it exists, and a
-    second Ray evaluator on the same CPUs would wait for them.
-    """
+    """(a), (a2), (b), (c) for one env, with Ray not running: its idle processes take
+    CPU (about 0.08 of a core here), which would slow the two-process modes most."""
     evaluators: dict[str, Evaluator] = {}
     parallel_raw = ParallelRaw(case, args)
     try:
         evaluators["serial"] = SerialEvaluator(case.settings)
         evaluators["process"] = ProcessEvaluator(case.settings, args.workers)
-        if not args.no_ray:
-            from treevo.ray_backend import RayEvaluator
-
-            evaluators["ray"] = RayEvaluator(case.settings, args.workers)
-        for ev in evaluators.values():
-            ev.set_tree(case.tree)
-            check_same_episodes(case, ev.evaluate(case.population, case.seeds))  # also warms up the workers
-        runs = {"raw": lambda: timed(lambda: raw_generation(case), args.min_seconds),
-                "raw2": lambda: parallel_raw.timed(args.min_seconds)}
-        for mode, ev in evaluators.items():
-            runs[mode] = lambda ev=ev: timed(lambda: int(ev.evaluate(case.population, case.seeds).steps.sum()),
-                                             args.min_seconds)
-        out: dict[str, list[float]] = {}
-        for _ in range(args.repeats):
-            for mode, run in runs.items():
-                rate, per_generation = run()
-                out.setdefault(mode, []).append(rate)
-                out.setdefault(mode + "_s", []).append(per_generation)
+        runs = {"raw": raw_run(case, args.min_seconds), "raw2": lambda: parallel_raw.timed(args.min_seconds)}
+        runs.update({mode: evaluator_run(case, ev, args.min_seconds) for mode, ev in evaluators.items()})
+        out = repeated(runs, args.repeats)
         out["acting_us"] = list(acting_us(case))
         return out
     finally:
         for ev in evaluators.values():
             ev.close()
         parallel_raw.close()
-        case.env.close()
+
+
+def measure_ray(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
+    """(d) for one env, interleaved with (a) measured again while Ray runs ("raw_ray"): d/a is
+    their ratio, so Ray's own idle CPU is charged to Ray alone."""
+    from treevo.ray_backend import RayEvaluator
+
+    ev = RayEvaluator(case.settings, args.workers)
+    try:
+        return repeated({"raw_ray": raw_run(case, args.min_seconds), "ray": evaluator_run(case, ev, args.min_seconds)},
+                        args.repeats)
+    finally:
+        ev.close()
 
 
 def acting_us(case: Case, calls: int = 20_000, repeats: int = 5) -> tuple[float, float]:
@@ -258,9 +304,9 @@ def print_acting_costs(cases: list[Case], results: dict[str, dict[str, list[floa
     print("the env's own step time in (a) (its steps per second inverted, resets included):")
     print(f"{'env':<17} | {'step us':>8} | {'act us':>7} {'share':>6} | {'actor us':>8} {'share':>6}")
     for case in cases:
-        act_us, actor_us = results[case.env_id]["acting_us"]
-        step_us = 1e6 / statistics.median(results[case.env_id]["raw"])
-        print(f"{case.env_id:<17} | {step_us:>8.2f} | {act_us:>7.3f} {100 * act_us / step_us:>5.1f}% | "
+        act_us, actor_us = results[case.name]["acting_us"]
+        step_us = 1e6 / statistics.median(results[case.name]["raw"])
+        print(f"{case.name:<17} | {step_us:>8.2f} | {act_us:>7.3f} {100 * act_us / step_us:>5.1f}% | "
               f"{actor_us:>8.3f} {100 * actor_us / step_us:>5.1f}%")
 
 
@@ -315,7 +361,7 @@ def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], arg
     for case in cases:
         if case.env_id == "CartPole-v1":  # at most 115 weights and generations of milliseconds
             continue
-        gen = {mode: statistics.median(results[case.env_id][mode + "_s"]) for mode in ("serial", "process")}
+        gen = {mode: statistics.median(results[case.name][mode + "_s"]) for mode in ("serial", "process")}
         dims = [weights_at(case.env_id, nodes) for nodes in SIZES]
         timings = cma_timings(dims, case.popsize, args.cma_generations)
         print(f"\n{case.env_id}: popsize {case.popsize}; generation {gen['serial'] * 1e3:.0f} ms serial, "
@@ -332,7 +378,8 @@ def cma_share(cases: list[Case], results: dict[str, dict[str, list[float]]], arg
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--envs", nargs="+", default=list(ENVS), choices=list(ENVS))
+    parser.add_argument("--envs", nargs="+", default=list(CASES), choices=list(CASES), metavar="CASE",
+                        help=f"cases to measure, of {list(CASES)} (default: all)")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--nodes", type=int, default=7, help="tree size of the population (odd)")
     parser.add_argument("--workers", type=int, default=2, help="workers for (c) and (d)")
@@ -346,25 +393,32 @@ def main() -> None:
     print(f"treevo, Python {platform.python_version()}, numpy {np.__version__}, cma {cma.__version__}, "
           f"{platform.machine()}, {os.cpu_count()} CPUs, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     cases, results = [], {}
-    ray_started = False
-    if not args.no_ray:
-        from treevo.ray_backend import init_ray
-
-        ray_started = init_ray(args.workers)  # once: starting Ray takes seconds
     try:
-        for env_id in args.envs:
+        for name in args.envs:
             started = time.perf_counter()
-            case = make_case(env_id, args.nodes, args.episodes, args.popsize)
+            case = make_case(name, args.nodes, args.episodes, args.popsize)
             cases.append(case)
-            results[env_id] = measure(case, args)
-            print(f"  {env_id}: {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
-    finally:
-        if ray_started:
-            import ray
+            results[name] = measure(case, args)
+            print(f"  {name}: {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
+        if not args.no_ray:
+            from treevo.ray_backend import init_ray
 
-            ray.shutdown()
-    modes = ["raw", "raw2", "serial", "process"] + ([] if args.no_ray else ["ray"])
-    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "d/a": ("ray", "raw"), "a2/a": ("raw2", "raw"),
+            ray_started = init_ray(args.workers)  # once for all envs: starting Ray takes seconds
+            try:
+                for case in cases:
+                    started = time.perf_counter()
+                    results[case.name].update(measure_ray(case, args))
+                    print(f"  {case.name}, ray: {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
+            finally:
+                if ray_started:
+                    import ray
+
+                    ray.shutdown()
+    finally:
+        for case in cases:
+            case.env.close()
+    modes = ["raw", "raw2", "serial", "process"] + ([] if args.no_ray else ["ray", "raw_ray"])
+    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "d/a": ("ray", "raw_ray"), "a2/a": ("raw2", "raw"),
               "c/a2": ("process", "raw2")}
     ratios = {name: pair for name, pair in ratios.items() if pair[0] in modes}
     print(f"\nenv steps per second, medians of {args.repeats} repeats; tree of {args.nodes} nodes; "
@@ -374,12 +428,12 @@ def main() -> None:
     print(header)
     print("-" * len(header))
     for case in cases:
-        r = results[case.env_id]
+        r = results[case.name]
         rates = " ".join(f"{statistics.median(r[m]):>8.0f}" for m in modes)
         shown = " ".join(f"{statistics.median(np.array(r[top]) / np.array(r[bottom])):>5.2f}"
                          for top, bottom in ratios.values())
         shape = f"{len(case.population)}x{len(case.seeds)}"
-        print(f"{case.env_id:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
+        print(f"{case.name:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
     print("\ngoals: b/a >= 0.90, c/a >= 1.8; a2/a is the most any pool of that many workers can reach here")
     print_acting_costs(cases, results)
     if any(c.env_id != "CartPole-v1" for c in cases):

@@ -56,6 +56,11 @@ def mean_return(returns: list[float] | np.ndarray) -> float:
     return float(np.mean(returns))
 
 
+def episode_results(returns: np.ndarray, lengths: np.ndarray) -> Results:
+    """Results from per-episode (individual, seed) returns and lengths, as the serial backend computes them."""
+    return Results(np.array([mean_return(row) for row in returns]), lengths.sum(axis=1))
+
+
 class _Rollouts:
     """An environment and a tree in one process, evaluating weight vectors."""
 
@@ -155,6 +160,16 @@ def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter
         conn.send(_take_episodes(rollouts, claimed, current, slot, *payload))
 
 
+def episode_name(task: int, seeds: list[int]) -> str:
+    """Task ``t`` of a generation is individual ``t // len(seeds)`` on seed ``t % len(seeds)``."""
+    return f"the episode of individual {task // len(seeds)} on seed {seeds[task % len(seeds)]}"
+
+
+def episode_error(task: int, seeds: list[int]) -> str:
+    """What a worker reports when an episode raised (call it in the handler): the episode and the traceback."""
+    return f"{episode_name(task, seeds)} raised:\n{traceback.format_exc()}"
+
+
 def _take_episodes(rollouts: _Rollouts, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
                    seeds: list[int], tasks: range | list[int]) -> tuple[str, Any]:
     """Episodes from the shared counter until none are left; the message for the parent."""
@@ -165,7 +180,7 @@ def _take_episodes(rollouts: _Rollouts, claimed: np.ndarray, current: np.ndarray
             t = current[slot] = tasks[i]
             results.append((t, *rollouts.episode(population[t // k], seeds[t % k])))
     except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
-        return "error", f"the episode of individual {t // k} on seed {seeds[t % k]} raised:\n{traceback.format_exc()}"
+        return "error", episode_error(t, seeds)
     finally:
         current[slot] = -1
     return "results", results
@@ -250,8 +265,7 @@ class ProcessEvaluator:
         while tasks:
             reported = self._round(population, list(seeds), tasks, returns, lengths, failures)
             tasks = [t for t in tasks if t not in reported]
-        fitness = np.array([mean_return(row) for row in returns])
-        return Results(fitness, lengths.sum(axis=1))
+        return episode_results(returns, lengths)
 
     def _round(self, population: np.ndarray, seeds: list[int], tasks: range | list[int], returns: np.ndarray,
                lengths: np.ndarray, failures: Counter[int]) -> set[int]:
@@ -303,8 +317,7 @@ class ProcessEvaluator:
         episode = int(self._current[worker.slot])
         failures[episode] += 1
         if failures[episode] >= MAX_ATTEMPTS:
-            what = (f"the episode of individual {episode // len(seeds)} on seed {seeds[episode % len(seeds)]} took "
-                    f"down {MAX_ATTEMPTS} workers" if episode >= 0 else
+            what = (f"{episode_name(episode, seeds)} took down {MAX_ATTEMPTS} workers" if episode >= 0 else
                     f"{MAX_ATTEMPTS} workers died before they took an episode")
             self.close()
             raise EvaluationError(f"{self._settings.env_id}: {what} (the last exited with code "

@@ -2,10 +2,14 @@
 
 Each actor is a `_Rollouts` (an environment and a tree) that lives for the
 whole run. The driver sends it the tree's structure only when the structure
-changed since that actor last saw it (tracked by a version number), then
-(weights, seeds) per individual; results come back by individual index, so
-they do not depend on which actor ran what, and the fitness values equal the
-serial backend's.
+changed since that actor last saw it (tracked by a version number). Per
+generation every call carries the population and the seeds (past 100 KiB,
+Ray's object store holds them, once), and the episodes (individual × seed, as in the process pool) go out in chunks:
+large first, shrinking toward the end so that the actors finish together,
+never shorter than what pays for a call's fixed cost (from the episode
+time measured on the generation before). Results come back by episode, so
+they do not depend on which actor ran what, and the fitness values equal
+the serial backend's.
 
 Import this module only when the Ray backend is asked for: it needs the
 optional `ray` package (`pip install .[ray]`).
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 import logging
 import os
+import time
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,15 +36,41 @@ except ModuleNotFoundError as e:  # pragma: no cover - exercised only without ra
     ) from e
 
 from ._core import Tree
-from .evaluation import EpisodeSettings, EvaluationError, Results, _Rollouts
+from .evaluation import EpisodeSettings, EvaluationError, Results, _Rollouts, episode_error, episode_name, episode_results
 
-# Individuals queued on one actor at a time. Two hide the driver round trip
-# (the next individual is already there when one finishes) while keeping the
-# balance dynamic: a slow actor holds at most one individual back.
+# Chunks queued on one actor at a time: two hide the driver round trip (the
+# next chunk is already there when one finishes).
 IN_FLIGHT_PER_ACTOR = 2
-# An individual whose evaluation has taken down this many actors is not a
-# flaky machine but a failure to report (e.g. the env cannot be built there).
+# What one Ray call costs, in seconds: about 2 ms here, driver and actor
+# together (0.8 ms of the driver's CPU to submit one, a 1.3-2 ms round trip,
+# on a 2-vCPU VM), when one CartPole episode runs 0.3 ms.
+CALL_SECONDS = 0.002
+# Ray's own limit for arguments sent with the call (max_direct_call_object_size).
+INLINE_BYTES = 100 * 1024
+# An episode whose evaluation has taken down this many actors is not a flaky
+# machine but a failure to report (e.g. the env cannot be built there).
 MAX_ATTEMPTS = 3
+
+
+def min_chunk(episode_seconds: float, episodes: int, actors: int) -> int:
+    """The fewest episodes worth a call. Chunks of T seconds cost a generation of
+    W seconds' work about CALL_SECONDS * W / (T * actors) in calls and T / 2 at
+    its end, waiting for the last chunk: least at T = sqrt(2 * CALL_SECONDS * W / actors).
+    1 before any episode was timed (``episode_seconds == 0``)."""
+    if episode_seconds <= 0:
+        return 1
+    best = np.sqrt(2 * CALL_SECONDS * episode_seconds * episodes / actors)
+    return max(1, round(best / episode_seconds))
+
+
+def chunk_size(remaining: int, slots: int, fair_share: int, smallest: int) -> int:
+    """Episodes in the next chunk, with `remaining` not yet handed out and
+    `slots` calls in flight at once over all actors: guided self-scheduling
+    (half of an even share of what remains, so chunks shrink toward the end),
+    at least `smallest`, at most `fair_share` (an actor's even share of the
+    generation) and never more than remain."""
+    guided = -(-remaining // (2 * slots))
+    return max(1, min(remaining, fair_share, max(smallest, guided)))
 
 
 def init_ray(workers: int = 0, address: str = "") -> bool:
@@ -70,15 +101,25 @@ class _RolloutActor:
         self._rollouts = _Rollouts(settings)
         self._version = -1
 
-    def evaluate(
-        self, index: int, weights: np.ndarray, seeds: list[int], version: int, spec: dict[str, Any] | None
-    ) -> tuple[int, float, int]:
+    def run(self, work: tuple[np.ndarray, list[int]], tasks: range, version: int,
+            spec: dict[str, Any] | None) -> tuple[str, Any, float]:
+        """Episodes `tasks` of the generation `work` (population, seeds):
+        ("results", [(task, return, steps)], seconds) or ("error", message, 0)."""
         if spec is not None:
             self._rollouts.set_structure(spec)
             self._version = version
         if self._version != version:  # the driver's bookkeeping is wrong: never evaluate on a stale tree
             raise RuntimeError(f"actor holds tree version {self._version}, asked for {version} without its structure")
-        return (index, *self._rollouts.evaluate(weights, seeds))
+        population, seeds = work
+        k = len(seeds)
+        started = time.perf_counter()
+        results = []
+        for t in tasks:
+            try:
+                results.append((t, *self._rollouts.episode(population[t // k], seeds[t % k])))
+            except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
+                return "error", episode_error(t, seeds), 0.0
+        return "results", results, time.perf_counter() - started
 
     def pid(self) -> int:
         return os.getpid()
@@ -86,7 +127,7 @@ class _RolloutActor:
 
 # One CPU per actor, so Ray spreads them over cores and machines; no restarts
 # by Ray itself: a dead actor is replaced by RayEvaluator, which knows which
-# individuals it held.
+# episodes it held.
 _RemoteRolloutActor = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(_RolloutActor)
 
 
@@ -94,11 +135,11 @@ _RemoteRolloutActor = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)
 class _Actor:
     handle: Any
     version: int = -1  # structure version sent to this actor (-1: none yet)
-    in_flight: dict[Any, int] = field(default_factory=dict)  # ObjectRef -> individual index
+    in_flight: dict[Any, range] = field(default_factory=dict)  # ObjectRef -> its episodes, in the order sent
 
 
 class RayEvaluator:
-    """Persistent Ray actors, one per worker, individuals handed to whichever has room.
+    """Persistent Ray actors, one per worker, chunks of episodes handed to whichever has room.
 
     ``address == ""`` starts a private local Ray with ``workers`` CPUs (one per
     core when 0) and shuts it down on close(); otherwise it connects to the
@@ -107,8 +148,9 @@ class RayEvaluator:
     process, that connection is used as it is (and left open on close()).
     ``workers == 0`` means one actor per CPU of the cluster.
 
-    An actor that dies is replaced and its individuals evaluated again, so no
-    generation is lost.
+    An actor that dies is replaced and its episodes run again, so no
+    generation is lost. An exception in an episode is raised here as an
+    EvaluationError with the actor's traceback.
     """
 
     def __init__(self, settings: EpisodeSettings, workers: int = 0, address: str = "") -> None:
@@ -122,7 +164,9 @@ class RayEvaluator:
         self._actors = [self._new_actor() for _ in range(count)]
         self._spec_ref: Any = None
         self._version = 0
+        self._episode_seconds = 0.0  # mean over the last generation; 0: not measured yet
         self.restarts = 0
+        self.calls = 0  # chunks sent, over the evaluator's life
 
     def _new_actor(self) -> _Actor:
         return _Actor(_RemoteRolloutActor.remote(self._settings))
@@ -137,17 +181,18 @@ class RayEvaluator:
         self._spec_ref = ray.put(tree.to_dict())
         self._version += 1
 
-    def _submit(self, actor: _Actor, index: int, weights: np.ndarray, seeds: list[int]) -> None:
+    def _submit(self, actor: _Actor, work: Any, tasks: range) -> None:
         spec = self._spec_ref if actor.version != self._version else None
-        ref = actor.handle.evaluate.remote(index, weights, seeds, self._version, spec)
+        ref = actor.handle.run.remote(work, tasks, self._version, spec)
         actor.version = self._version  # calls from one caller run in order: later ones see this structure
-        actor.in_flight[ref] = index
+        actor.in_flight[ref] = tasks
+        self.calls += 1
 
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
         if self._spec_ref is None:
             raise RuntimeError("set_tree before evaluate")
         try:
-            return self._evaluate(population, seeds)
+            return self._evaluate(np.ascontiguousarray(population, dtype=np.float64), list(seeds))
         except BaseException:
             # Calls still in flight belong to this failed generation: forget them, so
             # that the next generation never collects their results. (An actor runs
@@ -157,37 +202,61 @@ class RayEvaluator:
             raise
 
     def _evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
-        n = len(population)
-        fitness = np.empty(n)
-        steps = np.zeros(n, dtype=np.int64)
-        pending = list(range(n - 1, -1, -1))  # popped from the end: individual 0 first
-        attempts = [0] * n
-        done = 0
-        while done < n:
-            for actor in self._actors:
-                while pending and len(actor.in_flight) < IN_FLIGHT_PER_ACTOR:
-                    i = pending.pop()
-                    self._submit(actor, i, population[i], seeds)
+        n, k = len(population), len(seeds)
+        total = n * k
+        returns = np.empty((n, k))
+        lengths = np.zeros((n, k), dtype=np.int64)
+        # Small enough to travel with each call, as Ray would send it; larger, it
+        # goes into the object store once, not once per call as Ray would put it.
+        work: Any = (population, seeds)
+        if population.nbytes > INLINE_BYTES:
+            work = ray.put(work)
+        actors = len(self._actors)
+        fair_share = -(-total // actors)
+        smallest = min_chunk(self._episode_seconds, total, actors)
+        handed_out = 0
+        redo: list[int] = []  # episodes of dead actors, run again one per call
+        attempts = [0] * total  # actors that died running the episode alone in a call
+        done, busy = 0, 0.0
+        while done < total:
+            for _ in range(IN_FLIGHT_PER_ACTOR):  # round-robin: a first chunk for every actor, then a second
+                for actor in self._actors:
+                    if len(actor.in_flight) >= IN_FLIGHT_PER_ACTOR or not (redo or handed_out < total):
+                        continue
+                    if redo:
+                        t = redo.pop()
+                        self._submit(actor, work, range(t, t + 1))
+                    else:
+                        size = chunk_size(total - handed_out, actors * IN_FLIGHT_PER_ACTOR, fair_share, smallest)
+                        self._submit(actor, work, range(handed_out, handed_out + size))
+                        handed_out += size
             owner = {ref: actor for actor in self._actors for ref in actor.in_flight}
             [ref], _ = ray.wait(list(owner), num_returns=1)
             actor = owner[ref]
-            index = actor.in_flight.pop(ref)
             try:
-                _, f, s = ray.get(ref)
+                kind, payload, seconds = ray.get(ref)
             except (RayActorError, ActorUnavailableError) as e:
-                # Died (or its node did): everything it held is redone on a fresh actor.
-                lost = [index, *actor.in_flight.values()]
-                for i in lost:
-                    attempts[i] += 1
-                    if attempts[i] >= MAX_ATTEMPTS:
-                        raise EvaluationError(f"{self._settings.env_id}: individual {i}: {MAX_ATTEMPTS} actors died "
-                                              f"evaluating it; the last one: {e}") from e
-                pending.extend(sorted(lost, reverse=True))  # redone first
-                self._replace(actor)
+                # Died (or its node did): everything it held is redone, one episode
+                # per call, so that an episode that kills its actor is found out.
+                # An actor runs its calls in order: the first one sent was running.
+                running, *queued = actor.in_flight.values()
+                self._replace(actor)  # first: the evaluator stays whole if this raises
+                if len(running) == 1:
+                    attempts[running[0]] += 1
+                    if attempts[running[0]] >= MAX_ATTEMPTS:
+                        raise EvaluationError(f"{self._settings.env_id}: {episode_name(running[0], seeds)} took "
+                                              f"down {MAX_ATTEMPTS} actors; the last one: {e}") from e
+                redo.extend(sorted((t for chunk in (running, *queued) for t in chunk), reverse=True))  # lowest first
                 continue
-            fitness[index], steps[index] = f, s
-            done += 1
-        return Results(fitness, steps)
+            actor.in_flight.pop(ref)
+            if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
+                raise EvaluationError(f"{self._settings.env_id}: {payload}")
+            for t, ret, steps in payload:
+                returns.flat[t], lengths.flat[t] = ret, steps
+            done += len(payload)
+            busy += seconds
+        self._episode_seconds = busy / total
+        return episode_results(returns, lengths)
 
     def _replace(self, actor: _Actor) -> None:
         ray.kill(actor.handle, no_restart=True)  # in case it is only unreachable, not dead

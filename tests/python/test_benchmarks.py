@@ -9,16 +9,21 @@ from pathlib import Path
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
-def test_throughput_prints_every_ratio_for_every_env():
+def test_throughput_prints_every_ratio_for_every_case():
+    cases = ("CartPole-v1", "CartPole-v1 late", "LunarLander-v3")
     result = subprocess.run(
-        [sys.executable, str(BENCHMARKS / "throughput.py"), "--envs", "CartPole-v1", "LunarLander-v3",
-         "--popsize", "3", "--episodes", "1", "--repeats", "1", "--min-seconds", "0.01", "--cma-generations", "2",
-         "--no-ray"], capture_output=True, text=True, timeout=600)
+        [sys.executable, str(BENCHMARKS / "throughput.py"), "--envs", *cases,
+         "--popsize", "3", "--episodes", "1", "--repeats", "1", "--min-seconds", "0.01", "--cma-generations", "2"],
+        capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
-    assert re.search(r"\|\s+b/a\s+c/a\s+a2/a\s+c/a2\n", result.stdout), result.stdout
-    for env_id in ("CartPole-v1", "LunarLander-v3"):
-        row = re.search(rf"^{env_id}\s+3x1\s+\d+ \|((?:\s+\d+){{4}}) \|((?:\s+[\d.]+){{4}})$", result.stdout, re.M)
-        assert row, f"no throughput row for {env_id}:\n{result.stdout}"
+    assert re.search(r"\|\s+b/a\s+c/a\s+d/a\s+a2/a\s+c/a2\n", result.stdout), result.stdout
+    for case in cases:
+        row = re.search(rf"^{re.escape(case)}\s+3x1\s+\d+ \|((?:\s+\d+){{6}}) \|((?:\s+[\d.]+){{5}})$", result.stdout,
+                        re.M)
+        assert row, f"no throughput row for {case}:\n{result.stdout}"
         assert all(float(x) > 0 for x in row.group(1).split() + row.group(2).split())
-        assert re.search(rf"^{env_id}\s+\|\s+[\d.]+ \|\s+[\d.]+\s+[\d.]+% \|\s+[\d.]+\s+[\d.]+%$", result.stdout, re.M)
+        assert re.search(rf"^{re.escape(case)}\s+\|\s+[\d.]+ \|\s+[\d.]+\s+[\d.]+% \|\s+[\d.]+\s+[\d.]+%$",
+                         result.stdout, re.M)
+    late = re.search(r"^CartPole-v1 late\s+3x1\s+(\d+) ", result.stdout, re.M)
+    assert int(late.group(1)) >= 500, "the late population starts from weights that balance for 500 steps"
     assert re.search(r"^\s+15\s+351 \|", result.stdout, re.M), "the CMA-ES table reaches 15 nodes"
