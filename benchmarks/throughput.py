@@ -1,6 +1,6 @@
 """Env steps per second: the bare simulator beside treevo's evaluation backends, and the CMA-ES share.
 
-    python benchmarks/throughput.py [--repeats 5] [--nodes 7] [--workers 2] [--no-ray]
+    python benchmarks/throughput.py [--envs CASE ...] [--repeats 5] [--nodes 7] [--workers 2] [--no-ray]
 
 For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
 leaf, popsize, episodes per individual and max_steps (configs/*.toml), one

@@ -166,6 +166,17 @@ def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes
     finally:
         killing.close()
 
+def test_actors_that_cannot_make_their_env_are_reported_not_replaced_forever():
+    tree = treevo.Tree(4, 2, seed=8)
+    broken = RayEvaluator(EpisodeSettings("failing_env:NoSuchEnv-v1", 200), workers=2)
+    try:
+        broken.set_tree(tree)
+        with pytest.raises(EvaluationError, match=r"(?s)took down 3 actors.*NoSuchEnv"):
+            broken.evaluate(population(tree, 4, seed=8), [11, 12])
+        assert broken.restarts <= 2 * (3 - 1) + 1  # the two episodes the fresh actors run first: 2 deaths each, then a 3rd
+    finally:
+        broken.close()
+
 @given(total=st.integers(1, 500), actors=st.integers(1, 16), smallest=st.integers(1, 100))
 def test_chunks_cover_the_generation_and_shrink_toward_its_end(total, actors, smallest):
     fair_share = -(-total // actors)
