@@ -27,3 +27,11 @@ def test_throughput_prints_every_ratio_for_every_case():
     late = re.search(r"^CartPole-v1 late\s+3x1\s+(\d+) ", result.stdout, re.M)
     assert int(late.group(1)) >= 500, "the late population starts from weights that balance for 500 steps"
     assert re.search(r"^\s+15\s+351 \|", result.stdout, re.M), "the CMA-ES table reaches 15 nodes"
+
+
+def test_cold_episode_prints_a_ratio_per_gap():
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "cold_episode.py"), "--repeats", "1", "--evict-mb", "1"],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    for gap in ("none", "spin", "sleep", "evict"):
+        assert re.search(rf"^  after {gap}\s+\d+\.\d\d$", result.stdout, re.M), result.stdout
