@@ -7,7 +7,7 @@ leaf, popsize, episodes per individual and max_steps (configs/*.toml), one
 population of random weights at --nodes nodes (as early in a run) and one list
 of episode seeds is measured; "CartPole-v1 late" is CartPole with a
 population around weights that balance (as late in a run: episodes of up to
-500 steps instead of tens, so a generation lasts ten times longer). Each as
+500 steps instead of tens: 6.6 times the steps per generation). Each as
 
   (a) raw: `env.unwrapped.step` in a plain loop (Gymnasium's reset with the
       same seeds, stop at termination, sum the rewards), with actions from a
