@@ -80,6 +80,12 @@ class _Rollouts:
         e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
         return e.ret, e.steps
 
+    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
+        """(task, return, length) of a generation's episode `task`: individual
+        ``task // len(seeds)`` on seed ``task % len(seeds)`` (as `episode_name` names it)."""
+        individual, seed = divmod(task, len(seeds))
+        return (task, *self.episode(population[individual], seeds[seed]))
+
     def evaluate(self, weights: np.ndarray, seeds: list[int]) -> tuple[float, int]:
         """An individual's fitness and env steps over all `seeds`."""
         episodes = [self.episode(weights, s) for s in seeds]
@@ -173,12 +179,11 @@ def episode_error(task: int, seeds: list[int]) -> str:
 def _take_episodes(rollouts: _Rollouts, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
                    seeds: list[int], tasks: range | list[int]) -> tuple[str, Any]:
     """Episodes from the shared counter until none are left; the message for the parent."""
-    k = len(seeds)
     results = []
     try:
         while (i := claim_next(claimed)) < len(tasks):
             t = current[slot] = tasks[i]
-            results.append((t, *rollouts.episode(population[t // k], seeds[t % k])))
+            results.append(rollouts.task(population, seeds, t))
     except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
         return "error", episode_error(t, seeds)
     finally:

@@ -4,10 +4,10 @@ Each actor is a `_Rollouts` (an environment and a tree) that lives for the
 whole run. The driver sends it the tree's structure only when the structure
 changed since that actor last saw it (tracked by a version number). Per
 generation every call carries the population and the seeds (past 100 KiB,
-Ray's object store holds them, once), and the episodes (individual × seed, as in the process pool) go out in chunks:
-large first, shrinking toward the end so that the actors finish together,
-never shorter than what pays for a call's fixed cost (from the episode
-time measured on the generation before). Results come back by episode, so
+Ray's object store holds them, once), and the episodes (individual × seed,
+as in the process pool) go out in chunks: large first, shrinking toward the
+end so that the actors finish together, never shorter than what pays for a
+call's fixed cost (from the episode time measured on the generation before). Results come back by episode, so
 they do not depend on which actor ran what, and the fitness values equal
 the serial backend's.
 
@@ -111,12 +111,11 @@ class _RolloutActor:
         if self._version != version:  # the driver's bookkeeping is wrong: never evaluate on a stale tree
             raise RuntimeError(f"actor holds tree version {self._version}, asked for {version} without its structure")
         population, seeds = work
-        k = len(seeds)
         started = time.perf_counter()
         results = []
         for t in tasks:
             try:
-                results.append((t, *self._rollouts.episode(population[t // k], seeds[t % k])))
+                results.append(self._rollouts.task(population, seeds, t))
             except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
                 return "error", episode_error(t, seeds), 0.0
         return "results", results, time.perf_counter() - started

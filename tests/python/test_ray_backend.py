@@ -140,7 +140,6 @@ class TestActors:
         np.testing.assert_array_equal(got.fitness, expected.fitness)
         np.testing.assert_array_equal(got.steps, expected.steps)
 
-
     def test_a_population_too_large_for_the_call_goes_through_the_object_store(self, evaluator, monkeypatch):
         tree = treevo.Tree(4, 2, seed=6)
         pop, seeds = population(tree, 7, seed=6), generation_seeds(0, 5, 2)
@@ -152,6 +151,7 @@ class TestActors:
         got = evaluator.evaluate(pop, seeds)
         assert len(puts) == 1  # once for the generation, not once per call
         np.testing.assert_array_equal(got.fitness, serial_results(tree, pop, seeds).fitness)
+
 
 def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes_on():
     tree = treevo.Tree(4, 2, seed=7)
@@ -166,6 +166,7 @@ def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes
     finally:
         killing.close()
 
+
 def test_actors_that_cannot_make_their_env_are_reported_not_replaced_forever():
     tree = treevo.Tree(4, 2, seed=8)
     broken = RayEvaluator(EpisodeSettings("failing_env:NoSuchEnv-v1", 200), workers=2)
@@ -173,9 +174,11 @@ def test_actors_that_cannot_make_their_env_are_reported_not_replaced_forever():
         broken.set_tree(tree)
         with pytest.raises(EvaluationError, match=r"(?s)took down 3 actors.*NoSuchEnv"):
             broken.evaluate(population(tree, 4, seed=8), [11, 12])
-        assert broken.restarts <= 2 * (3 - 1) + 1  # the two episodes the fresh actors run first: 2 deaths each, then a 3rd
+        # The two episodes the fresh actors run first: 2 deaths each, then a 3rd.
+        assert broken.restarts <= 2 * (3 - 1) + 1
     finally:
         broken.close()
+
 
 @given(total=st.integers(1, 500), actors=st.integers(1, 16), smallest=st.integers(1, 100))
 def test_chunks_cover_the_generation_and_shrink_toward_its_end(total, actors, smallest):
