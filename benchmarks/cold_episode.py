@@ -30,7 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from throughput import CASES, make_case  # noqa: E402 - the same population and seeds
 
-from treevo.evaluation import _Rollouts  # noqa: E402
+from treevo.runner import EpisodeRunner  # noqa: E402
 
 
 def main() -> None:
@@ -41,8 +41,8 @@ def main() -> None:
     args = parser.parse_args()
 
     case = make_case(args.env, 7, None, None)
-    rollouts = _Rollouts(case.settings)
-    rollouts.set_structure(case.tree.to_dict())
+    runner = EpisodeRunner(case.settings)
+    runner.set_structure(case.tree.to_dict())
     episodes = [(weights, seed) for weights in case.population for seed in case.seeds]
     memory = np.ones(int(args.evict_mb * 2**20) // 8)
 
@@ -61,10 +61,10 @@ def main() -> None:
             for name, gap in gaps.items():
                 gap()
                 start = time.perf_counter()
-                rollouts.episode(weights, seed)
+                runner.episode(weights, seed)
                 first = time.perf_counter() - start
                 start = time.perf_counter()
-                rollouts.episode(weights, seed)
+                runner.episode(weights, seed)
                 ratios[name].append(first / (time.perf_counter() - start))
     print(f"{args.env}: an episode after a gap / the same episode again at once, medians over "
           f"{len(episodes)} episodes x {args.repeats} repeats ({case.steps} steps in all)")

@@ -2,42 +2,24 @@
 
     python benchmarks/throughput.py [--envs CASE ...] [--repeats 5] [--nodes 7] [--workers 2] [--no-ray]
 
-For LunarLander-v3, BipedalWalker-v3 and CartPole-v1, each with its config's
-leaf, popsize, episodes per individual and max_steps (configs/*.toml), one
-population of random weights at --nodes nodes (as early in a run) and one list
-of episode seeds is measured; "CartPole-v1 late" is CartPole with a
-population around weights that balance (as late in a run: episodes of up to
-500 steps instead of tens: 6.6 times the steps per generation). Each as
+For each case (LunarLander-v3, BipedalWalker-v3, CartPole-v1 with its config's
+leaf, popsize, episodes and max_steps, and "CartPole-v1 late", a population
+that balances) one generation is timed, repeatedly, in these modes:
 
-  (a) raw: `env.unwrapped.step` in a plain loop (Gymnasium's reset with the
-      same seeds, stop at termination, sum the rewards), with actions from a
-      table made before timing: the actions the population's own policies
-      take, so (a) simulates the episodes (b)-(d) simulate, resets included;
-  (a2) raw in parallel: (a) in --workers processes at once, each on its own
-      copy of the population, with nothing shared: what the machine itself
-      gives for parallel simulation, the ceiling of (c) and (d);
-  (b) serial: SerialEvaluator.evaluate on the population, the training loop's
-      per-step path with one worker;
-  (c) process: ProcessEvaluator with --workers persistent workers;
-  (d) ray: RayEvaluator with --workers actors on a local Ray of --workers CPUs;
+  (a)  raw: the same episodes on `env.unwrapped.step` in a plain loop, with
+       actions recorded beforehand;
+  (a2) raw in --workers processes at once: the machine's own parallel ceiling;
+  (b)  serial: SerialEvaluator;
+  (c)  process: ProcessEvaluator, treevo's pool (shared-memory episode counter);
+  (e)  executor: the baseline, a plain concurrent.futures.ProcessPoolExecutor
+       with persistent workers (an initializer builds each one's
+       EpisodeRunner) and the episodes mapped with a chunk size;
+  (d)  ray: RayEvaluator on a local Ray (with Ray running, against (a) again).
 
-one env at a time, (a), (a2), (b) and (c) interleaved within each repeat
-(a, a2, b, c, a, ...) so that a change of machine load hits them alike, with
-Ray not running: its idle processes take CPU (about 0.08 of a core here),
-which would slow the two-process modes most. Then, with Ray started, (d)
-interleaved with (a) again ("raw_ray"), and d/a is taken against that. A
-measurement repeats the generation until --min-seconds have passed.
-Printed: medians of steps/s over repeats and the medians of the per-repeat
-ratios b/a, c/a, d/a, a2/a (the machine's own parallel speed-up) and c/a2
-(the pool's share of it). Goals (issue #5): b/a >= 0.90, c/a >= 1.8 with 2
-workers.
-
-Then the share of a generation's time spent in CMA-ES ask/tell
-(treevo.optimizers.make_optimizer at the config's popsize) at every tree size
-up to 15 nodes, against the 2-worker generation time measured above: with
-numpy's default BLAS threads, with one BLAS thread, and pycma's separable
-(diagonal) variant. Goal: <= 10 %. Compare ratios from one run: the absolute
-numbers depend on the machine and its load. benchmarks/README.md has results.
+The modes are interleaved within each repeat so that load changes hit them
+alike. Printed: medians of steps/s and of the per-repeat ratios, then what
+acting adds to a step and the share of a generation spent in CMA-ES ask/tell.
+benchmarks/README.md explains the modes and holds the results.
 """
 
 from __future__ import annotations
@@ -50,6 +32,8 @@ import statistics
 import sys
 import time
 import timeit
+from concurrent.futures import ProcessPoolExecutor
+from itertools import repeat
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -61,7 +45,8 @@ from threadpoolctl import threadpool_limits
 import treevo
 from treevo.config import load_config
 from treevo.envs import episode_limit, generation_seeds, make_env, reset_episode
-from treevo.evaluation import EpisodeSettings, Evaluator, ProcessEvaluator, SerialEvaluator
+from treevo.evaluation import Evaluator, ProcessEvaluator, SerialEvaluator
+from treevo.runner import EpisodeRunner, Episodes, EpisodeSettings
 from treevo.optimizers import _cma_options, make_optimizer
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
@@ -228,10 +213,9 @@ def timed(generation, min_seconds: float) -> tuple[float, float]:
             return steps / elapsed, elapsed / runs
 
 
-def check_same_episodes(case: Case, results) -> None:
+def check_same_episodes(case: Case, episodes: Episodes) -> None:
     """The replayed table and the evaluators must simulate the same episodes."""
-    expected = np.array([np.mean(r) for r in case.returns])
-    if int(results.steps.sum()) != case.steps or not np.array_equal(results.fitness, expected):
+    if episodes.steps != case.steps or not np.array_equal(episodes.returns, np.array(case.returns)):
         sys.exit(f"{case.name}: the evaluator's episodes differ from the recorded ones")
 
 
@@ -249,7 +233,45 @@ def repeated(runs: dict, repeats: int) -> dict[str, list[float]]:
 def evaluator_run(case: Case, ev: Evaluator, min_seconds: float):
     ev.set_tree(case.tree)
     check_same_episodes(case, ev.evaluate(case.population, case.seeds))  # also warms up the workers
-    return lambda: timed(lambda: int(ev.evaluate(case.population, case.seeds).steps.sum()), min_seconds)
+    return lambda: timed(lambda: ev.evaluate(case.population, case.seeds).steps, min_seconds)
+
+
+_runner: EpisodeRunner | None = None  # an executor worker's own, made by its initializer
+
+
+def _executor_init(settings: EpisodeSettings, spec: dict) -> None:
+    global _runner
+    _runner = EpisodeRunner(settings)
+    _runner.set_structure(spec)
+
+
+def _executor_episode(population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
+    return _runner.task(population, seeds, task)
+
+
+class ExecutorEvaluator:
+    """(e): the plain baseline. One chunk's tasks are pickled together, so the
+    population they share travels once per chunk (pickle's memo)."""
+
+    def __init__(self, settings: EpisodeSettings, workers: int, tree: treevo.Tree, chunks_per_worker: int = 4):
+        self._pool = ProcessPoolExecutor(workers, mp.get_context("spawn"), _executor_init,
+                                         (settings, tree.to_dict()))
+        self._chunks = workers * chunks_per_worker
+
+    def set_tree(self, tree: treevo.Tree) -> None:
+        pass  # the structure went to each worker's initializer
+
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
+        out = Episodes.empty(len(population), len(seeds))
+        tasks = out.returns.size
+        chunk = max(1, tasks // self._chunks)
+        for t, ret, steps in self._pool.map(_executor_episode, repeat(population), repeat(seeds), range(tasks),
+                                            chunksize=chunk):
+            out.returns.flat[t], out.lengths.flat[t] = ret, steps
+        return out
+
+    def close(self) -> None:
+        self._pool.shutdown()
 
 
 def raw_run(case: Case, min_seconds: float):
@@ -264,6 +286,7 @@ def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
     try:
         evaluators["serial"] = SerialEvaluator(case.settings)
         evaluators["process"] = ProcessEvaluator(case.settings, args.workers)
+        evaluators["executor"] = ExecutorEvaluator(case.settings, args.workers, case.tree)
         runs = {"raw": raw_run(case, args.min_seconds), "raw2": lambda: parallel_raw.timed(args.min_seconds)}
         runs.update({mode: evaluator_run(case, ev, args.min_seconds) for mode, ev in evaluators.items()})
         out = repeated(runs, args.repeats)
@@ -382,7 +405,7 @@ def main() -> None:
                         help=f"cases to measure, of {list(CASES)} (default: all)")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--nodes", type=int, default=7, help="tree size of the population (odd)")
-    parser.add_argument("--workers", type=int, default=2, help="workers for (c) and (d)")
+    parser.add_argument("--workers", type=int, default=2, help="workers for (c), (d) and (e)")
     parser.add_argument("--popsize", type=int, default=None, help="individuals (default: the config's)")
     parser.add_argument("--episodes", type=int, default=None, help="episodes per individual (default: the config's)")
     parser.add_argument("--min-seconds", type=float, default=0.5, help="minimum duration of one measurement")
@@ -417,8 +440,9 @@ def main() -> None:
     finally:
         for case in cases:
             case.env.close()
-    modes = ["raw", "raw2", "serial", "process"] + ([] if args.no_ray else ["ray", "raw_ray"])
-    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "d/a": ("ray", "raw_ray"), "a2/a": ("raw2", "raw"),
+    modes = ["raw", "raw2", "serial", "process", "executor"] + ([] if args.no_ray else ["ray", "raw_ray"])
+    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "e/a": ("executor", "raw"),
+              "c/e": ("process", "executor"), "d/a": ("ray", "raw_ray"), "a2/a": ("raw2", "raw"),
               "c/a2": ("process", "raw2")}
     ratios = {name: pair for name, pair in ratios.items() if pair[0] in modes}
     print(f"\nenv steps per second, medians of {args.repeats} repeats; tree of {args.nodes} nodes; "
@@ -434,7 +458,7 @@ def main() -> None:
                          for top, bottom in ratios.values())
         shape = f"{len(case.population)}x{len(case.seeds)}"
         print(f"{case.name:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
-    print("\ngoals: b/a >= 0.90, c/a >= 1.8; a2/a is the most any pool of that many workers can reach here")
+    print("\na2/a is the most any pool of that many workers can reach here; c/e >= 1.10 keeps the custom pool")
     print_acting_costs(cases, results)
     if any(c.env_id != "CartPole-v1" for c in cases):
         cma_share(cases, results, args)

@@ -60,11 +60,12 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
     py::gil_scoped_release release;
     result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads);
   }
-  Returns fitness(static_cast<py::ssize_t>(result.fitness.size()));
-  Steps steps(static_cast<py::ssize_t>(result.steps.size()));
-  std::copy(result.fitness.begin(), result.fitness.end(), fitness.mutable_data());
-  std::copy(result.steps.begin(), result.steps.end(), steps.mutable_data());
-  return {fitness, steps};
+  const std::vector<py::ssize_t> shape{result.returns.rows(), result.returns.cols()};
+  Returns returns(shape);
+  Steps lengths(shape);
+  std::copy_n(result.returns.data(), result.returns.size(), returns.mutable_data());
+  std::copy_n(result.lengths.data(), result.lengths.size(), lengths.mutable_data());
+  return {returns, lengths};
 }
 
 }  // namespace
@@ -106,9 +107,9 @@ the env (observation width, action space) or max_steps < 1.
       "native_rollouts with a bare tree, acting in the env's own action space.");
   m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
         "max_steps"_a = py::none(), "threads"_a = 0, R"doc(
-Fitness of a population of weight vectors on the native environment `env_id`,
-in C++ on a thread pool with the GIL released: treevo.evaluation's Results for
-a treevo/ environment.
+Episodes of a population of weight vectors on the native environment `env_id`,
+in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
+treevo/ environment.
 
 `tree` gives the structure (it is copied, never changed); row i of
 `population` (n, tree.num_weights) is individual i's flat weight vector. Every
@@ -116,9 +117,9 @@ individual plays every seed in `seeds` (at least one) for at most `max_steps`
 steps (None: the env's time limit; never beyond it), acting in the env's action
 space.
 
-Returns (fitness, steps): fitness[i] is individual i's mean return over the
-seeds (bit for bit np.mean of the returns native_rollouts gives with those
-weights), steps[i] its env steps over all its episodes (int64). `threads`:
+Returns (returns, lengths), (individuals, seeds) arrays of float64 and int64:
+row i is what native_rollouts gives with individual i's weights, bit for
+bit. `threads`:
 0 for one per hardware thread; the results never depend on it. ValueError for
 a wrong population shape, a non-finite weight (naming its row and column), no
 seeds, or a tree that does not fit the env.

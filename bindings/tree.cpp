@@ -4,7 +4,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -129,6 +131,27 @@ or "most-activated" (the leaf reached most often).
       },
       "seed"_a, "Pre-order index of the leaf add_node(seed) would grow at.");
 
+  cls.def(
+      "fold_input_scaling",
+      [](const Tree& t, const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
+         const std::vector<double>& shift, const std::vector<double>& scale) {
+        if (weights.ndim() != 1 && weights.ndim() != 2)
+          throw std::invalid_argument("weights must be one weight vector or a 2-D array of them, got " +
+                                      std::to_string(weights.ndim()) + " dimensions");
+        py::array_t<double> out(std::vector<py::ssize_t>(weights.shape(), weights.shape() + weights.ndim()));
+        std::copy_n(weights.data(), weights.size(), out.mutable_data());
+        const py::ssize_t rows = weights.ndim() == 1 ? 1 : weights.shape(0);
+        const py::ssize_t width = weights.ndim() == 1 ? weights.shape(0) : weights.shape(1);
+        for (py::ssize_t r = 0; r < rows; ++r)
+          t.fold_input_scaling(std::span<double>(out.mutable_data() + r * width, static_cast<std::size_t>(width)),
+                               shift, scale);
+        return out;
+      },
+      "weights"_a, "shift"_a, "scale"_a, R"doc(
+Weight vectors (one, or one per row) for this structure whose functions read
+the normalised observation (x - shift) * scale, rewritten for functions that
+read x itself: the same policy up to rounding. Returns new arrays.
+)doc");
   cls.def(
       "activation_counts",
       [](const Tree& t) {

@@ -62,32 +62,6 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
   return result;
 }
 
-// numpy's pairwise_sum for float64 (numpy/_core/src/umath/loops_utils.h.src),
-// which np.mean uses: a plain loop below 8 values, eight interleaved partial
-// sums up to 128, halves above. Summing in any other order can differ in the
-// last bit, and the optimiser ranks individuals on these numbers.
-double pairwise_sum(const double* a, std::size_t n) {
-  constexpr std::size_t kBlock = 128;
-  if (n < 8) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < n; ++i) sum += a[i];
-    return sum;
-  }
-  if (n <= kBlock) {
-    double r[8];
-    for (std::size_t j = 0; j < 8; ++j) r[j] = a[j];
-    std::size_t i = 8;
-    for (; i < n - n % 8; i += 8)
-      for (std::size_t j = 0; j < 8; ++j) r[j] += a[i + j];
-    double sum = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-    for (; i < n; ++i) sum += a[i];
-    return sum;
-  }
-  std::size_t half = n / 2;
-  half -= half % 8;
-  return pairwise_sum(a, half) + pairwise_sum(a + half, n - half);
-}
-
 void check_finite(const Eigen::Ref<const WeightMatrix>& population) {
   for (Eigen::Index r = 0; r < population.rows(); ++r)
     for (Eigen::Index c = 0; c < population.cols(); ++c)
@@ -173,11 +147,6 @@ std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<cons
   return out;
 }
 
-double numpy_mean(std::span<const double> values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return pairwise_sum(values.data(), values.size()) / static_cast<double>(values.size());
-}
-
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
                                      std::span<const std::uint64_t> seeds, int max_steps, int threads) {
@@ -194,8 +163,8 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
   const Eigen::Index rows = population.rows();
   const int workers = thread_count(threads, rows);
 
-  PopulationResult result{std::vector<double>(static_cast<std::size_t>(rows)),
-                          std::vector<std::int64_t>(static_cast<std::size_t>(rows))};
+  const auto columns = static_cast<Eigen::Index>(seeds.size());
+  PopulationResult result{EpisodeMatrix<double>(rows, columns), EpisodeMatrix<std::int64_t>(rows, columns)};
   // Individuals go to whichever worker is free; each writes only its own
   // individuals' entries, so the order of work never changes a result.
   std::atomic<Eigen::Index> next{0};
@@ -207,18 +176,14 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
       Policy policy(std::make_shared<Tree>(tree), space);
       const std::unique_ptr<Env> own_env = env.clone();
       Buffers buffers(policy);
-      std::vector<double> returns(seeds.size());
       for (Eigen::Index i = next++; i < rows && !failed; i = next++) {
         policy.tree().set_weights(std::span<const double>(population.data() + i * population.outerStride(),
                                                           static_cast<std::size_t>(population.cols())));
-        std::int64_t steps = 0;
-        for (std::size_t k = 0; k < seeds.size(); ++k) {
-          const EpisodeResult episode = play(policy, *own_env, seeds[k], limit, buffers);
-          returns[k] = episode.ret;
-          steps += episode.steps;
+        for (Eigen::Index k = 0; k < columns; ++k) {
+          const EpisodeResult episode = play(policy, *own_env, seeds[static_cast<std::size_t>(k)], limit, buffers);
+          result.returns(i, k) = episode.ret;
+          result.lengths(i, k) = episode.steps;
         }
-        result.fitness[static_cast<std::size_t>(i)] = numpy_mean(returns);
-        result.steps[static_cast<std::size_t>(i)] = steps;
       }
     } catch (...) {
       errors[static_cast<std::size_t>(slot)] = std::current_exception();

@@ -250,6 +250,36 @@ void Tree::set_weights(std::span<const double> weights) {
   preorder(root_.get(), [&](Node* n) { rest = n->fn.take_weights(rest); });
 }
 
+void Tree::fold_input_scaling(std::span<double> weights, std::span<const double> shift,
+                              std::span<const double> scale) const {
+  if (static_cast<int>(weights.size()) != num_weights())
+    throw std::invalid_argument("the tree has " + std::to_string(num_weights()) + " learnable weights, got " +
+                                std::to_string(weights.size()));
+  const auto n = static_cast<std::size_t>(inputs());
+  if (shift.size() != n || scale.size() != n)
+    throw std::invalid_argument("the tree reads " + std::to_string(n) + " inputs; got " +
+                                std::to_string(shift.size()) + " shifts and " + std::to_string(scale.size()) +
+                                " scales");
+  std::size_t offset = 0;
+  preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
+    const Function& fn = node->fn;
+    if (!fn.learnable()) return;
+    if (fn.kind() != FunctionKind::constant) {
+      // W (z) + b with z = (x - shift) * scale is (W * scale) x + (b - (W * scale) shift).
+      double* w = weights.data() + offset;
+      double* bias = w + static_cast<std::size_t>(fn.outputs()) * n;
+      for (int o = 0; o < fn.outputs(); ++o) {
+        double* row = w + static_cast<std::size_t>(o) * n;
+        for (std::size_t i = 0; i < n; ++i) {
+          row[i] *= scale[i];
+          bias[o] -= row[i] * shift[i];
+        }
+      }
+    }
+    offset += static_cast<std::size_t>(fn.num_weights());
+  });
+}
+
 int Tree::pick_random_leaf(Rng& rng) const {
   const Node* node = root_.get();
   int index = 0;

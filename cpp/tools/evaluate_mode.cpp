@@ -35,16 +35,22 @@ struct Report {
   std::optional<double> share_above_threshold;
 };
 
-// numpy's arithmetic: np.std is the square root of the mean squared deviation
-// from np.mean (ddof = 0).
+template <class T>
+double mean(const std::vector<T>& values) {
+  double sum = 0.0;
+  for (const T x : values) sum += static_cast<double>(x);
+  return sum / static_cast<double>(values.size());
+}
+
+// As `treevo eval` reports them: std with ddof = 0.
 void summarise(Report& r) {
-  r.mean = numpy_mean(r.returns);
+  r.mean = mean(r.returns);
   std::vector<double> squares;
   for (const double x : r.returns) squares.push_back((x - r.mean) * (x - r.mean));
-  r.std = std::sqrt(numpy_mean(squares));
+  r.std = std::sqrt(mean(squares));
   r.min = *std::min_element(r.returns.begin(), r.returns.end());
   r.max = *std::max_element(r.returns.begin(), r.returns.end());
-  r.mean_length = numpy_mean(std::vector<double>(r.lengths.begin(), r.lengths.end()));
+  r.mean_length = mean(r.lengths);
   if (r.threshold) {
     const auto above = std::count_if(r.returns.begin(), r.returns.end(), [&](double x) { return x >= *r.threshold; });
     r.share_above_threshold = static_cast<double>(above) / static_cast<double>(r.returns.size());

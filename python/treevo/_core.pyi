@@ -72,6 +72,12 @@ class Tree:
         """
         A deep copy.
         """
+    def fold_input_scaling(self, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shift: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], scale: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Weight vectors (one, or one per row) for this structure whose functions read
+        the normalised observation (x - shift) * scale, rewritten for functions that
+        read x itself: the same policy up to rounding. Returns new arrays.
+        """
     def get_weights(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         The learnable weights as one float64 vector, pre-order over nodes.
@@ -304,9 +310,9 @@ def native_env_ids() -> list[str]:
     """
 def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
-    Fitness of a population of weight vectors on the native environment `env_id`,
-    in C++ on a thread pool with the GIL released: treevo.evaluation's Results for
-    a treevo/ environment.
+    Episodes of a population of weight vectors on the native environment `env_id`,
+    in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
+    treevo/ environment.
     
     `tree` gives the structure (it is copied, never changed); row i of
     `population` (n, tree.num_weights) is individual i's flat weight vector. Every
@@ -314,9 +320,9 @@ def native_population(tree: Tree, env_id: str, population: typing.Annotated[nump
     steps (None: the env's time limit; never beyond it), acting in the env's action
     space.
     
-    Returns (fitness, steps): fitness[i] is individual i's mean return over the
-    seeds (bit for bit np.mean of the returns native_rollouts gives with those
-    weights), steps[i] its env steps over all its episodes (int64). `threads`:
+    Returns (returns, lengths), (individuals, seeds) arrays of float64 and int64:
+    row i is what native_rollouts gives with individual i's weights, bit for
+    bit. `threads`:
     0 for one per hardware thread; the results never depend on it. ValueError for
     a wrong population shape, a non-finite weight (naming its row and column), no
     seeds, or a tree that does not fit the env.

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
-from .evaluation import EvaluationError
+from .runner import EvaluationError
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that raises)
@@ -42,11 +42,11 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from .evaluate import evaluate_policy
+    from .held_out import evaluate_policy
     from .policy import Policy
 
     policy = Policy.load(args.policy)
-    report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif)
+    report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
     print(json.dumps(report.as_dict()) if args.json else report.text())
     return 0
 
@@ -104,6 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0, help="first held-out seed offset")
     p.add_argument("--gif", help="record the first episode to this GIF file")
+    p.add_argument("--workers", type=int, default=1, help="processes for the episodes (1: this one; 0: one per core)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_eval)
 

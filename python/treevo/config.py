@@ -11,7 +11,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     seed = 0
     [env]        id, max_steps, episodes, shaping
     [tree]       leaf, split, init
-    [optimizer]  kind, popsize, sigma0, x0_range
+    [optimizer]  kind, popsize, sigma0, step_size, top_directions, x0_range
     [growth]     strategy, cma, stagnation_factor, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
@@ -52,7 +52,7 @@ __all__ = [
 Shaping = Literal["none", "bipedal"]
 LeafKind = Literal["constant", "linear", "perceptron"]
 SplitKind = Literal["linear"]
-OptimizerKind = Literal["cma", "rwg"]
+OptimizerKind = Literal["cma", "ars", "rwg"]
 GrowthStrategy = Literal["random", "most-activated", "none"]
 GrowthCma = Literal["warm", "reset"]
 Backend = Literal["serial", "process", "ray"]
@@ -278,11 +278,16 @@ class OptimizerConfig(_Section):
     section: ClassVar[str] = "optimizer"
 
     kind: str = _choice("cma", OptimizerKind)
-    """"cma" (CMA-ES through the cma package) or "rwg" (random weight guessing, the thesis' Algorithm 1)"""
+    """"cma" (CMA-ES through the cma package), "ars" (augmented random search) or "rwg"
+    (random weight guessing, the thesis' Algorithm 1)"""
     popsize: int = _int(15, 2)
-    """individuals evaluated per generation"""
+    """individuals evaluated per generation (ARS: an even number, two per direction)"""
     sigma0: float = _float(0.3, 0.0, strict=True)
-    """initial CMA-ES step size, in weight units (the thesis: 0.3)"""
+    """initial CMA-ES step size, in weight units (the thesis: 0.3); ARS: the noise of its directions"""
+    step_size: float = _float(0.02, 0.0, strict=True)
+    """ARS only: the learning rate of its update"""
+    top_directions: int = _int(0, 0)
+    """ARS only: directions whose pairs make the update, the best first; 0 = all (popsize / 2)"""
     x0_range: tuple[float, float] = field(default=(-1.0, 1.0), metadata={"rule": _Interval()})
     """[low, high]: initial weights are drawn uniformly from this range (the thesis: [-1, 1])"""
 

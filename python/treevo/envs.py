@@ -59,6 +59,19 @@ def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
         raise ValueError(f"cannot make environment {env_id!r}: {e}") from None
 
 
+def env_spaces(env_id: str) -> tuple[gym.Space, gym.Space]:
+    """The observation and action spaces of `env_id` (an env made and closed for them);
+    ValueError unless the observation is a flat vector, as a tree reads it."""
+    env = make_env(env_id)
+    spaces = env.observation_space, env.action_space
+    env.close()
+    shape = spaces[0].shape
+    if not isinstance(spaces[0], gym.spaces.Box) or shape is None or len(shape) != 1:
+        raise ValueError(f"{env_id}: a tree reads a flat vector observation (a 1-D Box), but this env observes "
+                         f"{spaces[0]}")
+    return spaces
+
+
 def episode_limit(env: gym.Env, max_steps: int) -> int:
     """`max_steps`, but never beyond the environment's registered time limit."""
     registered = env.spec.max_episode_steps if env.spec is not None else None

@@ -1,110 +1,63 @@
-"""Evaluation backends: fitness of a population of weight vectors on shared episode seeds.
+"""Evaluation backends: a generation's episodes, played where the config says.
 
-Every backend computes each individual's fitness from its weights and the seeds
-alone, so a run is the same whichever backend evaluates it.
+Every backend returns the same :class:`~treevo.runner.Episodes` for the same
+weights and seeds (each episode depends on its weights and seed alone), so a
+run is the same whichever backend evaluates it. Each also gives activation
+profiles (``profile``), the episodes that decide where a tree grows.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import traceback
-from collections import Counter
-from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
 import numpy as np
 
-from ._core import Tree, claim_next, native_env_ids, native_population
-from .envs import episode_limit, make_env, run_episode, shaping_for
+from ._core import Tree, claim_next, native_env_ids, native_population, native_rollouts
 from .native_envs import is_native
-from .policy import Policy
+from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
+                     episode_error, episode_name)
 
-
-@dataclass(frozen=True)
-class EpisodeSettings:
-    """What a worker needs to build its environment once."""
-
-    env_id: str
-    max_steps: int
-    shaping: str = "none"
-
-
-@dataclass
-class Results:
-    fitness: np.ndarray  # mean (shaped) return per individual
-    steps: np.ndarray  # env steps per individual, over all its episodes
-
-
-class EvaluationError(RuntimeError):
-    """Episodes that could not be evaluated: a worker's exception, or workers
-    that keep dying on the same episode. Names the episode (individual and seed)."""
+__all__ = ["Evaluator", "NativeEvaluator", "ProcessEvaluator", "SerialEvaluator", "make_evaluator"]
 
 
 class Evaluator(Protocol):
     def set_tree(self, tree: Tree) -> None:
         """The structure the next weight vectors belong to (after a growth too)."""
 
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results: ...
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
+        """Every row of `population` on every seed."""
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        """`tree` itself (structure and weights) on each seed, in this process, so
+        that its activation counts grow: where a tree acts, for a growth."""
 
     def close(self) -> None: ...
 
 
-def mean_return(returns: list[float] | np.ndarray) -> float:
-    """An individual's fitness from its episode returns in seed order; every backend uses this."""
-    return float(np.mean(returns))
-
-
-def episode_results(returns: np.ndarray, lengths: np.ndarray) -> Results:
-    """Results from per-episode (individual, seed) returns and lengths, as the serial backend computes them."""
-    return Results(np.array([mean_return(row) for row in returns]), lengths.sum(axis=1))
-
-
-class _Rollouts:
-    """An environment and a tree in one process, evaluating weight vectors."""
-
-    def __init__(self, settings: EpisodeSettings) -> None:
-        self.env = make_env(settings.env_id)
-        self.max_steps = episode_limit(self.env, settings.max_steps)
-        self.shaping = shaping_for(settings.shaping)
-        self.policy: Policy | None = None
-
-    def set_structure(self, spec: dict[str, Any]) -> None:
-        self.policy = Policy(Tree.from_dict(spec), self.env.action_space)
-
-    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int]:
-        """One episode's (shaped) return and length."""
-        assert self.policy is not None, "set_structure first"
-        self.policy.tree.set_weights(weights)
-        e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
-        return e.ret, e.steps
-
-    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
-        """(task, return, length) of a generation's episode `task`: individual
-        ``task // len(seeds)`` on seed ``task % len(seeds)`` (as `episode_name` names it)."""
-        individual, seed = divmod(task, len(seeds))
-        return (task, *self.episode(population[individual], seeds[seed]))
-
-    def evaluate(self, weights: np.ndarray, seeds: list[int]) -> tuple[float, int]:
-        """An individual's fitness and env steps over all `seeds`."""
-        episodes = [self.episode(weights, s) for s in seeds]
-        return mean_return([r for r, _ in episodes]), sum(n for _, n in episodes)
-
-
 class SerialEvaluator:
+    """Every episode in this process, one after the other."""
+
     def __init__(self, settings: EpisodeSettings) -> None:
-        self._rollouts = _Rollouts(settings)
+        self._runner = EpisodeRunner(settings)
+        self._has_tree = False
 
     def set_tree(self, tree: Tree) -> None:
-        self._rollouts.set_structure(tree.to_dict())
+        self._runner.set_structure(tree.to_dict())
+        self._has_tree = True
 
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
-        out = [self._rollouts.evaluate(w, seeds) for w in population]
-        return Results(np.array([f for f, _ in out]), np.array([s for _, s in out], dtype=np.int64))
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
+        if not self._has_tree:
+            raise RuntimeError("set_tree before evaluate")
+        return self._runner.play(np.ascontiguousarray(population, dtype=np.float64), list(seeds))
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        return self._runner.profile(tree, list(seeds))
 
     def close(self) -> None:
-        self._rollouts.env.close()
+        self._runner.close()
 
 
 def runs_natively(settings: EpisodeSettings) -> bool:
@@ -117,8 +70,8 @@ class NativeEvaluator:
     """Whole populations in C++ (``_core.native_population``) on a thread pool with
     the GIL released: the path for ``treevo/`` ids, with no Python per step.
 
-    Its fitness values are the step-by-step Python path's for the same weights
-    and seeds, bit for bit, whatever the thread count.
+    Its episodes are the step-by-step Python path's for the same weights and
+    seeds, bit for bit, whatever the thread count.
     """
 
     def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
@@ -132,12 +85,16 @@ class NativeEvaluator:
     def set_tree(self, tree: Tree) -> None:
         self._tree = Tree.from_dict(tree.to_dict())  # a snapshot: the trainer keeps changing its own
 
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if self._tree is None:
             raise RuntimeError("set_tree before evaluate")
-        fitness, steps = native_population(self._tree, self._settings.env_id, population, seeds,
-                                           self._settings.max_steps, self.threads)
-        return Results(fitness, steps)
+        returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
+                                             self._settings.max_steps, self.threads)
+        return Episodes(returns, lengths)
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps)
+        return Episodes(returns[None, :], lengths[None, :])
 
     def close(self) -> None:
         self._tree = None
@@ -151,7 +108,7 @@ def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter
     # parent knows which one was under way if this process dies.
     claimed, current = np.frombuffer(counter, dtype=np.int64), np.frombuffer(running, dtype=np.int64)
     try:
-        rollouts = _Rollouts(settings)
+        runner = EpisodeRunner(settings)
     except Exception as e:  # noqa: BLE001 - reported to the parent, which raises it
         conn.send(("error", f"the worker could not set up {settings.env_id!r}: {type(e).__name__}: {e}"))
         return
@@ -161,39 +118,24 @@ def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter
             return
         kind, payload = message
         if kind == "structure":
-            rollouts.set_structure(payload)
+            runner.set_structure(payload)
             continue
-        conn.send(_take_episodes(rollouts, claimed, current, slot, *payload))
+        conn.send(_take_episodes(runner, claimed, current, slot, *payload))
 
 
-def episode_name(task: int, seeds: list[int]) -> str:
-    """Task ``t`` of a generation is individual ``t // len(seeds)`` on seed ``t % len(seeds)``."""
-    return f"the episode of individual {task // len(seeds)} on seed {seeds[task % len(seeds)]}"
-
-
-def episode_error(task: int, seeds: list[int]) -> str:
-    """What a worker reports when an episode raised (call it in the handler): the episode and the traceback."""
-    return f"{episode_name(task, seeds)} raised:\n{traceback.format_exc()}"
-
-
-def _take_episodes(rollouts: _Rollouts, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
+def _take_episodes(runner: EpisodeRunner, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
                    seeds: list[int], tasks: range | list[int]) -> tuple[str, Any]:
     """Episodes from the shared counter until none are left; the message for the parent."""
     results = []
     try:
         while (i := claim_next(claimed)) < len(tasks):
             t = current[slot] = tasks[i]
-            results.append(rollouts.task(population, seeds, t))
+            results.append(runner.task(population, seeds, t))
     except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
         return "error", episode_error(t, seeds)
     finally:
         current[slot] = -1
     return "results", results
-
-
-# A worker death that recurs this many times on the same episode (or before
-# any episode runs) is not bad luck: the run stops with an error instead.
-MAX_ATTEMPTS = 3
 
 
 class _Worker:
@@ -217,7 +159,7 @@ class _Worker:
         self.conn.close()
 
 
-class ProcessEvaluator:
+class ProcessEvaluator(LocalProfiles):
     """Persistent local workers that share out the episodes (individual × seed)
     themselves: each takes the next one from a counter in shared memory
     (``_core.claim_next``) whenever it finishes one. The parent sends one
@@ -256,24 +198,22 @@ class ProcessEvaluator:
         self._spec = tree.to_dict()
         self._version += 1
 
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if self._spec is None:
             raise RuntimeError("set_tree before evaluate")
         if not self._workers:
             raise RuntimeError("the evaluator is closed")
         population = np.ascontiguousarray(population, dtype=np.float64)
-        n, k = len(population), len(seeds)
-        returns = np.empty((n, k))
-        lengths = np.zeros((n, k), dtype=np.int64)
-        tasks: range | list[int] = range(n * k)  # task t: individual t // k on seed t % k
-        failures: Counter[int] = Counter()  # deaths per episode under way, -1: before any episode
+        out = Episodes.empty(len(population), len(seeds))
+        tasks: range | list[int] = range(out.returns.size)  # task t: individual t // k on seed t % k
+        deaths = WorkerDeaths()
         while tasks:
-            reported = self._round(population, list(seeds), tasks, returns, lengths, failures)
+            reported = self._round(population, list(seeds), tasks, out, deaths)
             tasks = [t for t in tasks if t not in reported]
-        return episode_results(returns, lengths)
+        return out
 
-    def _round(self, population: np.ndarray, seeds: list[int], tasks: range | list[int], returns: np.ndarray,
-               lengths: np.ndarray, failures: Counter[int]) -> set[int]:
+    def _round(self, population: np.ndarray, seeds: list[int], tasks: range | list[int], out: Episodes,
+               deaths: WorkerDeaths) -> set[int]:
         """Every worker takes `tasks` from the counter until none are left; the tasks reported."""
         self._claimed[0] = 0  # no worker is claiming: each has reported or died
         waiting: list[_Worker] = []
@@ -307,23 +247,23 @@ class ProcessEvaluator:
                     error = error or payload
                     continue
                 for t, ret, steps in payload:
-                    returns.flat[t], lengths.flat[t] = ret, steps
+                    out.returns.flat[t], out.lengths.flat[t] = ret, steps
                     reported.add(t)
         for worker in dead:
-            self._replace(worker, seeds, failures)
+            self._replace(worker, seeds, deaths)
         if error is not None:  # raised once every worker is idle again, so the pool stays usable
             raise EvaluationError(f"{self._settings.env_id}: {error}")
         return reported
 
-    def _replace(self, worker: _Worker, seeds: list[int], failures: Counter[int]) -> None:
+    def _replace(self, worker: _Worker, seeds: list[int], deaths: WorkerDeaths) -> None:
         """A fresh worker in a dead one's place; counts the death against the episode it was running."""
         worker.process.join(timeout=1)
         worker.conn.close()
         episode = int(self._current[worker.slot])
-        failures[episode] += 1
-        if failures[episode] >= MAX_ATTEMPTS:
-            what = (f"{episode_name(episode, seeds)} took down {MAX_ATTEMPTS} workers" if episode >= 0 else
-                    f"{MAX_ATTEMPTS} workers died before they took an episode")
+        if deaths.record(episode):
+            n = WorkerDeaths.MAX_ATTEMPTS
+            what = (f"{episode_name(episode, seeds)} took down {n} workers" if episode >= 0 else
+                    f"{n} workers died before they took an episode")
             self.close()
             raise EvaluationError(f"{self._settings.env_id}: {what} (the last exited with code "
                                f"{worker.process.exitcode}); run it with evaluation.backend = 'serial' to see why")
@@ -335,6 +275,7 @@ class ProcessEvaluator:
         for worker in self._workers:
             worker.stop()
         self._workers = []
+        self._close_profiler()
 
     def __del__(self) -> None:
         if getattr(self, "_workers", None):

@@ -1,8 +1,9 @@
 """Black-box optimisers for the tree's flat weight vector, and how they follow the tree when it grows.
 
-Two optimisers share one small interface (:class:`Optimizer`):
+Three optimisers share one small interface (:class:`Optimizer`):
 
 - :class:`CMAOptimizer` wraps ``cma.CMAEvolutionStrategy`` (pycma's ask/tell).
+- :class:`AugmentedRandomSearch` is ARS (Mania et al. 2018): antithetic random directions.
 - :class:`RandomWeightGuessing` is the thesis' Algorithm 1: uniform guesses, keep the best.
 
 Callers **maximise** fitness. pycma minimises, so :class:`CMAOptimizer` negates
@@ -19,9 +20,8 @@ optimiser into the larger space. For CMA-ES with ``growth_cma="warm"`` the searc
 distribution is mapped (see :func:`warm_start`); ``"reset"`` is the thesis'
 behaviour, a new CMA-ES from a random point.
 
-Checkpoints: ``pickle.dumps(opt)`` / ``pickle.loads`` and
-``state_dict()`` / :func:`optimizer_from_state` continue a run exactly (identical
-``ask()`` results). Take them between ``tell()`` and the next ``ask()``: pycma
+Checkpoints: ``pickle.dumps(opt)`` / ``pickle.loads`` continue a run exactly
+(identical ``ask()`` results). Take them between ``tell()`` and the next ``ask()``: pycma
 remembers asked-but-not-told solutions under Python's per-process string hash,
 so restoring in a *new* process between ``ask`` and ``tell`` would lose that
 record.
@@ -30,7 +30,6 @@ record.
 from __future__ import annotations
 
 import math
-import pickle
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import cma
@@ -38,17 +37,14 @@ import numpy as np
 from cma.sigma_adaptation import CMAAdaptSigmaCSA
 
 __all__ = [
+    "AugmentedRandomSearch",
     "CMAOptimizer",
     "Optimizer",
     "RandomWeightGuessing",
     "WarmStart",
     "make_optimizer",
-    "optimizer_from_state",
     "warm_start",
 ]
-
-STATE_FORMAT = "treevo-optimizer"
-STATE_VERSION = 1
 
 
 @runtime_checkable
@@ -68,7 +64,6 @@ class Optimizer(Protocol):
     def ask(self) -> np.ndarray: ...
     def tell(self, solutions: np.ndarray, fitness: np.ndarray) -> None: ...
     def grow(self, growth_map: np.ndarray, new_weights: np.ndarray) -> None: ...
-    def state_dict(self) -> dict[str, Any]: ...
     def describe(self) -> dict[str, Any]: ...
 
 
@@ -80,30 +75,17 @@ def make_optimizer(
     x0_range: tuple[float, float],
     seed: int,
     growth_cma: str = "warm",
+    step_size: float = 0.02,
+    top_directions: int = 0,
 ) -> Optimizer:
-    """The optimiser ``kind`` ("cma" or "rwg") for the start weights ``x0``."""
+    """The optimiser ``kind`` ("cma", "ars" or "rwg") for the start weights ``x0``."""
     if kind == "cma":
         return CMAOptimizer(x0, popsize, sigma0, x0_range, seed, growth_cma)
+    if kind == "ars":
+        return AugmentedRandomSearch(x0, popsize, sigma0, step_size, top_directions, seed)
     if kind == "rwg":
         return RandomWeightGuessing(x0, popsize, x0_range, seed)
-    raise ValueError(f'unknown optimizer kind {kind!r}: expected "cma" or "rwg"')
-
-
-def optimizer_from_state(state: dict[str, Any]) -> Optimizer:
-    """Rebuild an optimiser from its ``state_dict()``; it continues exactly where it was.
-
-    A CMA state holds pycma's pickled strategy: load only checkpoints you trust.
-    """
-    if not isinstance(state, dict) or state.get("format") != STATE_FORMAT:
-        raise ValueError(f'optimizer state must be a dict with "format": "{STATE_FORMAT}"')
-    if state.get("version") != STATE_VERSION:
-        raise ValueError(f"unsupported optimizer state version {state.get('version')!r}, expected {STATE_VERSION}")
-    kind = state.get("kind")
-    if kind == "cma":
-        return CMAOptimizer._from_state(state)
-    if kind == "rwg":
-        return RandomWeightGuessing._from_state(state)
-    raise ValueError(f'unknown optimizer kind {kind!r} in optimizer state: expected "cma" or "rwg"')
+    raise ValueError(f'unknown optimizer kind {kind!r}: expected "cma", "ars" or "rwg"')
 
 
 # ----------------------------------------------------------------------------- checks
@@ -416,29 +398,88 @@ class CMAOptimizer:
             "growth_cma": self.growth_cma,
         }
 
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "format": STATE_FORMAT,
-            "version": STATE_VERSION,
-            "kind": self.kind,
-            "popsize": self.popsize,
-            "sigma0": self.sigma0,
-            "x0_range": list(self.x0_range),
-            "seed": self.seed,
-            "growth_cma": self.growth_cma,
-            "generation": self.generation,
-            "growths": self.growths,
-            "es": self.es.pickle_dumps(),  # pycma's own state, including the generator
-        }
 
-    @classmethod
-    def _from_state(cls, state: dict[str, Any]) -> CMAOptimizer:
-        es = pickle.loads(state["es"])
-        opt = cls(es.mean, state["popsize"], state["sigma0"], tuple(state["x0_range"]), state["seed"], state["growth_cma"])
-        opt.generation = int(state["generation"])
-        opt.growths = int(state["growths"])
-        opt.es = es
-        return opt
+
+# ----------------------------------------------------------------------------- augmented random search
+
+
+class AugmentedRandomSearch:
+    """Augmented Random Search (Mania, Guy and Recht 2018, V1-t; with the training
+    loop's observation normalisation, V2-t) on the flat weights, maximising fitness.
+
+    Each generation asks ``popsize / 2`` antithetic pairs ``theta ± noise * delta``
+    (``delta ~ N(0, I)``, pairs adjacent) and steps ``theta`` along the
+    ``top_directions`` best directions (by the better of each pair's two fitness
+    values), scaled by ``step_size`` over the standard deviation of the fitness
+    values used. On growth ``theta`` becomes the grown tree's weights (the same
+    policy), so a search carries on in the larger space.
+    """
+
+    kind = "ars"
+
+    def __init__(self, x0: np.ndarray, popsize: int, noise: float, step_size: float, top_directions: int,
+                 seed: int) -> None:
+        self.theta = _vector(x0, "x0")
+        self._popsize = _check_popsize(popsize, 2)
+        if self._popsize % 2:
+            raise ValueError(f"ARS evaluates antithetic pairs: popsize must be even, got {popsize}")
+        directions = self._popsize // 2
+        self.top = top_directions or directions
+        if not 1 <= self.top <= directions:
+            raise ValueError(f"top_directions must be from 1 to popsize / 2 = {directions}, got {top_directions}")
+        for name, value in (("noise (sigma0)", noise), ("step_size", step_size)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        self.noise, self.step_size = float(noise), float(step_size)
+        self.seed = _check_seed(seed)
+        self.rng = _generator(self.seed, 0)
+        self.generation = 0
+        self._deltas: np.ndarray | None = None
+
+    @property
+    def dim(self) -> int:
+        return int(self.theta.size)
+
+    @property
+    def popsize(self) -> int:
+        return self._popsize
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.theta.copy()
+
+    @property
+    def sigma(self) -> float:
+        return self.noise
+
+    def ask(self) -> np.ndarray:
+        self._deltas = self.rng.standard_normal((self._popsize // 2, self.dim))
+        pairs = np.empty((self._popsize, self.dim))
+        pairs[0::2] = self.theta + self.noise * self._deltas
+        pairs[1::2] = self.theta - self.noise * self._deltas
+        return pairs
+
+    def tell(self, solutions: np.ndarray, fitness: np.ndarray) -> None:
+        _, f = _check_tell(solutions, fitness, self.dim)
+        if self._deltas is None or f.size != self._popsize:
+            raise ValueError(f"tell takes the {self._popsize} solutions of the last ask")
+        plus, minus = f[0::2], f[1::2]
+        top = np.argsort(-np.maximum(plus, minus), kind="stable")[: self.top]
+        spread = np.concatenate([plus[top], minus[top]]).std()
+        if spread > 0:  # all equal: no direction is better than another
+            step = (plus[top] - minus[top]) @ self._deltas[top]
+            self.theta = self.theta + self.step_size / (self.top * spread) * step
+        self._deltas = None
+        self.generation += 1
+
+    def grow(self, growth_map: np.ndarray, new_weights: np.ndarray) -> None:
+        _, w = _check_growth(growth_map, new_weights, self.dim)
+        self.theta = w
+        self._deltas = None
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": self.kind, "generation": self.generation, "dim": self.dim, "popsize": self.popsize,
+                "noise": self.noise, "step_size": self.step_size, "top_directions": self.top}
 
 
 # ----------------------------------------------------------------------------- random weight guessing
@@ -506,26 +547,3 @@ class RandomWeightGuessing:
             "best_fitness": self.best_fitness,
         }
 
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "format": STATE_FORMAT,
-            "version": STATE_VERSION,
-            "kind": self.kind,
-            "popsize": self.popsize,
-            "x0_range": list(self.x0_range),
-            "seed": self.seed,
-            "generation": self.generation,
-            "x0": self.x0.tolist(),
-            "best_x": None if self.best_x is None else self.best_x.tolist(),
-            "best_fitness": self.best_fitness,
-            "rng": self.rng.bit_generator.state,
-        }
-
-    @classmethod
-    def _from_state(cls, state: dict[str, Any]) -> RandomWeightGuessing:
-        opt = cls(np.asarray(state["x0"]), state["popsize"], tuple(state["x0_range"]), state["seed"])
-        opt.generation = int(state["generation"])
-        opt.best_x = None if state["best_x"] is None else np.asarray(state["best_x"], dtype=np.float64)
-        opt.best_fitness = float(state["best_fitness"])
-        opt.rng.bit_generator.state = state["rng"]
-        return opt

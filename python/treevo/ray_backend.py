@@ -1,15 +1,15 @@
 """The Ray evaluation backend: persistent actors on a local Ray or on a cluster.
 
-Each actor is a `_Rollouts` (an environment and a tree) that lives for the
-whole run. The driver sends it the tree's structure only when the structure
+Each actor is an `EpisodeRunner` (an environment and a tree) that lives for
+the whole run. The driver sends it the tree's structure only when the structure
 changed since that actor last saw it (tracked by a version number). Per
 generation every call carries the population and the seeds (past 100 KiB,
 Ray's object store holds them, once), and the episodes (individual × seed,
 as in the process pool) go out in chunks: large first, shrinking toward the
 end so that the actors finish together, never shorter than what pays for a
-call's fixed cost (from the episode time measured on the generation before). Results come back by episode, so
-they do not depend on which actor ran what, and the fitness values equal
-the serial backend's.
+call's fixed cost (from the episode time measured on the generation
+before). Results come back by episode, so they do not depend on which actor
+ran what.
 
 Import this module only when the Ray backend is asked for: it needs the
 optional `ray` package (`pip install .[ray]`).
@@ -36,20 +36,18 @@ except ModuleNotFoundError as e:  # pragma: no cover - exercised only without ra
     ) from e
 
 from ._core import Tree
-from .evaluation import EpisodeSettings, EvaluationError, Results, _Rollouts, episode_error, episode_name, episode_results
+from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
+                     episode_error, episode_name)
 
 # Chunks queued on one actor at a time: two hide the driver round trip (the
 # next chunk is already there when one finishes).
 IN_FLIGHT_PER_ACTOR = 2
-# What one Ray call costs, in seconds: about 2 ms here, driver and actor
-# together (0.8 ms of the driver's CPU to submit one, a 1.3-2 ms round trip,
-# on a 2-vCPU VM), when one CartPole episode runs 0.3 ms.
+# What one Ray call costs, driver and actor together, in seconds: chunks are
+# sized so that calls stay a small share of a generation (measured in
+# benchmarks/README.md, "Ray").
 CALL_SECONDS = 0.002
 # Ray's own limit for arguments sent with the call (max_direct_call_object_size).
 INLINE_BYTES = 100 * 1024
-# An episode whose evaluation has taken down this many actors is not a flaky
-# machine but a failure to report (e.g. the env cannot be built there).
-MAX_ATTEMPTS = 3
 
 
 def min_chunk(episode_seconds: float, episodes: int, actors: int) -> int:
@@ -98,7 +96,7 @@ class _RolloutActor:
     """One Ray actor: keeps its env and tree between generations."""
 
     def __init__(self, settings: EpisodeSettings) -> None:
-        self._rollouts = _Rollouts(settings)
+        self._runner = EpisodeRunner(settings)
         self._version = -1
 
     def run(self, work: tuple[np.ndarray, list[int]], tasks: range, version: int,
@@ -106,7 +104,7 @@ class _RolloutActor:
         """Episodes `tasks` of the generation `work` (population, seeds):
         ("results", [(task, return, steps)], seconds) or ("error", message, 0)."""
         if spec is not None:
-            self._rollouts.set_structure(spec)
+            self._runner.set_structure(spec)
             self._version = version
         if self._version != version:  # the driver's bookkeeping is wrong: never evaluate on a stale tree
             raise RuntimeError(f"actor holds tree version {self._version}, asked for {version} without its structure")
@@ -115,7 +113,7 @@ class _RolloutActor:
         results = []
         for t in tasks:
             try:
-                results.append(self._rollouts.task(population, seeds, t))
+                results.append(self._runner.task(population, seeds, t))
             except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
                 return "error", episode_error(t, seeds), 0.0
         return "results", results, time.perf_counter() - started
@@ -137,7 +135,7 @@ class _Actor:
     in_flight: dict[Any, range] = field(default_factory=dict)  # ObjectRef -> its episodes, in the order sent
 
 
-class RayEvaluator:
+class RayEvaluator(LocalProfiles):
     """Persistent Ray actors, one per worker, chunks of episodes handed to whichever has room.
 
     ``address == ""`` starts a private local Ray with ``workers`` CPUs (one per
@@ -161,6 +159,7 @@ class RayEvaluator:
             warnings.warn(f"evaluation.workers = {count} but the Ray cluster has {cpus} CPUs: the actors beyond "
                           "them, and so the generations, wait until CPUs are added", stacklevel=2)
         self._actors = [self._new_actor() for _ in range(count)]
+        self._spec: dict[str, Any] | None = None
         self._spec_ref: Any = None
         self._version = 0
         self._episode_seconds = 0.0  # mean over the last generation; 0: not measured yet
@@ -177,7 +176,8 @@ class RayEvaluator:
     def set_tree(self, tree: Tree) -> None:
         # Put the structure in the object store once; every actor that needs
         # it fetches it from there (once per machine on a cluster).
-        self._spec_ref = ray.put(tree.to_dict())
+        self._spec = tree.to_dict()
+        self._spec_ref = ray.put(self._spec)
         self._version += 1
 
     def _submit(self, actor: _Actor, work: Any, tasks: range) -> None:
@@ -187,7 +187,7 @@ class RayEvaluator:
         actor.in_flight[ref] = tasks
         self.calls += 1
 
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
+    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if self._spec_ref is None:
             raise RuntimeError("set_tree before evaluate")
         try:
@@ -200,11 +200,10 @@ class RayEvaluator:
                 actor.in_flight.clear()
             raise
 
-    def _evaluate(self, population: np.ndarray, seeds: list[int]) -> Results:
+    def _evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         n, k = len(population), len(seeds)
         total = n * k
-        returns = np.empty((n, k))
-        lengths = np.zeros((n, k), dtype=np.int64)
+        out = Episodes.empty(n, k)
         # Small enough to travel with each call, as Ray would send it; larger, it
         # goes into the object store once, not once per call as Ray would put it.
         work: Any = (population, seeds)
@@ -215,7 +214,7 @@ class RayEvaluator:
         smallest = min_chunk(self._episode_seconds, total, actors)
         handed_out = 0
         redo: list[int] = []  # episodes of dead actors, run again one per call
-        attempts = [0] * total  # actors that died running the episode alone in a call
+        deaths = WorkerDeaths()  # of actors running the episode alone in a call
         done, busy = 0, 0.0
         while done < total:
             for _ in range(IN_FLIGHT_PER_ACTOR):  # round-robin: a first chunk for every actor, then a second
@@ -240,22 +239,20 @@ class RayEvaluator:
                 # An actor runs its calls in order: the first one sent was running.
                 running, *queued = actor.in_flight.values()
                 self._replace(actor)  # first: the evaluator stays whole if this raises
-                if len(running) == 1:
-                    attempts[running[0]] += 1
-                    if attempts[running[0]] >= MAX_ATTEMPTS:
-                        raise EvaluationError(f"{self._settings.env_id}: {episode_name(running[0], seeds)} took "
-                                              f"down {MAX_ATTEMPTS} actors; the last one: {e}") from e
+                if len(running) == 1 and deaths.record(running[0]):
+                    raise EvaluationError(f"{self._settings.env_id}: {episode_name(running[0], seeds)} took "
+                                          f"down {WorkerDeaths.MAX_ATTEMPTS} actors; the last one: {e}") from e
                 redo.extend(sorted((t for chunk in (running, *queued) for t in chunk), reverse=True))  # lowest first
                 continue
             actor.in_flight.pop(ref)
             if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
                 raise EvaluationError(f"{self._settings.env_id}: {payload}")
             for t, ret, steps in payload:
-                returns.flat[t], lengths.flat[t] = ret, steps
+                out.returns.flat[t], out.lengths.flat[t] = ret, steps
             done += len(payload)
             busy += seconds
         self._episode_seconds = busy / total
-        return episode_results(returns, lengths)
+        return out
 
     def _replace(self, actor: _Actor) -> None:
         ray.kill(actor.handle, no_restart=True)  # in case it is only unreachable, not dead
@@ -269,6 +266,7 @@ class RayEvaluator:
             except Exception:  # already gone, or Ray shut down under us: nothing left to free
                 pass
         self._actors = []
+        self._close_profiler()
         if self._owns_ray and ray.is_initialized():
             ray.shutdown()
         self._owns_ray = False

@@ -15,14 +15,15 @@ from typing import Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from ._core import Tree, native_rollouts
+from ._core import Tree
 from .config import Config, ConfigError, dump_config
-from .envs import episode_limit, generation_seeds, make_env, run_episode, shaping_for
-from .evaluation import EpisodeSettings, Evaluator, NativeEvaluator, make_evaluator
+from .envs import env_spaces, generation_seeds
+from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .progress import Progress
 from .rundir import RunDir
+from .runner import EpisodeSettings, fitness
 
 CHECKPOINT_EVERY = 10  # generations
 _GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed
@@ -69,6 +70,12 @@ def _leaf_functions(node: dict[str, Any]) -> set[str]:
     return _leaf_functions(node["left"]) | _leaf_functions(node["right"])
 
 
+def _check_fits(tree: Tree, inputs: int, outputs: int, config: Config, problem: str) -> None:
+    if (tree.inputs, tree.outputs) != (inputs, outputs):
+        raise ConfigError(problem + f"has a tree of {tree.inputs} inputs and {tree.outputs} outputs, "
+                                    f"env.id = {config.env.id!r} needs {inputs} and {outputs}", key="env.id")
+
+
 def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     """The tree of `tree.init` (checked against the config and the env), or a new leaf."""
     if not config.tree.init:
@@ -81,9 +88,7 @@ def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     if policy.env_id is not None and policy.env_id != config.env.id:
         raise ConfigError(problem + f"is a policy for {policy.env_id}, the config trains on {config.env.id}")
     tree = policy.tree
-    if (tree.inputs, tree.outputs) != (inputs, outputs):
-        raise ConfigError(problem + f"has a tree of {tree.inputs} inputs and {tree.outputs} outputs, "
-                                    f"{config.env.id} needs {inputs} and {outputs}")
+    _check_fits(tree, inputs, outputs, config, problem)
     leaves = _leaf_functions(tree.to_dict())  # splits need no check: only linear splits exist
     if leaves != {config.tree.leaf}:
         raise ConfigError(problem + f"has {'/'.join(sorted(leaves))} leaves, the config says tree.leaf = "
@@ -106,61 +111,75 @@ def _initial_state(config: Config, inputs: int, outputs: int) -> TrainState:
         x0_range=(low, high),
         seed=config.seed,
         growth_cma=config.growth.cma,
+        step_size=config.optimizer.step_size,
+        top_directions=config.optimizer.top_directions,
     )
     return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer)
 
 
 class Trainer:
-    """Runs one experiment into a run folder; `run()` returns a Summary."""
+    """Runs one experiment into a run folder: ``run_loop()`` returns a Summary.
+
+    Each pass of the loop is one generation (``_generation``: ask, evaluate,
+    tell, keep the best), then a growth if the search stagnated (``_grow``),
+    then, if the best reached the target, its confirmation on fresh episodes
+    (``_confirm``), then the budget check. ``self.tree`` is the current
+    structure and always holds the weights of the best individual of the
+    current search (``state.best_weights``; before the first generation, and
+    right after a reset growth, the weights the search started from).
+    """
 
     def __init__(self, config: Config, run_dir: Path, *, resume: bool = False, progress: Progress | None = None):
+        # Everything is checked before any file is touched, so that a command
+        # that fails leaves the run folder as it was.
         self.config = config
         self.run = RunDir(run_dir)
         self.progress = progress or Progress(quiet=True)
-        self.env = make_env(config.env.id)
-        space = self.env.action_space
-        inputs = int(np.prod(self.env.observation_space.shape))
-        outputs = int(space.n) if hasattr(space, "n") else int(np.prod(space.shape))
+        observation_space, action_space = env_spaces(config.env.id)
+        inputs = int(np.prod(observation_space.shape))
+        outputs = int(action_space.n) if hasattr(action_space, "n") else int(np.prod(action_space.shape))
         if resume:
             self.state: TrainState = self.run.load_checkpoint()
             self.state.stop_reason = None  # the budget may have been raised; the loop checks it again
-            self.run.truncate_metrics(self.state.generation)
-            self.run.write_config(dump_config(config))
+            _check_fits(Tree.from_dict(self.state.tree), inputs, outputs, config, f"{self.run.path}: the run ")
         else:
             self.state = _initial_state(config, inputs, outputs)
-            self.run.write_config(dump_config(config))
         self.tree = Tree.from_dict(self.state.tree)
-        self.policy = Policy(self.tree, space, env_id=config.env.id)
-        self.max_steps = episode_limit(self.env, config.env.max_steps)
-        self.shaping = shaping_for(config.env.shaping)
+        self.policy = Policy(self.tree, action_space, env_id=config.env.id)
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping)
         self.evaluator: Evaluator = make_evaluator(
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
         self.evaluator.set_tree(self.tree)
-        self.confirmed: float | None = None  # this generation's target-check score, if one ran
+        if resume:
+            self.run.truncate_metrics(self.state.generation)
+        self.run.write_config(dump_config(config))
 
     # -- the loop ---------------------------------------------------------------------------
     def run_loop(self) -> Summary:
-        s = self.state
+        s, target = self.state, self.config.budget.target
         started = time.monotonic() - s.elapsed_s
         # One BLAS thread for CMA-ES's linear algebra: its matrices (a few hundred
         # rows) gain nothing from threads, and extra threads would wait on the
         # cores the evaluation workers use (benchmarks/README.md).
         blas = threadpool_limits(limits=1, user_api="blas")
         try:
+            s.stop_reason = self._budget_spent()  # a finished run resumed as it was runs nothing
             while s.stop_reason is None:
-                self.confirmed = None
                 row = self._generation(started)
                 # Growth before the stop check, so a run stopped here and resumed
                 # with a larger budget continues exactly as an uninterrupted one.
                 if self._stagnated():
                     self._grow()
                     row.update(grew=True, nodes_after=self.tree.num_nodes)
-                s.stop_reason = self._stop_reason()
-                row.update(best=s.best, overall_best=s.overall_best)
-                if self.confirmed is not None:
-                    row["confirmed"] = self.confirmed
+                if target is not None and s.best >= target:
+                    row["confirmed"] = score = self._confirm()
+                    if score >= target:
+                        s.stop_reason = "target"
+                s.stop_reason = s.stop_reason or self._budget_spent()
+                if s.stop_reason is not None:
+                    self._profile_best()
+                row.update(best=s.best, overall_best=s.overall_best, env_steps=s.env_steps)
                 self.run.append_metrics(row)
                 self.progress.update(row)
                 if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0:
@@ -170,7 +189,6 @@ class Trainer:
             self.evaluator.close()
             self.run.close()
             self.progress.close()
-        self._finish()
         return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps, s.elapsed_s,
                        s.overall_best, self.tree.num_nodes)
 
@@ -178,21 +196,21 @@ class Trainer:
         s = self.state
         population = s.optimizer.ask()
         seeds = generation_seeds(self.config.seed, s.generation, self.config.env.episodes)
-        results = self.evaluator.evaluate(population, seeds)
-        s.optimizer.tell(population, results.fitness)
+        episodes = self.evaluator.evaluate(population, seeds)
+        f = fitness(episodes)
+        s.optimizer.tell(population, f)
         s.evaluations += len(population)
-        s.env_steps += int(results.steps.sum())
-        top = int(np.argmax(results.fitness))
-        if results.fitness[top] > s.best:
-            s.best, s.best_weights, s.best_seeds = float(results.fitness[top]), population[top].copy(), seeds
+        s.env_steps += episodes.steps
+        top = int(np.argmax(f))
+        if f[top] > s.best:
+            s.best, s.best_weights, s.best_seeds = float(f[top]), population[top].copy(), seeds
             s.since_improvement = 0
             self._save_best(s.best_weights, s.best, seeds)
         else:
             s.since_improvement += 1
         s.generation += 1
         s.elapsed_s = time.monotonic() - started
-        f = results.fitness
-        row = {
+        return {
             "generation": s.generation - 1,
             "evaluations": s.evaluations,
             "env_steps": s.env_steps,
@@ -208,12 +226,10 @@ class Trainer:
             "sigma": float(s.optimizer.sigma),
             "grew": False,
         }
-        return row
 
-    def _stop_reason(self) -> str | None:
+    def _budget_spent(self) -> str | None:
+        """The budget that is used up, if one is."""
         s, budget = self.state, self.config.budget
-        if budget.target is not None and s.best >= budget.target and self._confirmed():
-            return "target"
         if s.generation >= budget.generations:
             return "generations"
         if budget.evaluations and s.evaluations >= budget.evaluations:
@@ -224,25 +240,25 @@ class Trainer:
             return "seconds"
         return None
 
-    def _confirmed(self) -> bool:
-        """The best reached the target on its generation's few episodes, which a lucky
-        individual can; it must also reach it on `confirm_episodes` fresh ones."""
+    def _confirm(self) -> float:
+        """The best's score on `confirm_episodes` fresh episodes (its generation's few
+        may have been lucky). Short of the target, that better estimate becomes the
+        best to beat; on target, the best policy is saved with it."""
         s, episodes = self.state, self.config.budget.confirm_episodes
         if episodes == 0:
-            return True
+            return s.best
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=episodes)]
-        result = self.evaluator.evaluate(s.best_weights[None, :], seeds)
-        s.env_steps += int(result.steps.sum())
-        confirmed = float(result.fitness[0])
-        self.confirmed = confirmed
-        self.progress.note(f"best {s.best:.1f} scored {confirmed:.1f} on {episodes} fresh episodes")
-        if confirmed < self.config.budget.target:
-            s.best = confirmed  # the better estimate: later individuals must beat this
-            return False
-        s.overall_best = -math.inf  # the confirmed policy is the one to keep
-        self._save_best(s.best_weights, confirmed, seeds)
-        return True
+        played = self.evaluator.evaluate(s.best_weights[None, :], seeds)
+        s.env_steps += played.steps
+        score = float(fitness(played)[0])
+        self.progress.note(f"best {s.best:.1f} scored {score:.1f} on {episodes} fresh episodes")
+        if score < self.config.budget.target:
+            s.best = score
+        else:
+            s.overall_best = -math.inf  # the confirmed policy is the one to keep
+            self._save_best(s.best_weights, score, seeds)
+        return score
 
     def _stagnated(self) -> bool:
         g = self.config.growth
@@ -252,9 +268,9 @@ class Trainer:
 
     def _grow(self) -> None:
         s, g = self.state, self.config.growth
-        self.tree.set_weights(s.best_weights)  # grow the best policy, so nothing learnt is lost
-        if g.strategy == "most-activated":
-            self._profile(s.best_seeds)
+        if g.strategy == "most-activated":  # where the best policy acts, on the episodes it was chosen on
+            self.tree.reset_activation_counts()
+            s.env_steps += self.evaluator.profile(self.tree, s.best_seeds).steps
         seed = int(np.random.default_rng([self.config.seed, _GROWTH_STREAM, s.growths]).integers(2**63))
         growth_map = self.tree.add_node(seed, strategy=g.strategy)
         s.growths += 1
@@ -267,6 +283,18 @@ class Trainer:
         s.since_improvement = 0
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
+
+    def _profile_best(self) -> None:
+        """The best policy's activation counts, on the episodes it was selected on, into its files."""
+        s = self.state
+        if s.overall_policy is None:
+            return
+        best = Policy.from_dict(s.overall_policy)
+        best.tree.reset_activation_counts()
+        s.env_steps += self.evaluator.profile(best.tree, s.overall_seeds).steps
+        best.save(self.run.policies / "best.json")
+        self.run.write_json("activations.json", {"nodes": best.tree.num_nodes,
+                                                 "counts": best.tree.activation_counts().tolist()})
 
     # -- files ------------------------------------------------------------------------------
     def _save_size_best(self) -> None:
@@ -282,34 +310,10 @@ class Trainer:
             s.overall_policy = self.policy.to_dict()
             self.policy.save(self.run.policies / "best.json")
 
-    def _profile(self, seeds: list[int]) -> None:
-        """Run the tree's current weights on `seeds` here, to count activations."""
-        self.tree.reset_activation_counts()
-        self._play(self.policy, seeds)
-
-    def _play(self, policy: Policy, seeds: list[int]) -> None:
-        """Episodes of `policy` on `seeds`, for its activation counts."""
-        if isinstance(self.evaluator, NativeEvaluator):  # the same episodes in C++
-            native_rollouts(policy, self.config.env.id, seeds, self.max_steps)
-        else:
-            for seed in seeds:
-                run_episode(self.env, policy, seed, self.max_steps, self.shaping)
-
     def _checkpoint(self, started: float) -> None:
         self.state.elapsed_s = time.monotonic() - started
         self.state.tree = self.tree.to_dict()
         self.run.save_checkpoint(self.state)
-
-    def _finish(self) -> None:
-        s = self.state
-        if s.overall_policy is None:
-            return
-        best = Policy.from_dict(s.overall_policy)
-        best.tree.reset_activation_counts()
-        self._play(best, s.overall_seeds)  # the episodes it was selected on
-        best.save(self.run.policies / "best.json")
-        self.run.write_json("activations.json", {"nodes": best.tree.num_nodes,
-                                                 "counts": best.tree.activation_counts().tolist()})
 
 
 def train(config: Config, run_dir: Path, *, resume: bool = False, progress: Progress | None = None) -> Summary:

@@ -240,39 +240,7 @@ TEST(Rollout, RunEpisodesRejectsAPolicyThatDoesNotFitTheEnv) {
   EXPECT_THROW(run_episode(from_one, discrete, 0, 10), std::invalid_argument);
 }
 
-// (tests/python/test_rollout_bindings.py checks numpy_mean against np.mean itself.)
-TEST(Rollout, NumpyMeanIsThePlainMeanForFewValues) {
-  const std::vector<double> values{0.1, 0.2, 0.7};
-  EXPECT_EQ(numpy_mean(values), ((0.0 + 0.1) + 0.2 + 0.7) / 3.0);
-  EXPECT_TRUE(std::isnan(numpy_mean({})));
-}
-
-TEST(Rollout, NumpyMeanSumsInEightInterleavedPartialSums) {
-  // 1 + 2**-53 rounds back to 1 when added to a running sum of 1, but the
-  // partial sums keep each 2**-53 until they are combined: numpy's order.
-  std::vector<double> values(16, 0x1.0p-53);
-  values[0] = 1.0;
-  double r1 = 0x1.0p-53 + 0x1.0p-53;  // partial sums 1..7 each hold two of them
-  double r0 = 1.0 + 0x1.0p-53;        // == 1.0
-  const double expected = ((r0 + r1) + (r1 + r1)) + ((r1 + r1) + (r1 + r1));
-  EXPECT_EQ(numpy_mean(values), expected / 16.0);
-  double sequential = 0.0;
-  for (const double v : values) sequential += v;
-  EXPECT_NE(expected, sequential);
-}
-
-TEST(Rollout, NumpyMeanOfManyEqualValuesIsThatValue) {
-  // 300 values exercise numpy's halving as well as its 8-way blocks.
-  EXPECT_EQ(numpy_mean(std::vector<double>(300, 0.5)), 0.5);
-}
-
-double mean_of(const std::vector<EpisodeResult>& episodes) {
-  std::vector<double> returns;
-  for (const EpisodeResult& e : episodes) returns.push_back(e.ret);
-  return numpy_mean(returns);
-}
-
-TEST(Rollout, PopulationFitnessIsTheMeanOfRepeatedRunEpisodes) {
+TEST(Rollout, PopulationEpisodesAreTheEpisodesOfRunEpisodes) {
   for (const bool box : {false, true}) {
     const WalkEnv env(box, 80);
     Policy policy = random_policy(env, 9);
@@ -283,10 +251,11 @@ TEST(Rollout, PopulationFitnessIsTheMeanOfRepeatedRunEpisodes) {
       policy.tree().set_weights(std::span<const double>(population.row(r).data(), population.cols()));
       WalkEnv fresh(box, 80);
       const std::vector<EpisodeResult> episodes = run_episodes(policy, fresh, seeds, 1000);
-      std::int64_t steps = 0;
-      for (const EpisodeResult& e : episodes) steps += e.steps;
-      EXPECT_EQ(result.fitness[static_cast<std::size_t>(r)], mean_of(episodes));
-      EXPECT_EQ(result.steps[static_cast<std::size_t>(r)], steps);
+      ASSERT_EQ(result.returns.cols(), static_cast<Eigen::Index>(seeds.size()));
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        EXPECT_EQ(result.returns(r, static_cast<Eigen::Index>(k)), episodes[k].ret);
+        EXPECT_EQ(result.lengths(r, static_cast<Eigen::Index>(k)), episodes[k].steps);
+      }
     }
   }
 }
@@ -299,8 +268,8 @@ TEST(Rollout, PopulationResultsDoNotDependOnTheThreadCount) {
   const PopulationResult serial = evaluate_population(tree, env, population, seeds, 1000, 1);
   for (const int threads : {0, 2, 3, 8, 64}) {
     const PopulationResult parallel = evaluate_population(tree, env, population, seeds, 1000, threads);
-    EXPECT_EQ(parallel.fitness, serial.fitness) << threads << " threads";
-    EXPECT_EQ(parallel.steps, serial.steps) << threads << " threads";
+    EXPECT_EQ(parallel.returns, serial.returns) << threads << " threads";
+    EXPECT_EQ(parallel.lengths, serial.lengths) << threads << " threads";
   }
 }
 
@@ -322,7 +291,7 @@ TEST(Rollout, PopulationCapsEpisodesAtMaxSteps) {
   const auto seeds = some_seeds(3);
   for (const auto& [max_steps, expected] : {std::pair{1000, 60}, std::pair{60, 60}, std::pair{17, 17}}) {
     const PopulationResult result = evaluate_population(tree, env, population, seeds, max_steps, 2);
-    for (const std::int64_t steps : result.steps) EXPECT_EQ(steps, 3 * expected);
+    EXPECT_TRUE((result.lengths.array() == expected).all()) << max_steps;
   }
 }
 
@@ -331,8 +300,8 @@ TEST(Rollout, AnEmptyPopulationHasNoResults) {
   const Tree tree = grow_random_tree(2, 2, FunctionKind::perceptron, 3, 1);
   const PopulationResult result =
       evaluate_population(tree, env, WeightMatrix(0, tree.num_weights()), some_seeds(2), 100, 4);
-  EXPECT_TRUE(result.fitness.empty());
-  EXPECT_TRUE(result.steps.empty());
+  EXPECT_EQ(result.returns.rows(), 0);
+  EXPECT_EQ(result.lengths.rows(), 0);
 }
 
 std::string population_error(const Tree& tree, const Env& env, const WeightMatrix& population,

@@ -52,7 +52,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "seed": 0,
         "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none"},
         "tree": {"leaf": "perceptron", "split": "linear", "init": ""},
-        "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "x0_range": [-1.0, 1.0]},
+        "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,
+                      "x0_range": [-1.0, 1.0]},
         "growth": {"strategy": "random", "cma": "warm", "stagnation_factor": 2.0, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0, "confirm_episodes": 10},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
@@ -150,7 +151,7 @@ BAD_VALUES = [
     ('[env]\nshaping = "lunar"', "env.shaping", 'one of "none", "bipedal"', '"lunar"'),
     ('[tree]\nleaf = "tanh"', "tree.leaf", 'one of "constant", "linear", "perceptron"', '"tanh"'),
     ('[tree]\nsplit = "perceptron"', "tree.split", 'one of "linear"', '"perceptron"'),
-    ('[optimizer]\nkind = "adam"', "optimizer.kind", 'one of "cma", "rwg"', '"adam"'),
+    ('[optimizer]\nkind = "adam"', "optimizer.kind", 'one of "cma", "ars", "rwg"', '"adam"'),
     ("[optimizer]\npopsize = 1", "optimizer.popsize", "an integer >= 2", "1"),
     ("[optimizer]\npopsize = 15.0", "optimizer.popsize", "an integer >= 2", "15.0"),
     ("[optimizer]\npopsize = true", "optimizer.popsize", "an integer >= 2", "true"),
@@ -203,7 +204,7 @@ def test_messages_read_exactly_as_documented(tmp_path):
     path, message = error_for(tmp_path, "[optimizer]\npopsize = 1\n")
     assert message == f"{path}: optimizer.popsize: expected an integer >= 2, got 1"
     path, message = error_for(tmp_path, '[optimizer]\nkind = "adam"\n')
-    assert message == f'{path}: optimizer.kind: expected one of "cma", "rwg", got "adam"'
+    assert message == f'{path}: optimizer.kind: expected one of "cma", "ars", "rwg", got "adam"'
 
 
 def test_a_near_miss_choice_is_suggested(tmp_path):
@@ -237,7 +238,7 @@ def test_a_section_that_is_not_a_table(tmp_path):
         ("popsize = 3", "popsize: unknown key; did you mean optimizer.popsize?"),
         ("[env]\npopsize = 3", "env.popsize: unknown key; did you mean optimizer.popsize?"),
         ("[env]\nseed = 3", "env.seed: unknown key; did you mean seed (a top-level key, above the first [section])?"),
-        ("[optimizer]\nzzz = 1", "optimizer.zzz: unknown key; valid keys in [optimizer]: kind, popsize, sigma0, x0_range"),
+        ("[optimizer]\nzzz = 1", "optimizer.zzz: unknown key; valid keys in [optimizer]: kind, popsize, sigma0, step_size, top_directions, x0_range"),
         ("[qqq]\nx = 1", "qqq: unknown section; valid top-level keys: name, seed; sections: [env], [tree], [optimizer]"),
     ],
 )
@@ -331,7 +332,7 @@ def test_an_override_value_cannot_smuggle_in_another_key():
         ("seed=-3", "seed: expected an integer from 0 to 4294967295, got -3"),
         ("optimizer.x0_range=[2.0, -2.0]",
          "optimizer.x0_range: expected two finite numbers [low, high] with low < high, got [2.0, -2.0]"),
-        ('optimizer.kind="adam"', 'optimizer.kind: expected one of "cma", "rwg", got "adam"'),
+        ('optimizer.kind="adam"', 'optimizer.kind: expected one of "cma", "ars", "rwg", got "adam"'),
         ("optimizer.popsize", "expected section.key=value"),
         ("=3", "expected section.key=value"),
         ("optimizer.popsiz=3", "optimizer.popsiz: unknown key; did you mean optimizer.popsize?"),
@@ -473,7 +474,7 @@ configs = st.builds(
     tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]), split=st.just("linear")),
     optimizer=st.builds(
         OptimizerConfig,
-        kind=st.sampled_from(["cma", "rwg"]),
+        kind=st.sampled_from(["cma", "ars", "rwg"]),
         popsize=ints(2),
         sigma0=positive,
         x0_range=ranges,

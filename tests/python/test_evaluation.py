@@ -14,9 +14,9 @@ import treevo
 from treevo._core import claim_next
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
                          held_out_seeds, make_env, run_episode, shaping_for)
-from treevo.evaluate import evaluate_policy
-from treevo.evaluation import (EpisodeSettings, EvaluationError, NativeEvaluator, ProcessEvaluator, SerialEvaluator,
-                               make_evaluator, runs_natively)
+from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
+from treevo.held_out import evaluate_policy
+from treevo.runner import EpisodeSettings, EvaluationError, fitness
 
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
 
@@ -145,13 +145,13 @@ def test_serial_and_process_backends_agree():
     try:
         pool.set_tree(tree)
         got = pool.evaluate(pop, seeds)
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
         tree.add_node(1)  # a new structure reaches the workers
         serial.set_tree(tree)
         pool.set_tree(tree)
         pop = population(tree, 4, seed=1)
-        np.testing.assert_array_equal(pool.evaluate(pop, seeds).fitness, serial.evaluate(pop, seeds).fitness)
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds).returns, serial.evaluate(pop, seeds).returns)
     finally:
         pool.close()
 
@@ -166,7 +166,7 @@ def test_a_dead_worker_is_replaced_and_its_work_redone():
         pool._workers[0].process.kill()
         pool._workers[0].process.join()
         got = pool.evaluate(pop, seeds)
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
+        np.testing.assert_array_equal(got.returns, expected.returns)
         assert pool.restarts == 1
     finally:
         pool.close()
@@ -193,9 +193,42 @@ def test_native_evaluator_equals_the_step_by_step_python_path(env_id):
     for evaluator in (serial, native):
         evaluator.set_tree(tree)
     expected, got = serial.evaluate(pop, seeds), native.evaluate(pop, seeds)
-    np.testing.assert_array_equal(got.fitness, expected.fitness)
-    np.testing.assert_array_equal(got.steps, expected.steps)
-    assert len(set(got.fitness)) > 1, "the individuals must differ for the comparison to mean anything"
+    np.testing.assert_array_equal(got.returns, expected.returns)
+    np.testing.assert_array_equal(got.lengths, expected.lengths)
+    assert len(set(fitness(got))) > 1, "the individuals must differ for the comparison to mean anything"
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
+def test_every_backend_profiles_the_same_activations(env_id):
+    settings = EpisodeSettings(env_id, 150)
+    tree = treevo.Tree(4, 2, seed=2)
+    tree.add_node(3)
+    tree.add_node(4)
+    seeds = generation_seeds(1, 0, 3)
+    profiles = {}
+    for backend in ("serial", "process"):
+        evaluator = make_evaluator(backend, settings, workers=2)
+        try:
+            evaluator.set_tree(tree)
+            tree.reset_activation_counts()
+            played = evaluator.profile(tree, seeds)
+            profiles[backend] = (tree.activation_counts().tolist(), played.returns.tolist(), played.lengths.tolist())
+            # The episodes a profile plays are the ones an evaluation plays.
+            np.testing.assert_array_equal(played.returns, evaluator.evaluate(tree.get_weights()[None, :], seeds).returns)
+        finally:
+            evaluator.close()
+    assert profiles["serial"] == profiles["process"]
+    counts = profiles["serial"][0]
+    assert counts[0] == sum(profiles["serial"][2][0])  # the root decides every step
+    assert 0 < max(counts[1:]) < counts[0]
+
+
+def test_fitness_is_the_mean_return_over_the_seeds():
+    from treevo.runner import Episodes
+
+    episodes = Episodes(np.array([[1.0, 2.0, 6.0], [0.0, -3.0, 0.0]]), np.ones((2, 3), dtype=np.int64))
+    np.testing.assert_array_equal(fitness(episodes), [3.0, -1.0])
+    assert episodes.steps == 6
 
 
 def test_make_evaluator_runs_treevo_ids_natively_unless_shaped():
@@ -248,9 +281,9 @@ def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(
         got = pool.evaluate(pop, seeds)
         assert (tmp_path / "killed").exists() and pool.restarts == 1
         expected = serial.evaluate(pop, seeds)
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
-        np.testing.assert_array_equal(pool.evaluate(pop, seeds).fitness, expected.fitness)  # the pool goes on
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds).returns, expected.returns)  # the pool goes on
 
 
 def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch):
@@ -270,8 +303,8 @@ def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypat
             pool.evaluate(pop, seeds)
         serial = SerialEvaluator(EpisodeSettings("CartPole-v1", 200))
         serial.set_tree(tree)
-        np.testing.assert_array_equal(pool.evaluate(pop, seeds[1:]).fitness,  # the pool is still whole
-                                      serial.evaluate(pop, seeds[1:]).fitness)
+        np.testing.assert_array_equal(pool.evaluate(pop, seeds[1:]).returns,  # the pool is still whole
+                                      serial.evaluate(pop, seeds[1:]).returns)
         assert pool.restarts == 0
 
 

@@ -24,7 +24,7 @@ from native_episodes import GYM_SEEDS_ARE_NATIVE_SEEDS, SEEDING_MISMATCH, python
 
 from treevo import Policy, _core
 from treevo.envs import held_out_seeds
-from treevo.evaluate import evaluate_policy
+from treevo.held_out import evaluate_policy
 
 REPO = Path(__file__).resolve().parents[2]
 GOLDEN = REPO / "tests" / "golden"
@@ -255,11 +255,11 @@ def test_episode_returns_equal_the_python_loop(evaluator, case):
     assert report["lengths"] == lengths.tolist()
     native_returns, _ = _core.native_rollouts(policy, policy.env_id, seeds)
     assert report["returns"] == native_returns.tolist()
-    # The statistics as Python's `treevo eval` computes them (numpy's arithmetic).
-    assert report["mean"] == float(returns.mean())
-    assert report["std"] == float(returns.std())
+    # The statistics `treevo eval` reports (summed in another order: equal to rounding).
+    assert report["mean"] == pytest.approx(float(returns.mean()), rel=1e-12, abs=1e-12)
+    assert report["std"] == pytest.approx(float(returns.std()), rel=1e-9, abs=1e-12)
     assert (report["min"], report["max"]) == (float(returns.min()), float(returns.max()))
-    assert report["mean_length"] == float(lengths.mean())
+    assert report["mean_length"] == pytest.approx(float(lengths.mean()), rel=1e-12)
     assert report["env_id"] == policy.env_id and report["episodes"] == 6
 
 

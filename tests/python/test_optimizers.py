@@ -19,7 +19,6 @@ from treevo.optimizers import (
     Optimizer,
     RandomWeightGuessing,
     make_optimizer,
-    optimizer_from_state,
     warm_start,
 )
 
@@ -221,13 +220,13 @@ def test_pycma_stopping_criteria_are_off_and_ask_survives_a_triggered_one():
 
 
 @pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("rwg", "warm")])
-def test_pickle_and_state_dict_continue_identically(kind, growth_cma):
+def test_a_pickled_optimizer_continues_identically(kind, growth_cma):
     opt = make_optimizer(kind, np.zeros(5), 5, 0.3, (-1.0, 1.0), seed=4, growth_cma=growth_cma)
     run(opt, 8)
     g = np.array(GROWTH_MAPS["inner"])
     opt.grow(g, new_weights_for(opt, g))
     run(opt, 3)
-    clones = [pickle.loads(pickle.dumps(opt)), optimizer_from_state(pickle.loads(pickle.dumps(opt.state_dict())))]
+    clones = [pickle.loads(pickle.dumps(opt))]
     if kind == "cma":
         for c in clones:  # one generator, shared by the wrapper and pycma's sampler
             assert c.rng is c.es.sm.randn.rng is c.es.opts["randn"].rng
@@ -245,7 +244,7 @@ def test_checkpoint_restored_in_another_process_continues_identically(tmp_path):
     script = """
 import json, pickle, sys
 import numpy as np
-from treevo.optimizers import make_optimizer, optimizer_from_state
+from treevo.optimizers import make_optimizer
 mode, path = sys.argv[1], sys.argv[2]
 def f(X):
     return -np.sum((X[:, :3] - 0.5) ** 2, axis=1)
@@ -256,9 +255,9 @@ if mode == "first":
     opt.grow(np.array([-1, 0, 1, 2, 0, 1, 2]), np.full(7, 0.1))
     for _ in range(3):
         X = opt.ask(); opt.tell(X, f(X))
-    open(path, "wb").write(pickle.dumps(opt.state_dict()))
+    open(path, "wb").write(pickle.dumps(opt))
 else:
-    opt = optimizer_from_state(pickle.loads(open(path, "rb").read()))
+    opt = pickle.loads(open(path, "rb").read())
 asked = []
 for _ in range(8):
     X = opt.ask(); asked.append(X.tolist()); opt.tell(X, f(X))
@@ -486,13 +485,3 @@ def test_invalid_tell_and_grow_arguments(kind):
     assert opt.generation == 1
 
 
-def test_unknown_state_is_rejected():
-    with pytest.raises(ValueError, match="format"):
-        optimizer_from_state({"kind": "cma"})
-    state = make_optimizer("rwg", np.zeros(2), 3, 0.3, (-1.0, 1.0), seed=0).state_dict()
-    with pytest.raises(ValueError, match="kind"):
-        optimizer_from_state(dict(state, kind="adam"))
-    with pytest.raises(ValueError, match="version"):
-        optimizer_from_state(dict(state, version=99))
-    assert isinstance(optimizer_from_state(state), RandomWeightGuessing)
-    assert isinstance(optimizer_from_state(trained_cma(generations=1).state_dict()), CMAOptimizer)

@@ -17,7 +17,8 @@ import treevo  # noqa: E402
 from treevo.config import load_config  # noqa: E402
 from treevo.envs import generation_seeds  # noqa: E402
 from treevo import ray_backend  # noqa: E402
-from treevo.evaluation import EpisodeSettings, EvaluationError, SerialEvaluator, make_evaluator  # noqa: E402
+from treevo.evaluation import SerialEvaluator, make_evaluator  # noqa: E402
+from treevo.runner import EpisodeSettings, EvaluationError  # noqa: E402
 from treevo.ray_backend import RayEvaluator, chunk_size, init_ray, min_chunk  # noqa: E402
 from treevo.rundir import read_metrics  # noqa: E402
 from treevo.train import train  # noqa: E402
@@ -80,8 +81,8 @@ class TestActors:
         expected = serial_results(tree, pop, seeds)
         evaluator.set_tree(tree)
         got = evaluator.evaluate(pop, seeds)
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
         assert evaluator.workers == 2
 
     def test_a_structure_change_reaches_the_actors(self, evaluator):
@@ -93,7 +94,7 @@ class TestActors:
         tree.add_node(2)
         pop = population(tree, 6, seed=1)  # weight vectors of the new length: a stale tree would reject them
         evaluator.set_tree(tree)
-        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).fitness, serial_results(tree, pop, seeds).fitness)
+        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, serial_results(tree, pop, seeds).returns)
 
     def test_a_killed_actor_is_replaced_and_the_generation_completes(self, evaluator):
         tree = treevo.Tree(4, 2, seed=2)
@@ -105,10 +106,10 @@ class TestActors:
         os.kill(ray.get(evaluator._actors[0].handle.pid.remote()), signal.SIGKILL)
         got = evaluator.evaluate(pop, seeds)
         assert evaluator.restarts == restarts + 1
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
         # The replacement got the structure: a second generation needs no further restart.
-        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).fitness, expected.fitness)
+        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, expected.returns)
         assert evaluator.restarts == restarts + 1
 
     def test_an_episode_that_raises_is_an_evaluation_error_and_leaves_the_evaluator_usable(self, evaluator):
@@ -120,7 +121,7 @@ class TestActors:
         with pytest.raises(EvaluationError, match=rf"individual \d on seed {seeds[0]} raised:\n(.|\n)*ValueError"):
             evaluator.evaluate(wrong, seeds)
         pop = population(tree, 5, seed=4)
-        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).fitness, serial_results(tree, pop, seeds).fitness)
+        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, serial_results(tree, pop, seeds).returns)
 
     def test_short_episodes_go_out_in_one_call_per_actor(self, evaluator, monkeypatch):
         tree = treevo.Tree(4, 2, seed=5)
@@ -130,15 +131,15 @@ class TestActors:
         monkeypatch.setattr(ray_backend, "CALL_SECONDS", 0.0)  # calls cost nothing: chunks shrink to one episode
         evaluator.evaluate(pop, seeds)
         calls = evaluator.calls
-        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).fitness, expected.fitness)
+        np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, expected.returns)
         guided = evaluator.calls - calls
         assert guided > evaluator.workers
         monkeypatch.setattr(ray_backend, "CALL_SECONDS", 60.0)  # a call costs more than any episode: one per actor
         calls = evaluator.calls
         got = evaluator.evaluate(pop, seeds)
         assert evaluator.calls - calls == evaluator.workers
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
 
     def test_a_population_too_large_for_the_call_goes_through_the_object_store(self, evaluator, monkeypatch):
         tree = treevo.Tree(4, 2, seed=6)
@@ -150,7 +151,7 @@ class TestActors:
         puts.clear()
         got = evaluator.evaluate(pop, seeds)
         assert len(puts) == 1  # once for the generation, not once per call
-        np.testing.assert_array_equal(got.fitness, serial_results(tree, pop, seeds).fitness)
+        np.testing.assert_array_equal(got.returns, serial_results(tree, pop, seeds).returns)
 
 
 def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes_on():
@@ -162,7 +163,7 @@ def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes
         with pytest.raises(EvaluationError, match=rf"individual 0 on seed {KILLING_SEED} took down 3 actors"):
             killing.evaluate(pop, [KILLING_SEED, 11])
         assert killing.restarts == 3
-        np.testing.assert_array_equal(killing.evaluate(pop, [11]).fitness, serial_results(tree, pop, [11]).fitness)
+        np.testing.assert_array_equal(killing.evaluate(pop, [11]).returns, serial_results(tree, pop, [11]).returns)
     finally:
         killing.close()
 
@@ -217,11 +218,11 @@ def test_bipedal_walker_fitness_does_not_depend_on_an_actors_history():
         serial.set_tree(tree)
         expected = serial.evaluate(pop, seeds)
         backwards = serial.evaluate(pop[::-1], seeds)  # the same episodes after another history
-        np.testing.assert_array_equal(backwards.fitness[::-1], expected.fitness)
+        np.testing.assert_array_equal(backwards.returns[::-1], expected.returns)
         ray_evaluator.set_tree(tree)
         got = ray_evaluator.evaluate(pop, seeds)
-        np.testing.assert_array_equal(got.fitness, expected.fitness)
-        np.testing.assert_array_equal(got.steps, expected.steps)
+        np.testing.assert_array_equal(got.returns, expected.returns)
+        np.testing.assert_array_equal(got.lengths, expected.lengths)
     finally:
         serial.close()
         ray_evaluator.close()

@@ -12,7 +12,7 @@ from treevo import Policy, _core
 from treevo.envs import episode_limit, run_episode
 
 ENV_IDS = [f"treevo/{i}" for i in _core.native_env_ids()]
-SEEDS = [3, 17, 2**31 + 5, 12345, 0, 99, 7, 2**40, 31, 64, 5, 1]  # > 8: numpy's pairwise sum has to match
+SEEDS = [3, 17, 2**31 + 5, 12345, 0, 99, 7, 2**40, 31, 64, 5, 1]
 
 
 def population(tree: _core.Tree, n: int, seed: int) -> np.ndarray:
@@ -73,8 +73,8 @@ def test_max_steps_is_capped_at_the_envs_time_limit():
     assert list(_core.native_rollouts(policy, "treevo/Pendulum-v1", [1, 2], 10**6)[1]) == [limit, limit]
     assert list(_core.native_rollouts(policy, "treevo/Pendulum-v1", [1, 2], 7)[1]) == [7, 7]
     tree = policy.tree
-    _, steps = _core.native_population(tree, "treevo/Pendulum-v1", population(tree, 3, 0), [1, 2], max_steps=7)
-    assert list(steps) == [14, 14, 14]
+    _, lengths = _core.native_population(tree, "treevo/Pendulum-v1", population(tree, 3, 0), [1, 2], max_steps=7)
+    assert lengths.tolist() == [[7, 7]] * 3
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -82,16 +82,16 @@ def test_native_population_equals_a_python_loop_over_native_env(env_id):
     policy = random_policy(env_id, nodes=5, seed=11)
     tree = policy.tree
     weights = population(tree, 5, seed=12)
-    fitness, steps = _core.native_population(tree, env_id, weights, SEEDS, max_steps=300)
+    returns, lengths = _core.native_population(tree, env_id, weights, SEEDS, max_steps=300)
+    assert returns.shape == lengths.shape == (5, len(SEEDS))
     env = _core.NativeEnv(env_id)
     limit = min(300, env.max_episode_steps)
     for i, w in enumerate(weights):
         tree.set_weights(w)
         episodes = [python_episode(policy, env, s, limit) for s in SEEDS]
-        # evaluation.py's Results: the mean over episodes (np.mean, exactly) and all steps.
-        assert fitness[i] == np.mean([r for r, _ in episodes]), f"individual {i}"
-        assert steps[i] == sum(n for _, n in episodes)
-    assert fitness.dtype == np.float64 and steps.dtype == np.int64
+        assert returns[i].tolist() == [r for r, _ in episodes], f"individual {i}"
+        assert lengths[i].tolist() == [n for _, n in episodes]
+    assert returns.dtype == np.float64 and lengths.dtype == np.int64
 
 
 def test_native_population_does_not_depend_on_the_thread_count():
@@ -125,8 +125,8 @@ def test_native_population_converts_other_arrays():
 
 def test_an_empty_population_has_empty_results():
     tree = random_policy("treevo/CartPole-v1", nodes=3, seed=1).tree
-    fitness, steps = _core.native_population(tree, "CartPole-v1", np.empty((0, tree.num_weights)), [1])
-    assert fitness.shape == (0,) and steps.shape == (0,)
+    returns, lengths = _core.native_population(tree, "CartPole-v1", np.empty((0, tree.num_weights)), [1])
+    assert returns.shape == lengths.shape == (0, 1)
 
 
 def test_concurrent_calls_from_python_threads_agree():

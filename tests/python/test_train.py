@@ -15,6 +15,7 @@ from treevo.config import ConfigError, load_config
 from treevo.envs import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import read_metrics
+from treevo.runner import fitness
 from treevo.train import Trainer, train
 
 CARTPOLE = "configs/cartpole.toml"
@@ -59,7 +60,7 @@ def test_best_fitness_right_after_growth_equals_the_best_before(tmp_path):
         trainer._grow()
         assert trainer.tree.num_nodes == nodes + 2
         again = trainer.evaluator.evaluate(trainer.state.best_weights[None, :], seeds)
-        assert again.fitness[0] == before  # the grown tree plays the same policy
+        assert fitness(again)[0] == before  # the grown tree plays the same policy
         assert trainer.state.best == before
         assert trainer.state.optimizer.dim == trainer.tree.num_weights > old_mean.size
     finally:
@@ -80,9 +81,18 @@ def test_resume_continues_exactly_as_uninterrupted(tmp_path):
     whole, part = tmp_path / "whole", tmp_path / "part"
     train(config(generations=16), whole)
     train(config(generations=7), part)
+    stopped_at = read_metrics(part)[-1]["env_steps"]
     resumed = load_config(part / "config.toml", ["budget.generations=16"])
     train(resumed, part, resume=True)
-    assert strip_time(read_metrics(part)) == strip_time(read_metrics(whole))
+    part_rows, whole_rows = read_metrics(part), read_metrics(whole)
+    # The same run, but for the episodes the stopped run played to profile its best (in its last row on).
+    profiled = stopped_at - whole_rows[6]["env_steps"]
+    assert profiled > 0
+    assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (profiled if r["generation"] >= 6 else 0)
+                                                   for r in whole_rows]
+    steps = {"elapsed_s", "env_steps"}
+    assert [{k: v for k, v in r.items() if k not in steps} for r in part_rows] == [
+        {k: v for k, v in r.items() if k not in steps} for r in whole_rows]
     assert json.loads((part / "policies/best.json").read_text()) == json.loads(
         (whole / "policies/best.json").read_text())
 
@@ -198,7 +208,46 @@ def test_a_policy_to_start_from_must_fit_the_config(tmp_path, overrides, message
 def test_a_policy_for_other_dimensions_is_rejected(tmp_path):
     path = tmp_path / "lander.json"
     treevo.Policy(treevo.Tree(8, 4, seed=0), gym.spaces.Discrete(4)).save(path)  # no env id: only the sizes tell
-    with pytest.raises(ConfigError, match="has a tree of 8 inputs and 4 outputs, CartPole-v1 needs 4 and 2"):
+    with pytest.raises(ConfigError, match="has a tree of 8 inputs and 4 outputs, env.id = 'CartPole-v1' needs 4 and 2"):
         Trainer(config(f"tree.init={path}"), tmp_path / "run")
     with pytest.raises(ValueError, match="missing.json: cannot read the policy file"):
         Trainer(config(f"tree.init={tmp_path / 'missing.json'}"), tmp_path / "run2")
+
+
+def test_a_failed_resume_leaves_the_run_folder_as_it_was(tmp_path):
+    train(config(generations=4), tmp_path)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()}
+    wrong_env = load_config(tmp_path / "config.toml", ["env.id=treevo/Acrobot-v1"])
+    with pytest.raises(ConfigError, match=r"the run has a tree of 4 inputs and 2 outputs, env.id = 'treevo/Acrobot-v1'"):
+        train(wrong_env, tmp_path, resume=True)
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
+    summary = train(load_config(tmp_path / "config.toml", ["budget.generations=5"]), tmp_path, resume=True)
+    assert summary.generations == 5
+
+
+@pytest.mark.parametrize("generations", [4, 2])
+def test_a_resumed_run_never_passes_its_budget(tmp_path, generations):
+    train(config(generations=4), tmp_path)
+    rows = read_metrics(tmp_path)
+    summary = train(load_config(tmp_path / "config.toml", [f"budget.generations={generations}"]), tmp_path,
+                    resume=True)
+    assert summary.generations == 4 and summary.stop_reason == "generations"
+    assert read_metrics(tmp_path) == rows
+
+
+def test_every_step_counts_confirmation_and_profiles_included(tmp_path):
+    run = config("growth.strategy=most-activated", "env.max_steps=500", "budget.target=480",
+                 "optimizer.x0_range=[-0.1, 0.1]", "budget.confirm_episodes=3", generations=30)
+    trainer = Trainer(run, tmp_path)
+    played = []
+    for method in ("evaluate", "profile"):
+        original = getattr(trainer.evaluator, method)
+        def counted(*args, _original=original):
+            episodes = _original(*args)
+            played.append(episodes.steps)
+            return episodes
+        setattr(trainer.evaluator, method, counted)
+    trainer.run_loop()
+    rows = read_metrics(tmp_path)
+    assert any(r["grew"] for r in rows) and any("confirmed" in r for r in rows)
+    assert rows[-1]["env_steps"] == trainer.state.env_steps == sum(played)

@@ -55,22 +55,21 @@ EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
                                         int max_steps);
 
-// The mean as np.mean computes it (numpy's pairwise summation, then one
-// division), bit for bit: fitness here and in the Python backends is then the
-// same number, not merely a close one. NaN for no values.
-double numpy_mean(std::span<const double> values);
-
 // One individual per row, one weight per column (the tree's flat layout).
 using WeightMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// One individual per row, one episode seed per column.
+template <class T>
+using EpisodeMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 struct PopulationResult {
-  std::vector<double> fitness;      // mean return over the seeds, per individual
-  std::vector<std::int64_t> steps;  // env steps over all its episodes, per individual
+  EpisodeMatrix<double> returns;        // each episode's summed reward
+  EpisodeMatrix<std::int64_t> lengths;  // each episode's env steps
 };
 
 // Every row of `population` loaded into `tree`'s structure and run on every
-// seed, acting in env.action_space(): python/treevo/evaluation.py's Results,
-// computed in C++. Individuals are spread over `threads` threads (0: one per
+// seed, acting in env.action_space(): the episodes of python/treevo/runner.py's
+// Episodes, played in C++. Individuals are spread over `threads` threads (0: one per
 // hardware thread), each with its own copy of the tree and clone of the env,
 // so an individual's result depends only on its weights and the seeds, never
 // on the thread count. Neither `tree` nor `env` is modified.

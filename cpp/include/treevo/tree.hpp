@@ -74,6 +74,14 @@ class Tree {
   // tree is unchanged.
   void set_weights(std::span<const double> weights);
 
+  // Rewrites `weights` (num_weights() values in this tree's flat layout),
+  // written for functions that read the normalised observation
+  // (x - shift) * scale, into weights for functions that read x itself: the
+  // same policy up to rounding, since every split and leaf is linear in its
+  // input before its nonlinearity. std::invalid_argument on wrong lengths.
+  void fold_input_scaling(std::span<double> weights, std::span<const double> shift,
+                          std::span<const double> scale) const;
+
   // Algorithm 3: walk from the root choosing a side at random (left when the
   // draw is >= 0.5) to a leaf; returns its pre-order index.
   int pick_random_leaf(Rng& rng) const;

@@ -6,12 +6,13 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 
-from ._core import native_rollouts
 from .envs import episode_limit, held_out_seeds, make_env, run_episode
-from .native_envs import is_native
+from .evaluation import make_evaluator
 from .policy import Policy
+from .runner import EpisodeSettings
 
 
 @dataclass
@@ -42,25 +43,24 @@ class EvalReport:
 
 
 def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 100, seed: int = 0,
-                    max_steps: int | None = None, gif: str | None = None) -> EvalReport:
-    """Raw (unshaped) returns under the env's registered time limit."""
+                    max_steps: int | None = None, gif: str | None = None, workers: int = 1) -> EvalReport:
+    """Raw (unshaped) returns under the env's registered time limit, on `workers`
+    processes (1: this one; 0: one per core), as training plays its episodes."""
     env_id = env_id or policy.env_id
     if not env_id:
         raise ValueError("the policy names no environment; pass --env")
-    env = make_env(env_id)
-    limit = episode_limit(env, max_steps or 10**9)
     seeds = held_out_seeds(seed, episodes)
+    settings = EpisodeSettings(env_id, max_steps or 10**9)
+    evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)
+    try:
+        evaluator.set_tree(policy.tree)
+        played = evaluator.evaluate(policy.tree.get_weights()[None, :], seeds)
+    finally:
+        evaluator.close()
     if gif:  # the first held-out episode, replayed on a rendering env
-        _record_gif(policy, env_id, seeds[0], limit, gif)
-    if is_native(env_id):  # the same episodes, in C++
-        returns, lengths = native_rollouts(policy, env_id, seeds, limit)
-    else:
-        played = [run_episode(env, policy, s, limit) for s in seeds]
-        returns = np.array([e.raw_return for e in played])
-        lengths = np.array([e.steps for e in played])
-    env.close()
-    threshold = env.spec.reward_threshold if env.spec is not None else None
-    return EvalReport(env_id, episodes, returns, lengths, threshold)
+        _record_gif(policy, env_id, seeds[0], max_steps or 10**9, gif)
+    threshold = gym.spec(env_id).reward_threshold
+    return EvalReport(env_id, episodes, played.returns[0], played.lengths[0], threshold)
 
 
 GIF_FRAME_EVERY = 2  # steps per frame: keeps rendering time and file size down
@@ -70,6 +70,7 @@ def _record_gif(policy: Policy, env_id: str, seed: int, limit: int, path: str) -
     from PIL import Image
 
     env = make_env(env_id, render_mode="rgb_array")
+    limit = episode_limit(env, limit)
     frames: list[Image.Image] = []
     step = 0
 

@@ -1,0 +1,149 @@
+"""Playing a generation's episodes: what every evaluation backend shares.
+
+A generation is a population of weight vectors (individuals) and a list of
+episode seeds; every individual plays every seed. Backends return the
+per-episode returns and lengths as (individuals × seeds) arrays
+(:class:`Episodes`), and :func:`fitness` turns them into one number per
+individual, in one place, so every backend gives the same fitness.
+"""
+
+from __future__ import annotations
+
+import traceback
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._core import Tree
+from .envs import episode_limit, make_env, run_episode, shaping_for
+from .policy import Policy
+
+
+@dataclass(frozen=True)
+class EpisodeSettings:
+    """What a worker needs to build its environment once."""
+
+    env_id: str
+    max_steps: int
+    shaping: str = "none"
+
+
+@dataclass
+class Episodes:
+    """A generation's episodes: row i is individual i, column k seed k."""
+
+    returns: np.ndarray  # float64, the (shaped) return of each episode
+    lengths: np.ndarray  # int64, the env steps of each episode
+
+    @classmethod
+    def empty(cls, individuals: int, seeds: int) -> Episodes:
+        return cls(np.zeros((individuals, seeds)), np.zeros((individuals, seeds), dtype=np.int64))
+
+    @property
+    def steps(self) -> int:
+        return int(self.lengths.sum())
+
+
+def fitness(episodes: Episodes) -> np.ndarray:
+    """Each individual's fitness: its mean return over the generation's seeds."""
+    return episodes.returns.mean(axis=1)
+
+
+class EvaluationError(RuntimeError):
+    """Episodes that could not be evaluated: a worker's exception, or workers
+    that keep dying on the same episode. Names the episode (individual and seed)."""
+
+
+def episode_name(task: int, seeds: list[int]) -> str:
+    """Task ``t`` of a generation is individual ``t // len(seeds)`` on seed ``t % len(seeds)``."""
+    return f"the episode of individual {task // len(seeds)} on seed {seeds[task % len(seeds)]}"
+
+
+def episode_error(task: int, seeds: list[int]) -> str:
+    """What a worker reports when an episode raised (call it in the handler): the episode and the traceback."""
+    return f"{episode_name(task, seeds)} raised:\n{traceback.format_exc()}"
+
+
+class WorkerDeaths:
+    """Deaths of workers (pool processes, Ray actors) per episode under way.
+
+    A death that recurs on the same episode is not bad luck but that episode
+    killing its worker: the ``MAX_ATTEMPTS``-th stops the evaluation with an
+    error instead of a retry. Episode -1 stands for deaths before any episode.
+    """
+
+    MAX_ATTEMPTS = 3
+
+    def __init__(self) -> None:
+        self._deaths: Counter[int] = Counter()
+
+    def record(self, episode: int) -> bool:
+        """Count a death during `episode`; True once it has reached MAX_ATTEMPTS."""
+        self._deaths[episode] += 1
+        return self._deaths[episode] >= self.MAX_ATTEMPTS
+
+
+class EpisodeRunner:
+    """An environment and a tree in one process, playing episodes of weight vectors."""
+
+    def __init__(self, settings: EpisodeSettings) -> None:
+        self.env = make_env(settings.env_id)
+        self.max_steps = episode_limit(self.env, settings.max_steps)
+        self.shaping = shaping_for(settings.shaping)
+        self.policy: Policy | None = None
+
+    def set_structure(self, spec: dict[str, Any]) -> None:
+        self.policy = Policy(Tree.from_dict(spec), self.env.action_space)
+
+    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int]:
+        """One episode's (shaped) return and length."""
+        assert self.policy is not None, "set_structure first"
+        self.policy.tree.set_weights(weights)
+        e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
+        return e.ret, e.steps
+
+    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
+        """(task, return, length) of a generation's episode `task`: individual
+        ``task // len(seeds)`` on seed ``task % len(seeds)`` (as `episode_name` names it)."""
+        individual, seed = divmod(task, len(seeds))
+        return (task, *self.episode(population[individual], seeds[seed]))
+
+    def play(self, population: np.ndarray, seeds: list[int]) -> Episodes:
+        """Every individual on every seed, in this process."""
+        out = Episodes.empty(len(population), len(seeds))
+        for t in range(len(population) * len(seeds)):
+            _, out.returns.flat[t], out.lengths.flat[t] = self.task(population, seeds, t)
+        return out
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        """`tree` itself (its structure and weights) on each seed, so that its activation counts grow."""
+        policy = Policy(tree, self.env.action_space)
+        out = Episodes.empty(1, len(seeds))
+        for k, seed in enumerate(seeds):
+            e = run_episode(self.env, policy, seed, self.max_steps, self.shaping)
+            out.returns[0, k], out.lengths[0, k] = e.ret, e.steps
+        return out
+
+    def close(self) -> None:
+        self.env.close()
+
+
+class LocalProfiles:
+    """``profile`` for a backend whose episodes run elsewhere: profiles are rare
+    (a growth, the end of a run) and count on the tree that acts, so they run
+    here, in an EpisodeRunner made on first use."""
+
+    _settings: EpisodeSettings
+    _profiler: EpisodeRunner | None = None
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        if self._profiler is None:
+            self._profiler = EpisodeRunner(self._settings)
+        return self._profiler.profile(tree, list(seeds))
+
+    def _close_profiler(self) -> None:
+        if self._profiler is not None:
+            self._profiler.close()
+            self._profiler = None
