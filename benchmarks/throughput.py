@@ -245,7 +245,7 @@ def _executor_init(settings: EpisodeSettings, spec: dict) -> None:
     _runner.set_structure(spec)
 
 
-def _executor_episode(population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
+def _executor_episode(population: np.ndarray, seeds: list[int], task: int) -> tuple:
     return _runner.task(population, seeds, task)
 
 
@@ -265,9 +265,9 @@ class ExecutorEvaluator:
         out = Episodes.empty(len(population), len(seeds))
         tasks = out.returns.size
         chunk = max(1, tasks // self._chunks)
-        for t, ret, steps in self._pool.map(_executor_episode, repeat(population), repeat(seeds), range(tasks),
-                                            chunksize=chunk):
-            out.returns.flat[t], out.lengths.flat[t] = ret, steps
+        for result in self._pool.map(_executor_episode, repeat(population), repeat(seeds), range(tasks),
+                                     chunksize=chunk):
+            out.record(*result)
         return out
 
     def close(self) -> None:

@@ -3,12 +3,17 @@
 // step: envs.run_episode (Algorithm 5) resets the env and calls this.
 #include <pybind11/pybind11.h>
 
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 
 #include "actor.hpp"
 #include "treevo/policy.hpp"
+#include "treevo/rollout.hpp"
 
 namespace treevo::bindings {
 
@@ -34,14 +39,26 @@ bool as_flag(PyObject* flag) {
 // sum in float32 under numpy's promotion rules).
 std::tuple<double, int, double> play_steps(const std::shared_ptr<Policy>& policy, const py::object& step,
                                            const py::object& obs, int max_steps, const py::object& shaping,
-                                           const py::object& on_step) {
+                                           const py::object& on_step,
+                                           std::optional<py::array_t<double, py::array::c_style>> observations) {
+  const int inputs = policy->tree().inputs();
+  if (observations && (!observations->writeable() || observations->size() != 1 + 2 * inputs))
+    throw std::invalid_argument("observations must be a writable float64 array of 1 + 2 * " + std::to_string(inputs) +
+                                " values");
+  const ObservationSums observed(observations ? observations->mutable_data() : nullptr, inputs);
   Actor act(policy);
   const bool shaped = !shaping.is_none(), hooked = !on_step.is_none();
   py::object observation = obs;
   double raw = 0.0, total = 0.0;
   int steps = 0;
   while (steps < max_steps) {
-    const py::object result = step(act(observation));
+    py::object action = act(observation);  // checks the observation, so recording can read it
+    if (observations) {
+      const py::array array = py::isinstance<py::array>(observation) ? py::reinterpret_borrow<py::array>(observation)
+                                                                      : py::array(Float64Array::ensure(observation));
+      with_observation(array, [&](const auto& values) { observed.add(values.data()); });
+    }
+    const py::object result = step(action);
     PyObject* items = result.ptr();
     if (!PyTuple_Check(items) || PyTuple_GET_SIZE(items) != 5)
       throw py::type_error("env.step must return (observation, reward, terminated, truncated, info), got " +
@@ -66,13 +83,15 @@ std::tuple<double, int, double> play_steps(const std::shared_ptr<Policy>& policy
 
 void init_episode(py::module_& m) {
   m.def("play_steps", &play_steps, "policy"_a, "step"_a, "obs"_a, "max_steps"_a, "shaping"_a = py::none(),
-        "on_step"_a = py::none(), R"doc(
+        "on_step"_a = py::none(), "observations"_a = py::none(), R"doc(
 Steps an env from observation ``obs`` until it terminates, truncates or has
 taken ``max_steps`` steps, acting with ``policy`` (as ``Policy.actor`` does).
 ``step`` is the env's step function; ``shaping(reward, terminated, obs)``, if
 given, gives the shaped reward of each step, and ``on_step()`` is called after
 each step. Returns (shaped return, steps, raw return); without shaping the two
-returns are equal.
+returns are equal. ``observations``, if given (float64, 1 + 2 * inputs values),
+gets the observation sums of the episode added: count, each input's sum and
+the sum of its squares, over the observations acted on.
 )doc");
 }
 

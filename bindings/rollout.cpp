@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,7 +48,7 @@ std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<s
 std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id,
                                      const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
                                      const std::vector<std::uint64_t>& seeds, std::optional<int> max_steps,
-                                     int threads) {
+                                     int threads, std::optional<py::array_t<double, py::array::c_style>> observations) {
   if (weights.ndim() != 2)
     throw std::invalid_argument("the population must be a 2-D array (individuals, num_weights), got shape " +
                                 std::string(py::str(py::tuple(weights.attr("shape")))));
@@ -55,10 +56,19 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
   const Tree structure(tree);
   const std::unique_ptr<Env> env = make_env(env_id);
   const Eigen::Map<const WeightMatrix> matrix(weights.data(), weights.shape(0), weights.shape(1));
+  std::span<double> sums;
+  if (observations) {
+    const auto expected = static_cast<py::ssize_t>(weights.shape(0)) * static_cast<py::ssize_t>(seeds.size()) *
+                          (1 + 2 * static_cast<py::ssize_t>(tree.inputs()));
+    if (!observations->writeable() || observations->size() != expected)
+      throw std::invalid_argument("observations must be a writable float64 array of (individuals, seeds, 1 + 2 * " +
+                                  std::to_string(tree.inputs()) + ") values");
+    sums = std::span<double>(observations->mutable_data(), static_cast<std::size_t>(expected));
+  }
   PopulationResult result;
   {
     py::gil_scoped_release release;
-    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads);
+    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads, sums);
   }
   const std::vector<py::ssize_t> shape{result.returns.rows(), result.returns.cols()};
   Returns returns(shape);
@@ -106,7 +116,7 @@ the env (observation width, action space) or max_steps < 1.
       "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(),
       "native_rollouts with a bare tree, acting in the env's own action space.");
   m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
-        "max_steps"_a = py::none(), "threads"_a = 0, R"doc(
+        "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), R"doc(
 Episodes of a population of weight vectors on the native environment `env_id`,
 in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
 treevo/ environment.
@@ -120,7 +130,11 @@ space.
 Returns (returns, lengths), (individuals, seeds) arrays of float64 and int64:
 row i is what native_rollouts gives with individual i's weights, bit for
 bit. `threads`:
-0 for one per hardware thread; the results never depend on it. ValueError for
+0 for one per hardware thread; the results never depend on it.
+`observations`, if given, a C-contiguous float64 array of (individuals, seeds,
+1 + 2 * inputs) values, gets each episode's observation sums added: count, the
+sum of each input and the sum of its squares, over the observations acted on.
+ValueError for
 a wrong population shape, a non-finite weight (naming its row and column), no
 seeds, or a tree that does not fit the env.
 )doc");

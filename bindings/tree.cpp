@@ -57,6 +57,22 @@ py::array_t<double> activate_batch(Tree& tree, const Array& obs) {
   return out;
 }
 
+using WeightRows = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A copy of one weight vector, or of each row of a 2-D array, rewritten by `fold`.
+template <class Fold>
+py::array_t<double> fold_rows(const WeightRows& weights, Fold&& fold) {
+  if (weights.ndim() != 1 && weights.ndim() != 2)
+    throw std::invalid_argument("weights must be one weight vector or a 2-D array of them, got " +
+                                std::to_string(weights.ndim()) + " dimensions");
+  py::array_t<double> out(std::vector<py::ssize_t>(weights.shape(), weights.shape() + weights.ndim()));
+  std::copy_n(weights.data(), weights.size(), out.mutable_data());
+  const py::ssize_t width = weights.shape(weights.ndim() - 1);
+  for (py::ssize_t r = 0; r < weights.size() / std::max<py::ssize_t>(width, 1); ++r)
+    fold(std::span<double>(out.mutable_data() + r * width, static_cast<std::size_t>(width)));
+  return out;
+}
+
 }  // namespace
 
 void init_tree(py::module_& m) {
@@ -133,24 +149,23 @@ or "most-activated" (the leaf reached most often).
 
   cls.def(
       "fold_input_scaling",
-      [](const Tree& t, const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
-         const std::vector<double>& shift, const std::vector<double>& scale) {
-        if (weights.ndim() != 1 && weights.ndim() != 2)
-          throw std::invalid_argument("weights must be one weight vector or a 2-D array of them, got " +
-                                      std::to_string(weights.ndim()) + " dimensions");
-        py::array_t<double> out(std::vector<py::ssize_t>(weights.shape(), weights.shape() + weights.ndim()));
-        std::copy_n(weights.data(), weights.size(), out.mutable_data());
-        const py::ssize_t rows = weights.ndim() == 1 ? 1 : weights.shape(0);
-        const py::ssize_t width = weights.ndim() == 1 ? weights.shape(0) : weights.shape(1);
-        for (py::ssize_t r = 0; r < rows; ++r)
-          t.fold_input_scaling(std::span<double>(out.mutable_data() + r * width, static_cast<std::size_t>(width)),
-                               shift, scale);
-        return out;
+      [](const Tree& t, const WeightRows& weights, const std::vector<double>& shift, const std::vector<double>& scale) {
+        return fold_rows(weights, [&](std::span<double> row) { t.fold_input_scaling(row, shift, scale); });
       },
       "weights"_a, "shift"_a, "scale"_a, R"doc(
 Weight vectors (one, or one per row) for this structure whose functions read
 the normalised observation (x - shift) * scale, rewritten for functions that
 read x itself: the same policy up to rounding. Returns new arrays.
+)doc");
+  cls.def(
+      "fold_leaf_outputs",
+      [](const Tree& t, const WeightRows& weights, double scale, double offset) {
+        return fold_rows(weights, [&](std::span<double> row) { t.fold_leaf_outputs(row, scale, offset); });
+      },
+      "weights"_a, "scale"_a, "offset"_a, R"doc(
+Weight vectors (one, or one per row) rewritten so that every leaf outputs
+scale * y + offset where it output y (linear and constant leaves only).
+Returns new arrays.
 )doc");
   cls.def(
       "activation_counts",

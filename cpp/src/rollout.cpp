@@ -40,7 +40,8 @@ const float* agent_view(Buffers& buffers) {
 
 // The episode loop itself; the caller has checked the policy against the env
 // and capped `limit`.
-EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers) {
+EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers,
+                   ObservationSums observed = {nullptr, 0}) {
   EpisodeResult result;
   double* obs = buffers.obs.data();
   double* action = buffers.action.data();
@@ -48,12 +49,14 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
   const bool discrete = space.is_discrete();
   env.reset(seed, obs);
   while (result.steps < limit) {
+    const float* seen = agent_view(buffers);
+    observed.add(seen);
     // env.hpp: a discrete env reads the index into its actions (start, start
     // + 1, ...) from action[0]; check_compatible made the starts equal.
     if (discrete)
-      action[0] = static_cast<double>(policy.act_discrete(agent_view(buffers)) - space.start());
+      action[0] = static_cast<double>(policy.act_discrete(seen) - space.start());
     else
-      policy.act_box(agent_view(buffers), action);
+      policy.act_box(seen, action);
     const StepResult step = env.step(action, obs);
     ++result.steps;
     result.ret += step.reward;
@@ -149,7 +152,8 @@ std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<cons
 
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
-                                     std::span<const std::uint64_t> seeds, int max_steps, int threads) {
+                                     std::span<const std::uint64_t> seeds, int max_steps, int threads,
+                                     std::span<double> observations) {
   // Every check happens here, before any thread starts, so a bad call fails
   // with one clear message and workers can only fail on the unexpected.
   if (seeds.empty()) throw std::invalid_argument("a population evaluation needs at least one episode seed");
@@ -158,6 +162,12 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                 " weights per individual, the tree has " + std::to_string(tree.num_weights()));
   check_finite(population);
   check_compatible(tree, env);
+  const std::size_t sums_size = 1 + 2 * static_cast<std::size_t>(tree.inputs());
+  const std::size_t episodes = static_cast<std::size_t>(population.rows()) * seeds.size();
+  if (!observations.empty() && observations.size() != episodes * sums_size)
+    throw std::invalid_argument("observation sums need " + std::to_string(sums_size) + " values (count, sums, "
+                                "sums of squares) for each of " + std::to_string(episodes) + " episodes, got " +
+                                std::to_string(observations.size()));
   const ActionSpace space = env.action_space();
   const int limit = episode_limit(env, max_steps);
   const Eigen::Index rows = population.rows();
@@ -180,7 +190,12 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
         policy.tree().set_weights(std::span<const double>(population.data() + i * population.outerStride(),
                                                           static_cast<std::size_t>(population.cols())));
         for (Eigen::Index k = 0; k < columns; ++k) {
-          const EpisodeResult episode = play(policy, *own_env, seeds[static_cast<std::size_t>(k)], limit, buffers);
+          // Each episode its own sums, so that no total depends on which thread ran what.
+          const std::size_t episode_index = static_cast<std::size_t>(i) * seeds.size() + static_cast<std::size_t>(k);
+          const ObservationSums observed(
+              observations.empty() ? nullptr : observations.data() + episode_index * sums_size, tree.inputs());
+          const EpisodeResult episode =
+              play(policy, *own_env, seeds[static_cast<std::size_t>(k)], limit, buffers, observed);
           result.returns(i, k) = episode.ret;
           result.lengths(i, k) = episode.steps;
         }

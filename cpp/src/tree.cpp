@@ -280,6 +280,27 @@ void Tree::fold_input_scaling(std::span<double> weights, std::span<const double>
   });
 }
 
+void Tree::fold_leaf_outputs(std::span<double> weights, double scale, double offset) const {
+  if (static_cast<int>(weights.size()) != num_weights())
+    throw std::invalid_argument("the tree has " + std::to_string(num_weights()) + " learnable weights, got " +
+                                std::to_string(weights.size()));
+  std::size_t offset_in_flat = 0;
+  preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
+    const Function& fn = node->fn;
+    if (!fn.learnable()) return;
+    if (node->is_leaf()) {
+      if (fn.kind() == FunctionKind::perceptron)
+        throw std::invalid_argument("leaf outputs fold only into linear and constant leaves, not perceptrons");
+      // Constant: every weight is an output. Linear: W scales, and so does b before the offset.
+      double* w = weights.data() + offset_in_flat;
+      const std::size_t n = static_cast<std::size_t>(fn.num_weights());
+      const std::size_t biases = fn.kind() == FunctionKind::constant ? 0 : n - static_cast<std::size_t>(fn.outputs());
+      for (std::size_t i = 0; i < n; ++i) w[i] = scale * w[i] + (i >= biases ? offset : 0.0);
+    }
+    offset_in_flat += static_cast<std::size_t>(fn.num_weights());
+  });
+}
+
 int Tree::pick_random_leaf(Rng& rng) const {
   const Node* node = root_.get();
   int index = 0;

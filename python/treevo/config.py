@@ -10,8 +10,8 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     name = "lunar_lander"
     seed = 0
     [env]        id, max_steps, episodes, shaping
-    [tree]       leaf, split, init
-    [optimizer]  kind, popsize, sigma0, step_size, top_directions, x0_range
+    [tree]       leaf, split, box_leaves, init
+    [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range
     [growth]     strategy, cma, stagnation_factor, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
@@ -52,6 +52,7 @@ __all__ = [
 Shaping = Literal["none", "bipedal"]
 LeafKind = Literal["constant", "linear", "perceptron"]
 SplitKind = Literal["linear"]
+BoxLeaves = Literal["centred", "unit"]
 OptimizerKind = Literal["cma", "ars", "rwg"]
 GrowthStrategy = Literal["random", "most-activated", "none"]
 GrowthCma = Literal["warm", "reset"]
@@ -188,6 +189,14 @@ class _Interval:
 
 
 @dataclass(frozen=True)
+class _Bool:
+    def __call__(self, value: Any) -> bool:
+        if not isinstance(value, bool):
+            raise _Invalid("true or false")
+        return value
+
+
+@dataclass(frozen=True)
 class _OptionalTarget:
     def __call__(self, value: Any) -> float | None:
         if value is None or (isinstance(value, str) and value == "none"):
@@ -220,6 +229,10 @@ def _float(default: float, low: float, strict: bool) -> Any:
 
 def _str(default: str, nonempty: bool = True) -> Any:
     return field(default=default, metadata={"rule": _Str(nonempty)})
+
+
+def _bool(default: bool) -> Any:
+    return field(default=default, metadata={"rule": _Bool()})
 
 
 def _choice(default: str, kind: Any) -> Any:
@@ -266,6 +279,9 @@ class TreeConfig(_Section):
     """leaf function: "constant", "linear" (W·x + b) or "perceptron" (logistic(W·x + b))"""
     split: str = _choice("linear", SplitKind)
     """split function at internal nodes; only linear splits exist"""
+    box_leaves: str = _choice("centred", BoxLeaves)
+    """for box actions, where a linear or constant leaf's outputs land: "centred" (0 is the box's
+    centre, [-1, 1] spans it) or "unit" ([0, 1] spans it, the thesis); perceptron leaves are unit"""
     init: str = _str("", nonempty=False)
     """a policy file to start from (its tree and weights; CMA-ES starts at its weights):
     to continue from a trained policy. Empty: one leaf with weights drawn from optimizer.x0_range"""
@@ -288,6 +304,9 @@ class OptimizerConfig(_Section):
     """ARS only: the learning rate of its update"""
     top_directions: int = _int(0, 0)
     """ARS only: directions whose pairs make the update, the best first; 0 = all (popsize / 2)"""
+    normalize_observations: bool = _bool(False)
+    """search on observations normalised by their running mean and std (updated between
+    generations, folded into the saved policy's weights)"""
     x0_range: tuple[float, float] = field(default=(-1.0, 1.0), metadata={"rule": _Interval()})
     """[low, high]: initial weights are drawn uniformly from this range (the thesis: [-1, 1])"""
 

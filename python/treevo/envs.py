@@ -130,16 +130,19 @@ def run_episode(
     max_steps: int,
     shaping: Shaping | None = None,
     on_step: Callable[[gym.Env], None] | None = None,
+    observations: np.ndarray | None = None,
 ) -> Episode:
     """One episode (Algorithm 5) on the unwrapped env: Gymnasium's wrappers add
     per-step cost, so the time limit is enforced here instead (see episode_limit).
 
     The step loop runs in C++ (``_core.play_steps``): the interpreter runs only
-    the env's own step (and the shaping and on_step hooks, if given)."""
+    the env's own step (and the shaping and on_step hooks, if given).
+    ``observations`` (float64, 1 + 2 * inputs values), if given, gets the
+    episode's observation sums added (see _core.play_steps)."""
     core = env.unwrapped
     obs = reset_episode(env, seed)
     hook = None if on_step is None else functools.partial(on_step, core)
-    ret, steps, raw = _core.play_steps(policy, core.step, obs, max_steps, shaping, hook)
+    ret, steps, raw = _core.play_steps(policy, core.step, obs, max_steps, shaping, hook, observations)
     return Episode(ret=ret, steps=steps, raw_return=raw)
 
 

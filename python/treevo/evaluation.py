@@ -88,9 +88,11 @@ class NativeEvaluator:
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if self._tree is None:
             raise RuntimeError("set_tree before evaluate")
+        sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
+                if self._settings.observe else None)
         returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                             self._settings.max_steps, self.threads)
-        return Episodes(returns, lengths)
+                                             self._settings.max_steps, self.threads, sums)
+        return Episodes(returns, lengths, sums)
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps)
@@ -196,6 +198,7 @@ class ProcessEvaluator(LocalProfiles):
 
     def set_tree(self, tree: Tree) -> None:
         self._spec = tree.to_dict()
+        self._observed_inputs = tree.inputs if self._settings.observe else None
         self._version += 1
 
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
@@ -204,7 +207,7 @@ class ProcessEvaluator(LocalProfiles):
         if not self._workers:
             raise RuntimeError("the evaluator is closed")
         population = np.ascontiguousarray(population, dtype=np.float64)
-        out = Episodes.empty(len(population), len(seeds))
+        out = Episodes.empty(len(population), len(seeds), self._observed_inputs)
         tasks: range | list[int] = range(out.returns.size)  # task t: individual t // k on seed t % k
         deaths = WorkerDeaths()
         while tasks:
@@ -246,9 +249,9 @@ class ProcessEvaluator(LocalProfiles):
                 if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
                     error = error or payload
                     continue
-                for t, ret, steps in payload:
-                    out.returns.flat[t], out.lengths.flat[t] = ret, steps
-                    reported.add(t)
+                for result in payload:
+                    out.record(*result)
+                    reported.add(result[0])
         for worker in dead:
             self._replace(worker, seeds, deaths)
         if error is not None:  # raised once every worker is idle again, so the pool stays usable

@@ -411,8 +411,8 @@ class AugmentedRandomSearch:
     (``delta ~ N(0, I)``, pairs adjacent) and steps ``theta`` along the
     ``top_directions`` best directions (by the better of each pair's two fitness
     values), scaled by ``step_size`` over the standard deviation of the fitness
-    values used. On growth ``theta`` becomes the grown tree's weights (the same
-    policy), so a search carries on in the larger space.
+    values used. On growth ``theta`` is carried through the growth map (the same
+    policy in the larger space), fresh entries taken from the grown tree.
     """
 
     kind = "ars"
@@ -473,7 +473,8 @@ class AugmentedRandomSearch:
         self.generation += 1
 
     def grow(self, growth_map: np.ndarray, new_weights: np.ndarray) -> None:
-        _, w = _check_growth(growth_map, new_weights, self.dim)
+        g, w = _check_growth(growth_map, new_weights, self.dim)
+        w[g >= 0] = self.theta[g[g >= 0]]  # theta's own policy, grown; fresh entries from new_weights
         self.theta = w
         self._deltas = None
 

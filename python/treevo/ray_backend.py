@@ -177,6 +177,7 @@ class RayEvaluator(LocalProfiles):
         # Put the structure in the object store once; every actor that needs
         # it fetches it from there (once per machine on a cluster).
         self._spec = tree.to_dict()
+        self._observed_inputs = tree.inputs if self._settings.observe else None
         self._spec_ref = ray.put(self._spec)
         self._version += 1
 
@@ -203,7 +204,7 @@ class RayEvaluator(LocalProfiles):
     def _evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         n, k = len(population), len(seeds)
         total = n * k
-        out = Episodes.empty(n, k)
+        out = Episodes.empty(n, k, self._observed_inputs)
         # Small enough to travel with each call, as Ray would send it; larger, it
         # goes into the object store once, not once per call as Ray would put it.
         work: Any = (population, seeds)
@@ -247,8 +248,8 @@ class RayEvaluator(LocalProfiles):
             actor.in_flight.pop(ref)
             if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
                 raise EvaluationError(f"{self._settings.env_id}: {payload}")
-            for t, ret, steps in payload:
-                out.returns.flat[t], out.lengths.flat[t] = ret, steps
+            for result in payload:
+                out.record(*result)
             done += len(payload)
             busy += seconds
         self._episode_seconds = busy / total

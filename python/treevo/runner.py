@@ -28,6 +28,7 @@ class EpisodeSettings:
     env_id: str
     max_steps: int
     shaping: str = "none"
+    observe: bool = False  # record each episode's observation sums (for a normaliser)
 
 
 @dataclass
@@ -36,10 +37,20 @@ class Episodes:
 
     returns: np.ndarray  # float64, the (shaped) return of each episode
     lengths: np.ndarray  # int64, the env steps of each episode
+    # Each episode's observation sums, (individuals, seeds, 1 + 2 * inputs):
+    # count, sum and sum of squares of every input acted on; None unless observed.
+    observations: np.ndarray | None = None
 
     @classmethod
-    def empty(cls, individuals: int, seeds: int) -> Episodes:
-        return cls(np.zeros((individuals, seeds)), np.zeros((individuals, seeds), dtype=np.int64))
+    def empty(cls, individuals: int, seeds: int, inputs: int | None = None) -> Episodes:
+        sums = None if inputs is None else np.zeros((individuals, seeds, 1 + 2 * inputs))
+        return cls(np.zeros((individuals, seeds)), np.zeros((individuals, seeds), dtype=np.int64), sums)
+
+    def record(self, task: int, ret: float, steps: int, sums: np.ndarray | None) -> None:
+        """Episode `task` (individual ``task // seeds``, seed ``task % seeds``) as a worker reported it."""
+        self.returns.flat[task], self.lengths.flat[task] = ret, steps
+        if self.observations is not None:
+            self.observations.reshape(-1, self.observations.shape[-1])[task] = sums
 
     @property
     def steps(self) -> int:
@@ -92,29 +103,37 @@ class EpisodeRunner:
         self.env = make_env(settings.env_id)
         self.max_steps = episode_limit(self.env, settings.max_steps)
         self.shaping = shaping_for(settings.shaping)
+        self.observe = settings.observe
         self.policy: Policy | None = None
+
+    @property
+    def inputs(self) -> int | None:
+        """The observation width when episodes are observed, else None (for Episodes.empty)."""
+        assert self.policy is not None, "set_structure first"
+        return self.policy.tree.inputs if self.observe else None
 
     def set_structure(self, spec: dict[str, Any]) -> None:
         self.policy = Policy(Tree.from_dict(spec), self.env.action_space)
 
-    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int]:
-        """One episode's (shaped) return and length."""
+    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int, np.ndarray | None]:
+        """One episode's (shaped) return, length and observation sums (None unless observed)."""
         assert self.policy is not None, "set_structure first"
         self.policy.tree.set_weights(weights)
-        e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping)
-        return e.ret, e.steps
+        sums = None if self.inputs is None else np.zeros(1 + 2 * self.inputs)
+        e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping, observations=sums)
+        return e.ret, e.steps, sums
 
-    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int]:
-        """(task, return, length) of a generation's episode `task`: individual
+    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int, np.ndarray | None]:
+        """(task, return, length, sums) of a generation's episode `task`: individual
         ``task // len(seeds)`` on seed ``task % len(seeds)`` (as `episode_name` names it)."""
         individual, seed = divmod(task, len(seeds))
         return (task, *self.episode(population[individual], seeds[seed]))
 
     def play(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         """Every individual on every seed, in this process."""
-        out = Episodes.empty(len(population), len(seeds))
+        out = Episodes.empty(len(population), len(seeds), self.inputs)
         for t in range(len(population) * len(seeds)):
-            _, out.returns.flat[t], out.lengths.flat[t] = self.task(population, seeds, t)
+            out.record(*self.task(population, seeds, t))
         return out
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:

@@ -24,6 +24,7 @@ from .policy import Policy
 from .progress import Progress
 from .rundir import RunDir
 from .runner import EpisodeSettings, fitness
+from .search_space import SearchSpace
 
 CHECKPOINT_EVERY = 10  # generations
 _GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed
@@ -37,6 +38,7 @@ class TrainState:
     generation: int  # the next generation to run
     tree: dict[str, Any]  # structure and current weights
     optimizer: Optimizer
+    space: SearchSpace  # what the optimiser's points mean as tree weights
     best: float = -math.inf  # best fitness with the current search (reset by a thesis-style growth)
     best_weights: np.ndarray | None = None
     best_seeds: list[int] = field(default_factory=list)
@@ -79,10 +81,7 @@ def _check_fits(tree: Tree, inputs: int, outputs: int, config: Config, problem: 
 def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     """The tree of `tree.init` (checked against the config and the env), or a new leaf."""
     if not config.tree.init:
-        tree = Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
-        low, high = config.optimizer.x0_range
-        tree.set_weights(np.random.default_rng([config.seed, 0]).uniform(low, high, tree.num_weights))
-        return tree
+        return Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
     policy = Policy.load(config.tree.init)  # ValueError names the file and the field
     problem = f"tree.init: {config.tree.init} "
     if policy.env_id is not None and policy.env_id != config.env.id:
@@ -99,10 +98,22 @@ def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     return tree
 
 
-def _initial_state(config: Config, inputs: int, outputs: int) -> TrainState:
+def _search_space(config: Config, inputs: int, action_space: Any) -> SearchSpace:
+    centre = (config.tree.box_leaves == "centred" and not hasattr(action_space, "n")
+              and config.tree.leaf in ("linear", "constant"))
+    return SearchSpace(inputs, centre_leaves=centre, normalize=config.optimizer.normalize_observations)
+
+
+def _initial_state(config: Config, inputs: int, outputs: int, action_space: Any) -> TrainState:
+    """A new run: its tree, the search space and the optimiser at the start point x0."""
     tree = _initial_tree(config, inputs, outputs)
+    space = _search_space(config, inputs, action_space)
     low, high = config.optimizer.x0_range
-    x0 = tree.get_weights()
+    if config.tree.init:  # the search starts at the policy's weights
+        x0 = space.from_tree(tree, tree.get_weights())
+    else:
+        x0 = np.random.default_rng([config.seed, 0]).uniform(low, high, tree.num_weights)
+        tree.set_weights(space.to_tree(tree, x0))
     optimizer = make_optimizer(
         config.optimizer.kind,
         x0,
@@ -114,7 +125,7 @@ def _initial_state(config: Config, inputs: int, outputs: int) -> TrainState:
         step_size=config.optimizer.step_size,
         top_directions=config.optimizer.top_directions,
     )
-    return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer)
+    return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
 
 
 class Trainer:
@@ -143,10 +154,11 @@ class Trainer:
             self.state.stop_reason = None  # the budget may have been raised; the loop checks it again
             _check_fits(Tree.from_dict(self.state.tree), inputs, outputs, config, f"{self.run.path}: the run ")
         else:
-            self.state = _initial_state(config, inputs, outputs)
+            self.state = _initial_state(config, inputs, outputs, action_space)
         self.tree = Tree.from_dict(self.state.tree)
         self.policy = Policy(self.tree, action_space, env_id=config.env.id)
-        settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping)
+        settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping,
+                                   observe=config.optimizer.normalize_observations)
         self.evaluator: Evaluator = make_evaluator(
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
@@ -194,11 +206,13 @@ class Trainer:
 
     def _generation(self, started: float) -> dict[str, Any]:
         s = self.state
-        population = s.optimizer.ask()
+        points = s.optimizer.ask()
+        population = s.space.to_tree(self.tree, points)
         seeds = generation_seeds(self.config.seed, s.generation, self.config.env.episodes)
         episodes = self.evaluator.evaluate(population, seeds)
         f = fitness(episodes)
-        s.optimizer.tell(population, f)
+        s.optimizer.tell(points, f)
+        s.space.observe(episodes)
         s.evaluations += len(population)
         s.env_steps += episodes.steps
         top = int(np.argmax(f))

@@ -153,7 +153,7 @@ def test_rwg_grow_changes_dimension_and_resets_best():
 # ----------------------------------------------------------------------------- seeding
 
 
-@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("rwg", "warm")])
+@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("ars", "warm"), ("rwg", "warm")])
 def test_same_seed_same_run_whatever_np_random_does(kind, growth_cma):
     a = make_optimizer(kind, np.zeros(5), 6, 0.3, (-1.0, 1.0), seed=11, growth_cma=growth_cma)
     b = make_optimizer(kind, np.zeros(5), 6, 0.3, (-1.0, 1.0), seed=11, growth_cma=growth_cma)
@@ -173,7 +173,7 @@ def test_same_seed_same_run_whatever_np_random_does(kind, growth_cma):
     assert not np.array_equal(other.ask(), make_optimizer(kind, np.zeros(5), 6, 0.3, (-1.0, 1.0), seed=11).ask())
 
 
-@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("rwg", "warm")])
+@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("ars", "warm"), ("rwg", "warm")])
 def test_global_np_random_state_is_never_used(kind, growth_cma):
     np.random.seed(123)
     before = np.random.get_state()
@@ -219,9 +219,9 @@ def test_pycma_stopping_criteria_are_off_and_ask_survives_a_triggered_one():
 # ----------------------------------------------------------------------------- checkpoints
 
 
-@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("rwg", "warm")])
+@pytest.mark.parametrize("kind,growth_cma", [("cma", "warm"), ("cma", "reset"), ("ars", "warm"), ("rwg", "warm")])
 def test_a_pickled_optimizer_continues_identically(kind, growth_cma):
-    opt = make_optimizer(kind, np.zeros(5), 5, 0.3, (-1.0, 1.0), seed=4, growth_cma=growth_cma)
+    opt = make_optimizer(kind, np.zeros(5), 6, 0.3, (-1.0, 1.0), seed=4, growth_cma=growth_cma)
     run(opt, 8)
     g = np.array(GROWTH_MAPS["inner"])
     opt.grow(g, new_weights_for(opt, g))
@@ -455,7 +455,7 @@ def test_invalid_construction_arguments():
             make_optimizer(*args, **kwargs)
 
 
-@pytest.mark.parametrize("kind", ["cma", "rwg"])
+@pytest.mark.parametrize("kind", ["cma", "ars", "rwg"])
 def test_invalid_tell_and_grow_arguments(kind):
     opt = make_optimizer(kind, np.zeros(5), 6, 0.3, (-1.0, 1.0), seed=0)
     X = opt.ask()
@@ -485,3 +485,38 @@ def test_invalid_tell_and_grow_arguments(kind):
     assert opt.generation == 1
 
 
+
+
+# ----------------------------------------------------------------------------- augmented random search
+
+
+def test_ars_asks_antithetic_pairs_and_climbs():
+    opt = make_optimizer("ars", np.zeros(5), 16, 0.05, (-1.0, 1.0), seed=3, step_size=0.05)
+    X = opt.ask()
+    np.testing.assert_allclose((X[0::2] + X[1::2]) / 2, np.zeros((8, 5)), atol=1e-15)  # pairs mirror theta
+    opt.tell(X, quadratic(X))
+    start = quadratic(np.zeros((1, 5)))[0]
+    run(opt, 150)
+    assert quadratic(opt.mean[None, :])[0] > 0.99 * start + 0.01 * 0  # it moves toward the target ...
+    assert np.linalg.norm(opt.mean - TARGET) < 0.1 * np.linalg.norm(TARGET)  # ... and gets close
+
+
+def test_ars_steps_along_the_best_directions_only():
+    opt = make_optimizer("ars", np.zeros(2), 4, 1.0, (-1.0, 1.0), seed=0, step_size=1.0, top_directions=1)
+    X = opt.ask()
+    deltas = X[0::2]  # theta = 0, noise 1: the directions themselves
+    fitness = np.array([5.0, -5.0, 1.0, 0.0])  # direction 0 is the better pair
+    opt.tell(X, fitness)
+    spread = np.std([5.0, -5.0])
+    np.testing.assert_allclose(opt.mean, (5.0 - -5.0) * deltas[0] / spread)
+
+
+def test_ars_grows_theta_through_the_map_and_rejects_odd_populations():
+    opt = make_optimizer("ars", np.array([1.0, 2.0, 3.0]), 4, 0.1, (-1.0, 1.0), seed=0)
+    opt.grow(np.array([-1, -1, 0, 1, 2, 0, 1, 2]), np.full(8, 0.5))
+    np.testing.assert_array_equal(opt.mean, [0.5, 0.5, 1.0, 2.0, 3.0, 1.0, 2.0, 3.0])
+    assert opt.ask().shape == (4, 8)
+    with pytest.raises(ValueError, match="popsize must be even"):
+        make_optimizer("ars", np.zeros(3), 5, 0.1, (-1.0, 1.0), seed=0)
+    with pytest.raises(ValueError, match="top_directions must be from 1 to popsize / 2 = 2"):
+        make_optimizer("ars", np.zeros(3), 4, 0.1, (-1.0, 1.0), seed=0, top_directions=3)

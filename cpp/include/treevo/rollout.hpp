@@ -20,6 +20,29 @@
 
 namespace treevo {
 
+// Sums over the observations a policy acted on, laid out as one vector
+// [count, sum of x_0..x_{n-1}, sum of x_0^2..x_{n-1}^2]: the statistics of an
+// observation normaliser, added up across episodes, threads and processes.
+class ObservationSums {
+ public:
+  // `sums` points to 1 + 2 * dim doubles (or is null: nothing is recorded).
+  ObservationSums(double* sums, int dim) : sums_(sums), dim_(static_cast<std::size_t>(dim)) {}
+  template <class Scalar>
+  void add(const Scalar* x) const {
+    if (sums_ == nullptr) return;
+    sums_[0] += 1.0;
+    for (std::size_t i = 0; i < dim_; ++i) {
+      const double v = static_cast<double>(x[i]);
+      sums_[1 + i] += v;
+      sums_[1 + dim_ + i] += v * v;
+    }
+  }
+
+ private:
+  double* sums_;
+  std::size_t dim_;
+};
+
 struct EpisodeResult {
   double ret = 0.0;        // the summed reward
   std::int64_t steps = 0;  // steps taken
@@ -76,8 +99,12 @@ struct PopulationResult {
 // std::invalid_argument for no seeds, a column count other than
 // tree.num_weights(), a non-finite weight (naming its row and column), a
 // negative thread count, or a tree that does not fit the env.
+// `observations`, if given, holds the ObservationSums of each episode
+// (individual-major, 1 + 2 * tree.inputs() values each), which get the sums of
+// every observation acted on added to them.
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
-                                     std::span<const std::uint64_t> seeds, int max_steps, int threads = 0);
+                                     std::span<const std::uint64_t> seeds, int max_steps, int threads = 0,
+                                     std::span<double> observations = {});
 
 }  // namespace treevo

@@ -82,6 +82,11 @@ class Tree {
   void fold_input_scaling(std::span<double> weights, std::span<const double> shift,
                           std::span<const double> scale) const;
 
+  // Rewrites `weights` so that every leaf outputs scale * y + offset where it
+  // output y: the leaves must be linear or constant (a perceptron's logistic
+  // does not commute with it), else std::invalid_argument.
+  void fold_leaf_outputs(std::span<double> weights, double scale, double offset) const;
+
   // Algorithm 3: walk from the root choosing a side at random (left when the
   // draw is >= 0.5) to a leaf; returns its pre-order index.
   int pick_random_leaf(Rng& rng) const;

@@ -1,0 +1,62 @@
+"""The coordinates the optimiser searches in, and the tree weights a point stands for.
+
+The optimiser's vector and the tree's flat weights can differ by two affine
+maps, each folded exactly into the weights by the C++ tree (so a saved policy is
+a plain tree that every reader runs, and what is saved is what was evaluated):
+
+- **centred leaves** (box actions, linear and constant leaves): a leaf output
+  of 0 stands for the centre of the box and [-1, 1] for [low, high], instead of
+  [0, 1]; weights near zero then mean "no torque", not "every motor at -1";
+- **observation normalisation**: every split and leaf reads (x - mean) / std,
+  with mean and std over every observation the run's population acted on so
+  far, updated between generations (ARS's "V2"); an input whose std is below
+  1e-7 reads 0.
+
+Without either, a point is the tree's weights themselves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._core import Tree
+from .runner import Episodes
+
+MIN_STD = 1e-7  # inputs that hardly vary are read as 0 rather than blown up
+
+
+class SearchSpace:
+    def __init__(self, inputs: int, centre_leaves: bool, normalize: bool) -> None:
+        self.centre_leaves = centre_leaves
+        self.normalize = normalize
+        self.sums = np.zeros(1 + 2 * inputs)  # count, sum and sum of squares of each input
+
+    def shift_and_scale(self) -> tuple[np.ndarray, np.ndarray]:
+        """(mean, 1 / std) of the observations so far; (0, 1) before any."""
+        n = (self.sums.size - 1) // 2
+        count = self.sums[0]
+        if count < 2:
+            return np.zeros(n), np.ones(n)
+        mean = self.sums[1:1 + n] / count
+        std = np.sqrt(np.maximum(self.sums[1 + n:] / count - mean**2, 0.0))
+        scale = np.divide(1.0, std, out=np.zeros(n), where=std >= MIN_STD)
+        return mean, scale
+
+    def to_tree(self, tree: Tree, points: np.ndarray) -> np.ndarray:
+        """The tree weights (one row per point) for points of this space, in `tree`'s structure."""
+        weights = np.asarray(points, dtype=np.float64)
+        if self.centre_leaves:
+            weights = tree.fold_leaf_outputs(weights, 0.5, 0.5)
+        if self.normalize:
+            weights = tree.fold_input_scaling(weights, *self.shift_and_scale())
+        return weights
+
+    def from_tree(self, tree: Tree, weights: np.ndarray) -> np.ndarray:
+        """The point for a tree's weights, before any observation was seen (to start from a policy)."""
+        assert self.sums[0] == 0, "only the identity normaliser has an inverse here"
+        return tree.fold_leaf_outputs(weights, 2.0, -1.0) if self.centre_leaves else np.array(weights, dtype=float)
+
+    def observe(self, episodes: Episodes) -> None:
+        """Adds a generation's observation sums (in a fixed order, so every backend gives the same)."""
+        if self.normalize and episodes.observations is not None:
+            self.sums += episodes.observations.reshape(-1, self.sums.size).sum(axis=0)
