@@ -33,6 +33,8 @@ from typing import Any, ClassVar, Literal, get_args
 
 import tomllib
 
+import tomli_w
+
 __all__ = [
     "BudgetConfig",
     "Config",
@@ -450,45 +452,18 @@ def config_to_dict(config: Config) -> dict[str, Any]:
 
 # --- TOML writing --------------------------------------------------------------
 
-_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
-
 
 def _toml_string(s: str) -> str:
-    """A TOML basic string: quotes, backslashes and control characters escaped."""
-    out = []
-    for ch in s:
-        if ch in _ESCAPES:
-            out.append(_ESCAPES[ch])
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:  # TOML forbids raw control characters
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return repr(value)  # shortest text that reads back to the same float, always with "." or "e"
-    if isinstance(value, str):
-        return _toml_string(value)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"cannot write {value!r} as a TOML value")
+    """``s`` spelled as a TOML string, as dump_config writes it (for messages)."""
+    return tomli_w.dumps({"v": s}).removeprefix("v = ").removesuffix("\n")
 
 
 def dump_config(config: Config) -> str:
     """TOML text for ``config`` that ``load_config`` reads back to an equal Config."""
     data = config_to_dict(config)
-    lines = [f"{k} = {_toml_value(data[k])}" for k in _TOP_KEYS]
-    for name in _SECTIONS:
-        lines += ["", f"[{name}]"]
-        for k, v in data[name].items():
-            lines.append(f"{k} = {_toml_value('none' if v is None else v)}")  # only target is optional
-    return "\n".join(lines) + "\n"
+    for name in _SECTIONS:  # TOML has no null: only target is optional, written "none"
+        data[name] = {k: "none" if v is None else v for k, v in data[name].items()}
+    return tomli_w.dumps(data)
 
 
 # --- files and overrides -------------------------------------------------------

@@ -419,7 +419,8 @@ def test_dump_writes_floats_as_floats_and_no_target_as_none(tmp_path):
         budget=BudgetConfig(target=None, seconds=0.0),
     )
     text = dump_config(config)
-    assert "sigma0 = 1.0\n" in text and "x0_range = [-3.0, 2.0]\n" in text
+    assert "sigma0 = 1.0\n" in text
+    assert [type(v) for v in tomllib.loads(text)["optimizer"]["x0_range"]] == [float, float]
     assert 'target = "none"\n' in text and "seconds = 0.0\n" in text
     loaded = load_config(write(tmp_path, text))
     assert loaded == config and loaded.budget.target is None and type(loaded.optimizer.sigma0) is float
