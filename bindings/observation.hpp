@@ -31,8 +31,9 @@ py::ssize_t check_batch(const Array& obs, int inputs) {
 
 // A numpy array already checked to hold C-contiguous T: what the observation
 // methods read, in place. Checked by hand rather than through array_t's caster,
-// which builds a new array reference per call (numpy's PyArray_FromAny): most
-// of a Policy.act call's cost before, the hot path of every Python episode.
+// which builds a new array reference per call (numpy's PyArray_FromAny), the
+// larger part of a Python act call, on every step of a Python episode
+// (benchmarks/README.md, activation.py, has the measurements).
 template <class T>
 class ObservationArray {
  public:
