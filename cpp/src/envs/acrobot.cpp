@@ -73,14 +73,12 @@ double wrap(double x, double m, double M) {
 
 }  // namespace
 
-void Acrobot::reset(std::uint64_t seed, double* obs) {
-  Rng rng(seed);
+void Acrobot::start(Rng& rng) {
   for (double& v : state_) v = f32(rng.uniform(-0.1, 0.1));  // Gymnasium keeps its reset state in float32
-  observe(obs);
 }
 
-StepResult Acrobot::step(const double* action, double* obs) {
-  const int a = discrete_action(kId, action, 3);
+StepResult Acrobot::advance(const double* action) {
+  const int a = discrete_action(kTraits.id, action, kTraits.discrete_actions);
   State ns = rk4(state_, avail_torque[static_cast<std::size_t>(a)]);
   ns[0] = wrap(ns[0], -pi, pi);
   ns[1] = wrap(ns[1], -pi, pi);
@@ -88,7 +86,6 @@ StepResult Acrobot::step(const double* action, double* obs) {
   ns[3] = std::min(std::max(ns[3], -max_vel_2), max_vel_2);
   state_ = ns;
   const bool terminated = -std::cos(ns[0]) - std::cos(ns[1] + ns[0]) > 1.0;
-  observe(obs);
   return {terminated ? 0.0 : -1.0, terminated};
 }
 

@@ -12,20 +12,17 @@ namespace treevo {
 
 using namespace envs_detail;
 
-void CartPoleSwingUp::reset(std::uint64_t seed, double* obs) {
-  Rng rng(seed);
+void CartPoleSwingUp::start(Rng& rng) {
   for (double& v : state_) v = rng.uniform(-0.05, 0.05);
   state_[2] += std::numbers::pi;  // hanging down
-  observe(obs);
 }
 
-StepResult CartPoleSwingUp::step(const double* action, double* obs) {
-  const int a = discrete_action(kId, action, 2);
+StepResult CartPoleSwingUp::advance(const double* action) {
+  const int a = discrete_action(kTraits.id, action, kTraits.discrete_actions);
   state_ = cartpole::euler_step(state_, a == 1 ? cartpole::force_mag : -cartpole::force_mag);
   const double x = state_[0];
   const bool terminated = x < -cartpole::x_threshold || x > cartpole::x_threshold;
   const double reward = (1.0 + std::cos(state_[2])) / 2.0;
-  observe(obs);
   return {reward, terminated};
 }
 

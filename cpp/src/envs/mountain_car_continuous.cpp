@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "env_support.hpp"
+#include "mountain_car_track.hpp"
 #include "treevo/rng.hpp"
 
 namespace treevo {
@@ -12,13 +13,11 @@ using namespace envs_detail;
 
 namespace {
 
+using namespace envs_detail::mountain_car;
+
 constexpr double min_action = -1.0;
 constexpr double max_action = 1.0;
-constexpr double min_position = -1.2;
-constexpr double max_position = 0.6;
-constexpr double max_speed = 0.07;
 constexpr double goal_position = 0.45;
-constexpr double goal_velocity = 0.0;
 constexpr double power = 0.0015;
 
 // A Gymnasium value that is a NumPy float32 or float64 scalar (a Python float
@@ -35,15 +34,13 @@ double as_operand(double bound, bool in_float32) { return in_float32 ? f32(bound
 
 }  // namespace
 
-void MountainCarContinuous::reset(std::uint64_t seed, double* obs) {
-  Rng rng(seed);
+void MountainCarContinuous::start(Rng& rng) {
   state_ = {rng.uniform(-0.6, -0.4), 0.0};
-  observe(obs);
 }
 
 // Continuous_MountainCarEnv.step line by line, tracking which values NumPy
 // holds as float32 (see the header).
-StepResult MountainCarContinuous::step(const double* action, double* obs) {
+StepResult MountainCarContinuous::advance(const double* action) {
   const double a = f32(action[0]);  // Gymnasium's actions are float32
   // np.array(..., float32) after a step; a float64 array after reset.
   const bool state_f32 = is_float32(state_[0]) && is_float32(state_[1]);
@@ -74,10 +71,7 @@ StepResult MountainCarContinuous::step(const double* action, double* obs) {
   reward -= a * a * 0.1;  // of the unclipped action, as Gymnasium does
 
   state_ = {f32(position.v), f32(velocity.v)};  // Gymnasium stores the state as float32
-  observe(obs);
   return {reward, terminated};
 }
-
-void MountainCarContinuous::observe(double* obs) const { std::copy(state_.begin(), state_.end(), obs); }
 
 }  // namespace treevo

@@ -26,17 +26,15 @@ double angle_normalize(double x) { return floor_mod(x + pi, 2 * pi) - pi; }
 
 }  // namespace
 
-void Pendulum::reset(std::uint64_t seed, double* obs) {
-  Rng rng(seed);
+void Pendulum::start(Rng& rng) {
   const double th = rng.uniform(-pi, pi);
   const double thdot = rng.uniform(-1.0, 1.0);
   state_ = {th, thdot};
-  observe(obs);
 }
 
 // PendulumEnv.step for a float32 action: u and the terms NumPy computes from
 // it alone (u**2 * 0.001 and 3.0 * u) are float32, the rest float64.
-StepResult Pendulum::step(const double* action, double* obs) {
+StepResult Pendulum::advance(const double* action) {
   const auto [th, thdot] = state_;
   const double u = std::clamp(f32(action[0]), -max_torque, max_torque);
   const double costs = angle_normalize(th) * angle_normalize(th) + 0.1 * (thdot * thdot) + f32(f32(0.001) * f32(u * u));
@@ -44,7 +42,6 @@ StepResult Pendulum::step(const double* action, double* obs) {
   newthdot = std::clamp(newthdot, -max_speed, max_speed);
   const double newth = th + newthdot * dt;
   state_ = {newth, newthdot};
-  observe(obs);
   return {-costs, false};
 }
 

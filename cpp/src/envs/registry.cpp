@@ -26,12 +26,12 @@ std::unique_ptr<Env> make() {
 }
 
 constexpr std::array kEntries = {
-    Entry{CartPole::kId, &make<CartPole>},
-    Entry{Acrobot::kId, &make<Acrobot>},
-    Entry{MountainCar::kId, &make<MountainCar>},
-    Entry{MountainCarContinuous::kId, &make<MountainCarContinuous>},
-    Entry{Pendulum::kId, &make<Pendulum>},
-    Entry{CartPoleSwingUp::kId, &make<CartPoleSwingUp>},
+    Entry{CartPole::kTraits.id, &make<CartPole>},
+    Entry{Acrobot::kTraits.id, &make<Acrobot>},
+    Entry{MountainCar::kTraits.id, &make<MountainCar>},
+    Entry{MountainCarContinuous::kTraits.id, &make<MountainCarContinuous>},
+    Entry{Pendulum::kTraits.id, &make<Pendulum>},
+    Entry{CartPoleSwingUp::kTraits.id, &make<CartPoleSwingUp>},
 };
 
 // The Gymnasium namespace the Python package registers these under.

@@ -20,21 +20,15 @@ namespace treevo {
 
 class Acrobot final : public StateEnv<Acrobot, 4> {
  public:
-  static constexpr std::string_view kId = "Acrobot-v1";
-
-  int observation_dim() const override { return 6; }
-  ActionSpace action_space() const override { return ActionSpace::discrete(3); }
-  int max_episode_steps() const override { return 500; }
-  std::optional<double> reward_threshold() const override { return -100.0; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (theta1, theta2, dtheta1, dtheta2), Gymnasium's env.unwrapped.state.
+  static constexpr EnvTraits kTraits{.id = "Acrobot-v1", .observation_dim = 6,
+                                     .discrete_actions = 3, .max_episode_steps = 500, .reward_threshold = -100.0};
+  // state_: (theta1, theta2, dtheta1, dtheta2), Gymnasium's env.unwrapped.state.
 
  private:
-  friend StateEnv<Acrobot, 4>;  // calls observe
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
   void observe(double* obs) const;
-
 };
 
 }  // namespace treevo

@@ -20,24 +20,18 @@ namespace treevo {
 
 class CartPole final : public StateEnv<CartPole, 4> {
  public:
-  static constexpr std::string_view kId = "CartPole-v1";
-
-  int observation_dim() const override { return 4; }
-  ActionSpace action_space() const override { return ActionSpace::discrete(2); }
-  int max_episode_steps() const override { return 500; }
-  std::optional<double> reward_threshold() const override { return 475.0; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (x, x_dot, theta, theta_dot), Gymnasium's env.unwrapped.state.
+  static constexpr EnvTraits kTraits{.id = "CartPole-v1", .observation_dim = 4,
+                                     .discrete_actions = 2, .max_episode_steps = 500, .reward_threshold = 475.0};
+  // state_: (x, x_dot, theta, theta_dot), Gymnasium's env.unwrapped.state.
   void set_state(std::span<const double> state, double* obs) override {
     StateEnv::set_state(state, obs);
     terminated_ = false;  // a state set from outside has not terminated yet
   }
 
  private:
-  friend StateEnv<CartPole, 4>;  // calls observe
-  void observe(double* obs) const;
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
 
   bool terminated_ = false;  // Gymnasium's steps_beyond_terminated is not None
 };

@@ -29,21 +29,15 @@ namespace treevo {
 
 class CartPoleSwingUp final : public StateEnv<CartPoleSwingUp, 4> {
  public:
-  static constexpr std::string_view kId = "CartPoleSwingUp-v1";
-
-  int observation_dim() const override { return 5; }
-  ActionSpace action_space() const override { return ActionSpace::discrete(2); }
-  int max_episode_steps() const override { return 500; }
-  std::optional<double> reward_threshold() const override { return 400.0; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (x, x_dot, theta, theta_dot).
+  static constexpr EnvTraits kTraits{.id = "CartPoleSwingUp-v1", .observation_dim = 5,
+                                     .discrete_actions = 2, .max_episode_steps = 500, .reward_threshold = 400.0};
+  // state_: (x, x_dot, theta, theta_dot).
 
  private:
-  friend StateEnv<CartPoleSwingUp, 4>;  // calls observe
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
   void observe(double* obs) const;
-
 };
 
 }  // namespace treevo

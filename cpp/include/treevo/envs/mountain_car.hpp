@@ -16,21 +16,14 @@ namespace treevo {
 
 class MountainCar final : public StateEnv<MountainCar, 2> {
  public:
-  static constexpr std::string_view kId = "MountainCar-v0";
-
-  int observation_dim() const override { return 2; }
-  ActionSpace action_space() const override { return ActionSpace::discrete(3); }
-  int max_episode_steps() const override { return 200; }
-  std::optional<double> reward_threshold() const override { return -110.0; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (position, velocity), Gymnasium's env.unwrapped.state.
+  static constexpr EnvTraits kTraits{.id = "MountainCar-v0", .observation_dim = 2,
+                                     .discrete_actions = 3, .max_episode_steps = 200, .reward_threshold = -110.0};
+  // state_: (position, velocity), Gymnasium's env.unwrapped.state.
 
  private:
-  friend StateEnv<MountainCar, 2>;  // calls observe
-  void observe(double* obs) const;
-
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
 };
 
 }  // namespace treevo

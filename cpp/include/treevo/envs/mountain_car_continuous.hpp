@@ -26,21 +26,14 @@ namespace treevo {
 
 class MountainCarContinuous final : public StateEnv<MountainCarContinuous, 2> {
  public:
-  static constexpr std::string_view kId = "MountainCarContinuous-v0";
-
-  int observation_dim() const override { return 2; }
-  ActionSpace action_space() const override { return ActionSpace::box({-1.0}, {1.0}); }
-  int max_episode_steps() const override { return 999; }
-  std::optional<double> reward_threshold() const override { return 90.0; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (position, velocity), Gymnasium's env.unwrapped.state.
+  static constexpr EnvTraits kTraits{.id = "MountainCarContinuous-v0", .observation_dim = 2, .box_low = -1.0,
+                                     .box_high = 1.0, .max_episode_steps = 999, .reward_threshold = 90.0};
+  // state_: (position, velocity), Gymnasium's env.unwrapped.state.
 
  private:
-  friend StateEnv<MountainCarContinuous, 2>;  // calls observe
-  void observe(double* obs) const;
-
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
 };
 
 }  // namespace treevo

@@ -21,21 +21,16 @@ namespace treevo {
 
 class Pendulum final : public StateEnv<Pendulum, 2> {
  public:
-  static constexpr std::string_view kId = "Pendulum-v1";
-
-  int observation_dim() const override { return 3; }
-  ActionSpace action_space() const override { return ActionSpace::box({-2.0}, {2.0}); }
-  int max_episode_steps() const override { return 200; }
-  std::optional<double> reward_threshold() const override { return std::nullopt; }
-
-  void reset(std::uint64_t seed, double* obs) override;
-  StepResult step(const double* action, double* obs) override;
-  // get_state() / set_state(): (th, thdot), Gymnasium's env.unwrapped.state.
+  static constexpr EnvTraits kTraits{.id = "Pendulum-v1", .observation_dim = 3,
+                                     .box_low = -2.0, .box_high = 2.0, .max_episode_steps = 200,
+                                     .reward_threshold = std::nullopt};
+  // state_: (th, thdot), Gymnasium's env.unwrapped.state.
 
  private:
-  friend StateEnv<Pendulum, 2>;  // calls observe
+  friend StateEnv;
+  void start(Rng& rng);
+  StepResult advance(const double* action);
   void observe(double* obs) const;
-
 };
 
 }  // namespace treevo
