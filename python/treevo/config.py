@@ -372,7 +372,7 @@ class Config:
 
     @classmethod
     def default(cls) -> Config:
-        """The config with every key at its default (the LunarLander experiment of DESIGN.md)."""
+        """The config with every key at its default (the LunarLander experiment, docs/design.md "Configs")."""
         return cls()
 
 

@@ -1,4 +1,4 @@
-// The activation path must not touch the heap (DESIGN.md, "Activation").
+// The activation path must not touch the heap (docs/design.md, "Activation").
 // Every global operator new/delete is replaced with a counting version. Eigen
 // allocates with std::malloc rather than operator new, so on glibc malloc and
 // friends are counted too, by interposing them over glibc's own.

@@ -68,7 +68,7 @@ def test_a_partial_file_keeps_defaults_for_the_rest(tmp_path):
 
 
 def test_the_design_doc_example_loads(tmp_path):
-    # DESIGN.md's block, with its int `seconds = 3600` and `20_000_000`.
+    # docs/design.md's "Configs" block, with its int `seconds = 3600` and `20_000_000`.
     text = """
 name = "lunar_lander"
 seed = 0

@@ -25,7 +25,7 @@ from treevo.optimizers import (
 
 TARGET = np.array([0.5, -0.3, 0.2, 0.8, -0.6])
 
-# Realistic growth maps for an old tree with 5 weights (see DESIGN.md, add_node):
+# Realistic growth maps for an old tree with 5 weights (docs/design.md, "Growth: `add_node`"):
 GROWTH_MAPS = {
     # a leaf with 5 weights copied (no split weights, just the duplication pattern)
     "copy": [0, 1, 2, 3, 4, 0, 1, 2, 3, 4],
