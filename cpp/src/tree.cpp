@@ -75,6 +75,24 @@ Node* node_at(Node* root, int index) {
   return node;
 }
 
+// The pre-order index of the leaf reached from `root` going left at every
+// internal node where go_left(node) holds (asked once per node, root first).
+template <class GoLeft>
+int descend(const Node& root, GoLeft&& go_left) {
+  const Node* node = &root;
+  int index = 0;
+  while (!node->is_leaf()) {
+    if (go_left(*node)) {
+      index += 1;
+      node = node->left.get();
+    } else {
+      index += 1 + node->left->subtree_nodes;
+      node = node->right.get();
+    }
+  }
+  return index;
+}
+
 struct NodeShape {
   int inputs;
   int outputs;  // of the leaves; -1 until the first leaf is read
@@ -217,18 +235,7 @@ const Eigen::VectorXd& Tree::activate(std::span<const double> obs) {
 }
 
 int Tree::leaf_index(const Eigen::Ref<const Eigen::VectorXd>& obs) const {
-  const Node* node = root_.get();
-  int index = 0;
-  while (!node->is_leaf()) {
-    if (node->fn.first_output(obs) >= 0.0) {
-      index += 1;
-      node = node->left.get();
-    } else {
-      index += 1 + node->left->subtree_nodes;
-      node = node->right.get();
-    }
-  }
-  return index;
+  return descend(*root_, [&](const Node& node) { return node.fn.first_output(obs) >= 0.0; });
 }
 
 Eigen::VectorXd Tree::get_weights() const {
@@ -251,18 +258,7 @@ void Tree::set_weights(std::span<const double> weights) {
 }
 
 int Tree::pick_random_leaf(Rng& rng) const {
-  const Node* node = root_.get();
-  int index = 0;
-  while (!node->is_leaf()) {
-    if (rng.uniform01() >= 0.5) {
-      index += 1;
-      node = node->left.get();
-    } else {
-      index += 1 + node->left->subtree_nodes;
-      node = node->right.get();
-    }
-  }
-  return index;
+  return descend(*root_, [&](const Node&) { return rng.uniform01() >= 0.5; });
 }
 
 int Tree::most_activated_leaf() const {
