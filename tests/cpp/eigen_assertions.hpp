@@ -64,49 +64,42 @@ inline std::string full(double x) {
   return out.str();
 }
 
+// The shapes, then every coefficient column by column: `problem(x, y, i, j)`
+// describes what is wrong with a pair, or returns "" when it passes.
+template <class A, class B, class Problem>
+::testing::AssertionResult compare(const char* a_expr, const char* b_expr, const Eigen::DenseBase<A>& a,
+                                   const Eigen::DenseBase<B>& b, Problem&& problem) {
+  if (a.rows() != b.rows() || a.cols() != b.cols())
+    return describe_failure(a_expr, b_expr, a, b, "shapes differ: " + shape(a) + " vs " + shape(b));
+  const Eigen::MatrixXd ma = a.derived().template cast<double>();
+  const Eigen::MatrixXd mb = b.derived().template cast<double>();
+  for (Eigen::Index j = 0; j < ma.cols(); ++j)
+    for (Eigen::Index i = 0; i < ma.rows(); ++i)
+      if (const std::string p = problem(ma(i, j), mb(i, j), i, j); !p.empty())
+        return describe_failure(a_expr, b_expr, a, b, p);
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace detail
 
 // Bit-for-bit: 0.0 and -0.0 differ, a NaN equals only the same NaN.
 template <class A, class B>
 ::testing::AssertionResult EigenEqual(const char* a_expr, const char* b_expr, const Eigen::DenseBase<A>& a,
                                       const Eigen::DenseBase<B>& b) {
-  if (a.rows() != b.rows() || a.cols() != b.cols())
-    return detail::describe_failure(a_expr, b_expr, a, b,
-                                    "shapes differ: " + detail::shape(a) + " vs " + detail::shape(b));
-  const Eigen::MatrixXd ma = a.derived().template cast<double>();
-  const Eigen::MatrixXd mb = b.derived().template cast<double>();
-  for (Eigen::Index j = 0; j < ma.cols(); ++j)
-    for (Eigen::Index i = 0; i < ma.rows(); ++i) {
-      const double x = ma(i, j);
-      const double y = mb(i, j);
-      if (std::bit_cast<std::uint64_t>(x) != std::bit_cast<std::uint64_t>(y))
-        return detail::describe_failure(a_expr, b_expr, a, b,
-                                        "first difference at " + detail::at(i, j) + ": " + detail::full(x) +
-                                            " vs " + detail::full(y));
-    }
-  return ::testing::AssertionSuccess();
+  return detail::compare(a_expr, b_expr, a, b, [](double x, double y, Eigen::Index i, Eigen::Index j) {
+    if (std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y)) return std::string();
+    return "first difference at " + detail::at(i, j) + ": " + detail::full(x) + " vs " + detail::full(y);
+  });
 }
 
 template <class A, class B>
 ::testing::AssertionResult EigenNear(const char* a_expr, const char* b_expr, const char* tol_expr,
                                      const Eigen::DenseBase<A>& a, const Eigen::DenseBase<B>& b, double tol) {
-  if (a.rows() != b.rows() || a.cols() != b.cols())
-    return detail::describe_failure(a_expr, b_expr, a, b,
-                                    "shapes differ: " + detail::shape(a) + " vs " + detail::shape(b));
-  const Eigen::MatrixXd ma = a.derived().template cast<double>();
-  const Eigen::MatrixXd mb = b.derived().template cast<double>();
-  for (Eigen::Index j = 0; j < ma.cols(); ++j)
-    for (Eigen::Index i = 0; i < ma.rows(); ++i) {
-      const double x = ma(i, j);
-      const double y = mb(i, j);
-      // Written so that a NaN on either side fails.
-      if (!(std::abs(x - y) <= tol))
-        return detail::describe_failure(a_expr, b_expr, a, b,
-                                        "at " + detail::at(i, j) + ": |" + detail::full(x) + " - " +
-                                            detail::full(y) + "| = " + detail::full(std::abs(x - y)) + " > " +
-                                            tol_expr + " = " + detail::full(tol));
-    }
-  return ::testing::AssertionSuccess();
+  return detail::compare(a_expr, b_expr, a, b, [&](double x, double y, Eigen::Index i, Eigen::Index j) {
+    if (std::abs(x - y) <= tol) return std::string();  // written so that a NaN on either side fails
+    return "at " + detail::at(i, j) + ": |" + detail::full(x) + " - " + detail::full(y) + "| = " +
+           detail::full(std::abs(x - y)) + " > " + tol_expr + " = " + detail::full(tol);
+  });
 }
 
 }  // namespace treevo::testing
