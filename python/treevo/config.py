@@ -51,7 +51,7 @@ __all__ = [
     "load_config",
 ]
 
-Shaping = Literal["none", "bipedal"]
+Shaping = Literal["none", "bipedal", "clip"]
 LeafKind = Literal["constant", "linear", "perceptron"]
 SplitKind = Literal["linear"]
 BoxLeaves = Literal["centred", "unit"]
@@ -268,7 +268,8 @@ class EnvConfig(_Section):
     episodes: int = _int(3, 1)
     """episodes per fitness evaluation; every individual of a generation gets the same episode seeds"""
     shaping: str = _choice("none", Shaping)
-    """named fitness-shaping hook ("bipedal"); "none" keeps fitness the plain episode return"""
+    """named fitness-shaping hook: "bipedal" (no -100 for a fall), "clip" (each reward clipped to
+    [-1, 1]); "none" keeps fitness the plain episode return"""
 
 
 @dataclass(frozen=True)

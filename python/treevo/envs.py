@@ -48,7 +48,13 @@ def _bipedal_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
     return 0.0 if reward == -100.0 else reward
 
 
-SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping}
+def _clip_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
+    # Rewards clipped to [-1, 1] (as ARS trains on BipedalWalker): a fall's -100
+    # costs one bad step, not a whole walk's worth of reward.
+    return min(1.0, max(-1.0, float(reward)))
+
+
+SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping, "clip": _clip_shaping}
 
 
 def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
