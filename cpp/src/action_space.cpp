@@ -5,12 +5,16 @@
 #include <limits>
 #include <stdexcept>
 
+#include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
 
 namespace treevo {
 
 ActionSpace ActionSpace::discrete(std::int64_t n, std::int64_t start) {
   if (n < 1) throw std::invalid_argument("a discrete action space needs n >= 1, got " + std::to_string(n));
+  if (n > kMaxOutputs)
+    throw std::invalid_argument("n: expected at most " + std::to_string(kMaxOutputs) + " actions, got " +
+                                std::to_string(n));
   ActionSpace space;
   space.type_ = Type::discrete;
   space.n_ = n;
@@ -22,6 +26,9 @@ ActionSpace ActionSpace::box(std::vector<double> low, std::vector<double> high) 
   if (low.empty() || low.size() != high.size())
     throw std::invalid_argument("a box action space needs low and high of the same non-zero length, got " +
                                 std::to_string(low.size()) + " and " + std::to_string(high.size()));
+  if (static_cast<std::int64_t>(low.size()) > kMaxOutputs)
+    throw std::invalid_argument("low: expected at most " + std::to_string(kMaxOutputs) + " bounds, got " +
+                                std::to_string(low.size()));
   for (std::size_t i = 0; i < low.size(); ++i) {
     if (!std::isfinite(low[i]) || !std::isfinite(high[i]))
       throw std::invalid_argument("box bound " + std::to_string(i) + " is [" + std::to_string(low[i]) + ", " +
@@ -68,9 +75,8 @@ Value ActionSpace::to_spec() const {
 ActionSpace ActionSpace::from_spec(const Value& spec, const std::string& path) {
   ObjectReader in(spec, path);
   const std::string type = in.string_choice("type", {"discrete", "box"});
-  constexpr auto kMaxActions = std::int64_t{1} << 20;
   if (type == "discrete") {
-    const auto n = in.integer("n", 1, kMaxActions);
+    const auto n = in.integer("n", 1, kMaxOutputs);
     const auto start = in.integer_or("start", 0, std::numeric_limits<std::int64_t>::min() / 2,
                                      std::numeric_limits<std::int64_t>::max() / 2);
     in.reject_unknown();
@@ -80,6 +86,9 @@ ActionSpace ActionSpace::from_spec(const Value& spec, const std::string& path) {
   auto high = in.numbers("high", static_cast<long>(low.size()));
   in.reject_unknown();
   if (low.empty()) throw SpecError(join_path(path, "low"), "expected at least one bound, got none");
+  if (static_cast<std::int64_t>(low.size()) > kMaxOutputs)
+    throw SpecError(join_path(path, "low"), "expected at most " + std::to_string(kMaxOutputs) + " bounds, got " +
+                                                std::to_string(low.size()));
   for (std::size_t i = 0; i < low.size(); ++i)
     if (low[i] > high[i])
       throw SpecError(join_path(join_path(path, "low"), i),

@@ -4,13 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "treevo/limits.hpp"
+
 namespace treevo {
 
 namespace {
-
-int weight_count(FunctionKind kind, int inputs, int outputs) {
-  return kind == FunctionKind::constant ? outputs : outputs * (inputs + 1);
-}
 
 void require_finite(std::span<const double> xs, const char* what) {
   for (std::size_t i = 0; i < xs.size(); ++i)
@@ -38,10 +36,30 @@ FunctionKind parse_function_kind(std::string_view name) {
                               "\": expected \"constant\", \"linear\" or \"perceptron\"");
 }
 
+std::int64_t weight_count(FunctionKind kind, std::int64_t inputs, std::int64_t outputs) {
+  // Callers bound inputs and outputs first (shape_problem), so this cannot overflow.
+  return kind == FunctionKind::constant ? outputs : outputs * (inputs + 1);
+}
+
+std::string shape_problem(FunctionKind kind, std::int64_t inputs, std::int64_t outputs) {
+  const auto range = [](const char* field, std::int64_t value, std::int64_t max) {
+    if (value >= 1 && value <= max) return std::string();
+    return std::string(field) + ": expected " + (value < 1 ? "at least 1" : "at most " + std::to_string(max)) +
+           ", got " + std::to_string(value);
+  };
+  if (auto problem = range("inputs", inputs, kMaxInputs); !problem.empty()) return problem;
+  if (auto problem = range("outputs", outputs, kMaxOutputs); !problem.empty()) return problem;
+  const std::int64_t count = weight_count(kind, inputs, outputs);
+  if (count > kMaxFunctionWeights)
+    return "weights: expected at most " + std::to_string(kMaxFunctionWeights) + " weights in a node, got " +
+           std::to_string(count) + " (a " + std::string(to_string(kind)) + " node with " + std::to_string(inputs) +
+           " inputs and " + std::to_string(outputs) + " outputs)";
+  return {};
+}
+
 Function::Function(FunctionKind kind, int inputs, int outputs) : kind_(kind), inputs_(inputs), outputs_(outputs) {
-  if (inputs < 1 || outputs < 1)
-    throw std::invalid_argument("a function needs at least one input and one output, got inputs=" +
-                                std::to_string(inputs) + ", outputs=" + std::to_string(outputs));
+  if (const std::string problem = shape_problem(kind, inputs, outputs); !problem.empty())
+    throw std::invalid_argument(problem);
   weights_.assign(static_cast<std::size_t>(weight_count(kind, inputs, outputs)), 0.0);
 }
 
@@ -86,7 +104,7 @@ void Function::evaluate(const double* x, double* out) {
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     Eigen::Map<const RowMajor> w(weights_.data(), outputs_, inputs_);
     // Bias first, then accumulate: a GEMV into preallocated storage, no temporary.
-    y = Eigen::Map<const Eigen::VectorXd>(weights_.data() + outputs_ * inputs_, outputs_);
+    y = Eigen::Map<const Eigen::VectorXd>(weights_.data() + static_cast<std::ptrdiff_t>(outputs_) * inputs_, outputs_);
     y.noalias() += w * Eigen::Map<const Eigen::VectorXd>(x, inputs_);
     // Scalar std::exp: on SSE2-only builds it measured faster than Eigen's packet exp for a few outputs.
     if (kind_ == FunctionKind::perceptron)
@@ -101,7 +119,7 @@ double Function::first_output(const double* x) const {
     value = weights_[0];
   } else {
     value = Eigen::Map<const Eigen::VectorXd>(weights_.data(), inputs_).dot(Eigen::Map<const Eigen::VectorXd>(x, inputs_)) +
-            weights_[static_cast<std::size_t>(outputs_ * inputs_)];
+            weights_[static_cast<std::size_t>(outputs_) * static_cast<std::size_t>(inputs_)];
     if (kind_ == FunctionKind::perceptron) value = 1.0 / (1.0 + std::exp(-value));
   }
   if (range_) value = std::clamp(value, range_->low, range_->high);

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
 
 namespace treevo {
@@ -33,7 +34,7 @@ Policy Policy::from_spec(const Value& spec) {
   if (version != kPolicyVersion)
     throw SpecError("version", "this treevo reads version " + std::to_string(kPolicyVersion) + ", got " +
                                    std::to_string(version));
-  const auto observation_dim = in.integer("observation_dim", 1, 1 << 20);
+  const auto observation_dim = in.integer("observation_dim", 1, kMaxInputs);
   ActionSpace space = ActionSpace::from_spec(in.required("action_space"), "action_space");
   std::optional<std::string> env_id;
   if (const Value* id = in.optional("env_id")) {

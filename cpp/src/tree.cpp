@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
 
 namespace treevo {
@@ -14,8 +15,13 @@ namespace {
 
 constexpr double kInitLow = -1.0;
 constexpr double kInitHigh = 1.0;
-// Deeper specs are rejected rather than recursed into without bound.
-constexpr int kMaxSpecDepth = 256;
+
+// All weights below `node`, fixed ones included, in 64 bits.
+std::int64_t total_weights(const Node& node) {
+  std::int64_t total = node.fn.num_weights();
+  if (!node.is_leaf()) total += total_weights(*node.left) + total_weights(*node.right);
+  return total;
+}
 
 // Sets parent pointers and subtree counts below `node` from its children.
 void recount(Node* node) {
@@ -78,20 +84,30 @@ Node* node_at(Node* root, int index) {
 struct NodeShape {
   int inputs;
   int outputs;  // of the leaves; -1 until the first leaf is read
+  std::int64_t weights = 0;  // of the nodes read so far, against kMaxTreeWeights
 };
 
 std::unique_ptr<Node> node_from_spec(const Value& spec, const std::string& path, NodeShape& shape, int depth) {
-  if (depth > kMaxSpecDepth)
-    throw SpecError(path, "the tree is deeper than " + std::to_string(kMaxSpecDepth) + " levels");
+  if (depth > kMaxTreeDepth)
+    throw SpecError(path, "the tree is deeper than " + std::to_string(kMaxTreeDepth) + " levels");
   ObjectReader in(spec, path);
   const FunctionKind kind =
       parse_function_kind(in.string_choice("function", {"constant", "linear", "perceptron"}));
-  const auto inputs = static_cast<int>(in.integer("inputs", 1, 1 << 20));
-  const auto outputs = static_cast<int>(in.integer("outputs", 1, 1 << 20));
+  const auto inputs = static_cast<int>(in.integer("inputs", 1, kMaxInputs));
+  const auto outputs = static_cast<int>(in.integer("outputs", 1, kMaxOutputs));
   if (shape.inputs < 0) shape.inputs = inputs;
   if (inputs != shape.inputs)
     throw SpecError(join_path(path, "inputs"), "every node must take the tree's " + std::to_string(shape.inputs) +
                                                    " inputs, got " + std::to_string(inputs));
+  // Sizes before allocation: the weight count is checked in 64 bits, against
+  // the node's limit and what is left of the tree's.
+  if (const std::string problem = shape_problem(kind, inputs, outputs); !problem.empty())
+    throw SpecError(join_path(path, problem.substr(0, problem.find(':'))), problem.substr(problem.find(": ") + 2));
+  shape.weights += weight_count(kind, inputs, outputs);
+  if (shape.weights > kMaxTreeWeights)
+    throw SpecError(join_path(path, "weights"), "expected at most " + std::to_string(kMaxTreeWeights) +
+                                                    " weights in a tree, got " + std::to_string(shape.weights) +
+                                                    " up to this node");
   Function fn(kind, inputs, outputs);
   fn.set_weights(in.numbers("weights", fn.num_weights()));
   fn.set_learnable(in.boolean_or("learnable", true));
@@ -174,6 +190,10 @@ Tree::Tree(int inputs, int outputs, FunctionKind leaf, FunctionKind split, std::
 }
 
 Tree::Tree(std::unique_ptr<Node> root, FunctionKind split) : root_(std::move(root)), split_(split) {
+  if (!root_) throw std::invalid_argument("a tree needs a root node, got none");
+  if (const std::int64_t total = total_weights(*root_); total > kMaxTreeWeights)
+    throw std::invalid_argument("weights: expected at most " + std::to_string(kMaxTreeWeights) +
+                                " weights in a tree, got " + std::to_string(total));
   recount(root_.get());
   allocate_scratch();
 }
@@ -288,6 +308,20 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng) {
   Node* leaf = node_at(root_.get(), leaf_index);
   if (!leaf->is_leaf())
     throw std::invalid_argument("node " + std::to_string(leaf_index) + " is not a leaf; growth inserts at a leaf");
+  // A grown tree stays within what every reader accepts (treevo/limits.hpp),
+  // so whatever training grows can be saved and read back.
+  int leaf_depth = 0;
+  for (const Node* up = leaf->parent; up != nullptr; up = up->parent) ++leaf_depth;
+  if (leaf_depth + 1 > kMaxTreeDepth)
+    throw std::invalid_argument("cannot grow at node " + std::to_string(leaf_index) + ": the tree would be " +
+                                std::to_string(leaf_depth + 1) + " levels deep, at most " +
+                                std::to_string(kMaxTreeDepth) + " are allowed");
+  const std::int64_t grown = total_weights(*root_) + leaf->fn.num_weights() +
+                             (leaf->parent ? leaf->parent->fn.num_weights() : weight_count(split_, inputs(), 1));
+  if (grown > kMaxTreeWeights)
+    throw std::invalid_argument("cannot grow at node " + std::to_string(leaf_index) + ": the tree would have " +
+                                std::to_string(grown) + " weights, at most " + std::to_string(kMaxTreeWeights) +
+                                " are allowed");
 
   // Where each node's weights start in the old flat vector.
   std::unordered_map<const Node*, std::int64_t> old_offset;

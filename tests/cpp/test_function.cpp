@@ -52,6 +52,27 @@ TEST(Function, WeightCounts) {
   EXPECT_EQ(Function(FunctionKind::constant, 24, 1).num_weights(), 1);
 }
 
+TEST(Function, ShapesBeyondTheLimitsThrowBeforeAllocating) {
+  EXPECT_EQ(weight_count(FunctionKind::linear, 65535, 65536), std::int64_t{1} << 32);  // no 32-bit wrap
+  const auto message = [](FunctionKind kind, int inputs, int outputs) {
+    try {
+      Function f(kind, inputs, outputs);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(FunctionKind::linear, 65535, 65536),
+            "weights: expected at most 16777216 weights in a node, got 4294967296 (a linear node with 65535 inputs "
+            "and 65536 outputs)");
+  EXPECT_EQ(message(FunctionKind::perceptron, 2048, 1 << 20), "outputs: expected at most 65536, got 1048576");
+  EXPECT_EQ(message(FunctionKind::linear, 70000, 1), "inputs: expected at most 65536, got 70000");
+  EXPECT_EQ(message(FunctionKind::linear, 0, 1), "inputs: expected at least 1, got 0");
+  EXPECT_EQ(message(FunctionKind::constant, 1, -2), "outputs: expected at least 1, got -2");
+  EXPECT_EQ(Function(FunctionKind::constant, 65536, 65536).num_weights(), 65536);
+  EXPECT_EQ(Function(FunctionKind::linear, 4095, 4096).num_weights(), 1 << 24);  // exactly the limit
+}
+
 TEST(Function, AccessorsReportConstructorArguments) {
   Function f(FunctionKind::perceptron, 4, 3);
   EXPECT_EQ(f.kind(), FunctionKind::perceptron);

@@ -16,6 +16,7 @@
 #include "eigen_assertions.hpp"
 #include "random_trees.hpp"
 #include "spec_builders.hpp"
+#include "treevo/limits.hpp"
 #include "treevo/tree.hpp"
 
 namespace treevo {
@@ -568,6 +569,39 @@ TEST(Growth, AFixedRootLeafGetsALearnableFreshSplit) {
   EXPECT_TRUE(tree.root().fn.learnable());
   EXPECT_FALSE(tree.root().left->fn.learnable());
   EXPECT_FALSE(tree.root().right->fn.learnable());
+}
+
+}  // namespace
+}  // namespace treevo
+
+namespace treevo {
+namespace {
+
+// Growth keeps a tree within what every reader accepts, so whatever training
+// grows can be saved and read back.
+TEST(Growth, RefusesToGrowPastTheDepthLimit) {
+  Value spec = Value::Object{{"function", "constant"}, {"inputs", 1}, {"outputs", 1}, {"weights", Value::Array{0.0}}};
+  const auto leaf = [] {
+    return Value::Object{{"function", "constant"}, {"inputs", 1}, {"outputs", 1}, {"weights", Value::Array{1.0}}};
+  };
+  for (int i = 0; i < kMaxTreeDepth; ++i)
+    spec = Value::Object{{"function", "linear"}, {"inputs", 1},  {"outputs", 1},
+                         {"weights", Value::Array{1.0, 0.0}},   {"left", spec}, {"right", leaf()}};
+  Tree tree = Tree::from_spec(spec);
+  ASSERT_EQ(tree.depth(), kMaxTreeDepth);
+  Rng rng(0);
+  // Pre-order index kMaxTreeDepth is the deepest leaf (all the way left); 2 is
+  // the right leaf of the second split, one level down.
+  try {
+    tree.add_node_at(kMaxTreeDepth, rng);
+    FAIL() << "grew past the depth limit";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "cannot grow at node 256: the tree would be 257 levels deep, at most 256 are allowed");
+  }
+  EXPECT_EQ(tree.num_nodes(), 2 * kMaxTreeDepth + 1);  // unchanged
+  const int before = tree.num_nodes();
+  tree.add_node_at(tree.num_nodes() - 1, rng);  // the root's right leaf, at depth 1
+  EXPECT_EQ(tree.num_nodes(), before + 2);
 }
 
 }  // namespace

@@ -296,6 +296,30 @@ TEST(TreeSpec, RejectsSizesOutOfRange) {
   EXPECT_TRUE(tree_rejects(with(spec, "inputs", std::int64_t{1} << 40), "tree.inputs: expected an integer in [1, "));
 }
 
+// Counts that wrap in 32 bits (65536 x 65536 = 2^32, so "weights": [] once
+// validated) or overflow into a bad_alloc are caught from the declared shape,
+// before the weights array is read or anything allocated.
+TEST(TreeSpec, RejectsShapesBeyondTheLimitsBeforeAllocating) {
+  EXPECT_TRUE(tree_rejects(node_spec("linear", 65535, 65536, {}),
+                           "tree.weights: expected at most 16777216 weights in a node, got 4294967296 "
+                           "(a linear node with 65535 inputs and 65536 outputs)"));
+  EXPECT_TRUE(tree_rejects(node_spec("perceptron", 2048, 1 << 20, {}),
+                           "tree.outputs: expected an integer in [1, 65536], got 1048576"));
+  EXPECT_TRUE(tree_rejects(node_spec("linear", 70000, 1, {}), "tree.inputs: expected an integer in [1, 65536], got 70000"));
+  Value spec = valid_tree();
+  at(spec, {"left", "inputs"}) = 70000;
+  EXPECT_TRUE(tree_rejects(spec, "tree.left.inputs: expected an integer in [1, 65536], got 70000"));
+  // A constant's count is its outputs, so the widest constant fits.
+  EXPECT_EQ(Tree::from_spec(node_spec("constant", 65536, 65536, std::vector<double>(65536, 0.5))).num_weights(),
+            65536);
+}
+
+TEST(TreeSpec, RejectsTheNodeOneWeightOverTheLimit) {
+  // 4095 inputs x 4096 outputs is 2^24 weights exactly; one more input is over.
+  EXPECT_TRUE(tree_rejects(node_spec("linear", 4096, 4096, {}),
+                           "tree.weights: expected at most 16777216 weights in a node, got 16781312"));
+}
+
 TEST(TreeSpec, RejectsBadRanges) {
   Value spec = valid_tree();
   at(spec, {"left", "range"}) = Value::Array{1.0, 0.0};

@@ -20,6 +20,13 @@ std::string_view to_string(FunctionKind kind);
 // Throws std::invalid_argument naming the accepted kinds.
 FunctionKind parse_function_kind(std::string_view name);
 
+// The weights a function of this shape holds, in 64 bits so that no shape
+// wraps (65535 inputs x 65536 outputs is 2^32 weights).
+std::int64_t weight_count(FunctionKind kind, std::int64_t inputs, std::int64_t outputs);
+// Empty when the shape is within treevo/limits.hpp, else the problem, as
+// "inputs: expected at most 65536, got 70000" (field first, for SpecError).
+std::string shape_problem(FunctionKind kind, std::int64_t inputs, std::int64_t outputs);
+
 // Outputs are clamped into [low, high] when a range is set.
 struct OutputRange {
   double low;
@@ -29,7 +36,8 @@ struct OutputRange {
 
 class Function {
  public:
-  // Weights start at zero.
+  // Weights start at zero. A shape beyond treevo/limits.hpp throws
+  // std::invalid_argument before anything is allocated.
   Function(FunctionKind kind, int inputs, int outputs);
 
   FunctionKind kind() const { return kind_; }
