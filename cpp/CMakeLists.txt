@@ -18,6 +18,7 @@ add_library(treevo_core STATIC
   ${TREEVO_ENV_SOURCES}
   src/action_space.cpp
   src/function.cpp
+  src/json_text.cpp
   src/policy.cpp
   src/render.cpp
   src/rollout.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "treevo/json_text.hpp"
 #include "treevo/limits.hpp"
 
 namespace treevo {
@@ -32,7 +33,7 @@ FunctionKind parse_function_kind(std::string_view name) {
   if (name == "constant") return FunctionKind::constant;
   if (name == "linear") return FunctionKind::linear;
   if (name == "perceptron") return FunctionKind::perceptron;
-  throw std::invalid_argument("unknown function kind \"" + std::string(name) +
+  throw std::invalid_argument("unknown function kind \"" + excerpt(name) +
                               "\": expected \"constant\", \"linear\" or \"perceptron\"");
 }
 

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "treevo/json_text.hpp"
 #include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
 
@@ -29,7 +30,7 @@ Policy Policy::from_spec(const Value& spec) {
   ObjectReader in(spec, "");
   const std::string format = in.string("format");
   if (format != kPolicyFormat)
-    throw SpecError("format", std::string("expected \"") + kPolicyFormat + "\", got \"" + format + "\"");
+    throw SpecError("format", std::string("expected \"") + kPolicyFormat + "\", got \"" + excerpt(format) + "\"");
   const auto version = in.integer("version", 0, 1 << 20);
   if (version != kPolicyVersion)
     throw SpecError("version", "this treevo reads version " + std::to_string(kPolicyVersion) + ", got " +

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "treevo/json_text.hpp"
+
 namespace treevo {
 
 namespace {
@@ -11,7 +13,7 @@ namespace {
 std::string describe(const Value& v) {
   std::ostringstream out;
   out << v.type_name();
-  if (v.is_string()) out << " \"" << v.as_string() << '"';
+  if (v.is_string()) out << " \"" << excerpt(v.as_string()) << '"';
   else if (v.is_number()) out << " (" << v.as_number() << ')';
   else if (v.is_bool()) out << " (" << (v.as_bool() ? "true" : "false") << ')';
   return out.str();
@@ -64,7 +66,7 @@ std::string ObjectReader::string_choice(std::string_view key, std::initializer_l
   if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
   std::string expected;
   for (auto c : choices) expected += (expected.empty() ? "\"" : ", \"") + std::string(c) + "\"";
-  throw SpecError(join_path(path_, key), "expected one of " + expected + ", got \"" + s + "\"");
+  throw SpecError(join_path(path_, key), "expected one of " + expected + ", got \"" + excerpt(s) + "\"");
 }
 
 namespace {
@@ -126,7 +128,7 @@ std::vector<double> ObjectReader::numbers(std::string_view key, long expected_si
 void ObjectReader::reject_unknown() const {
   for (const auto& [name, value] : *object_)
     if (std::find(seen_.begin(), seen_.end(), name) == seen_.end())
-      throw SpecError(join_path(path_, name), "unknown field");
+      throw SpecError(join_path(path_, excerpt(name)), "unknown field");
 }
 
 }  // namespace treevo

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'NativeEnv', 'Policy', 'Tree', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -286,6 +286,12 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
+def check_json_text(data: bytes) -> None:
+    """
+    The checks every policy reader makes on a file's bytes before parsing them: no
+    UTF-8 byte order mark, valid UTF-8, objects and arrays nested at most
+    MAX_NESTING deep. ValueError names the problem (and the top-level field).
+    """
 def claim_next(counter: numpy.ndarray) -> int:
     """
     Atomically increment ``counter[0]`` and return its previous value. The
@@ -351,3 +357,10 @@ def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typ
     returns are equal.
     """
 HELD_OUT_SEED_BASE: int = 2147483648
+MAX_FUNCTION_WEIGHTS: int = 16777216
+MAX_INPUTS: int = 65536
+MAX_NESTING: int = 264
+MAX_OUTPUTS: int = 65536
+MAX_POLICY_FILE_BYTES: int = 67108864
+MAX_TREE_DEPTH: int = 256
+MAX_TREE_WEIGHTS: int = 67108864

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -53,16 +54,22 @@ class Policy(_core.Policy):
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Policy:
-        """Read a policy file; ValueError names the file and the offending field."""
+        """Read a policy file; ValueError names the file and the offending field.
+
+        The bytes get the checks treevo-eval makes too (size, BOM, UTF-8,
+        nesting: ``_core.check_json_text``), so the two readers refuse the
+        same files in the same words, and json never recurses through a
+        nesting bomb.
+        """
         path = Path(path)
+        data = _read_bounded(path)
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as e:
-            raise ValueError(f"{path}: cannot read the policy file: {e.strerror}") from None
-        try:
-            spec = json.loads(text)
+            _core.check_json_text(data)
+            spec = json.loads(data.decode("utf-8"), parse_int=_parse_int)
         except json.JSONDecodeError as e:
             raise ValueError(f"{path}: not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}") from None
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
         try:
             return cls.from_dict(spec)
         except ValueError as e:
@@ -70,3 +77,27 @@ class Policy(_core.Policy):
 
     def __repr__(self) -> str:
         return f"Policy({self.tree!r}, {self.action_space!r}, env_id={self.env_id!r})"
+
+
+def _read_bounded(path: Path) -> bytes:
+    """The file's bytes, refused by size beyond MAX_POLICY_FILE_BYTES (also for /dev/zero or a pipe)."""
+    limit = _core.MAX_POLICY_FILE_BYTES
+    try:
+        with open(path, "rb") as f:
+            size = os.fstat(f.fileno())
+            if stat.S_ISREG(size.st_mode) and size.st_size > limit:
+                raise ValueError(f"{path}: expected a policy file of at most {limit} bytes, got {size.st_size}")
+            data = f.read(limit + 1)
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read the policy file: {e.strerror}") from None
+    if len(data) > limit:
+        raise ValueError(f"{path}: expected a policy file of at most {limit} bytes, got more")
+    return data
+
+
+def _parse_int(digits: str) -> int | float:
+    # Python refuses int() of more than 4300 digits (a ValueError without the
+    # field); such a number is far beyond a double, so it reads as the
+    # infinity float() gives and the core rejects it by field, as it does
+    # 1e400.
+    return int(digits) if len(digits) <= 4000 else float(digits)

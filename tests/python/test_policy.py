@@ -1,6 +1,8 @@
 """Policy: decoding actions for Gymnasium spaces, saving and loading policy files."""
 
 import json
+import subprocess
+import sys
 import weakref
 
 import gymnasium as gym
@@ -187,3 +189,106 @@ def test_action_space_decode_and_dict():
     assert treevo.ActionSpace.discrete(4).decode([0.1, 0.7, 0.7, 0.2]) == 1  # first on ties
     with pytest.raises(ValueError, match=r"decodes \(2,\)"):
         space.decode(np.zeros(3))
+
+
+# -- nesting bombs: one error, the same in every reader, and no recursion past the limit -------
+
+NESTING = f"expected at most {treevo._core.MAX_NESTING} nested levels of objects and arrays, got more"
+
+
+def test_deep_python_data_is_refused_without_a_stack_overflow():
+    # 100,000 levels once killed the process (a recursive conversion building a path per level);
+    # in a child so that a regression fails this test rather than the run.
+    code = f"""
+import treevo
+node = 0
+for _ in range(100_000):
+    node = {{"left": node}}
+for read in (treevo.Tree.from_dict, lambda d: treevo.Policy.from_dict({{"format": "treevo-policy", "tree": d}})):
+    try:
+        read(node)
+    except ValueError as e:
+        print(e)
+"""
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines() == [f"left: {NESTING}", f"tree: {NESTING}"]
+
+
+def test_cyclic_data_is_refused_as_too_deep():
+    cycle = []
+    cycle.append(cycle)
+    with pytest.raises(ValueError, match=rf"^weights: {NESTING}$"):
+        treevo.Tree.from_dict({"function": "constant", "inputs": 1, "outputs": 1, "weights": cycle})
+
+
+def test_json_nested_1000_deep_is_one_error_not_a_recursion_error(tmp_path):
+    text = '{"format": "treevo-policy", "action_space": ' + "[" * 1000 + "]" * 1000 + "}"
+    path = write(tmp_path, text)
+    with pytest.raises(ValueError) as info:
+        treevo.Policy.load(path)
+    assert str(info.value) == f"{path}: action_space: {NESTING}"
+
+
+def test_the_deepest_valid_tree_saves_and_loads(tmp_path):
+    tree = treevo.Tree(2, 2, leaf="constant", seed=0)
+    for _ in range(treevo._core.MAX_TREE_DEPTH):
+        tree.add_node_at(tree.depth, seed=0)  # the leftmost leaf, at pre-order index `depth`
+    policy = treevo.Policy(tree, gym.spaces.Discrete(2))
+    assert policy.tree.depth == treevo._core.MAX_TREE_DEPTH
+    policy.save(tmp_path / "deep.json")
+    assert treevo.Policy.load(tmp_path / "deep.json").tree.depth == treevo._core.MAX_TREE_DEPTH
+    with pytest.raises(ValueError, match=r"the tree would be 257 levels deep, at most 256 are allowed"):
+        tree.add_node_at(tree.depth, seed=0)
+
+
+# -- numbers and text Python's json reads in its own way ---------------------------------------
+
+def test_integers_beyond_a_double_are_refused_by_field(tmp_path):
+    data = lander_policy(growths=0).to_dict()
+    text = json.dumps(data).replace('"activations": 0', '"activations": ' + "9" * 5000, 1)
+    with pytest.raises(ValueError, match=r"bad\.json: tree\.activations: expected an integer, got a number \(inf\)$"):
+        treevo.Policy.load(write(tmp_path, text))
+    data["tree"]["activations"] = 10**400  # from_dict: PyLong_AsDouble overflows; an infinity, not a SystemError
+    with pytest.raises(ValueError, match=r"^tree\.activations: expected an integer, got a number \(inf\)$"):
+        treevo.Policy.from_dict(data)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"\xef\xbb\xbf{}", "expected JSON text without a byte order mark, got a UTF-8 BOM (EF BB BF) at the start"),
+        (b'{"env_id": "caf\xe9"}', "expected UTF-8 text, got byte 0xe9 at line 1, column 16"),
+    ],
+)
+def test_text_that_is_not_plain_utf8_json_names_the_file(tmp_path, content, message):
+    path = tmp_path / "bad.json"
+    path.write_bytes(content)
+    with pytest.raises(ValueError) as info:
+        treevo.Policy.load(path)
+    assert str(info.value) == f"{path}: {message}"
+
+
+def test_files_beyond_the_size_limit_are_refused_unread(tmp_path):
+    path = tmp_path / "huge.json"
+    with open(path, "wb") as f:
+        f.truncate(treevo._core.MAX_POLICY_FILE_BYTES + 1)  # sparse: refused by its size
+    with pytest.raises(ValueError) as info:
+        treevo.Policy.load(path)
+    assert str(info.value) == f"{path}: expected a policy file of at most 67108864 bytes, got 67108865"
+    with pytest.raises(ValueError, match=r"^/dev/zero: expected a policy file of at most 67108864 bytes, got more$"):
+        treevo.Policy.load("/dev/zero")
+
+
+def test_oversized_shapes_in_a_file_are_refused_before_allocating(tmp_path):
+    data = {"format": "treevo-policy", "version": 1, "observation_dim": 65535,
+            "action_space": {"type": "discrete", "n": 65536}, "env_id": None,
+            "tree": {"function": "linear", "inputs": 65535, "outputs": 65536, "weights": []}}
+    code = ("import sys, numpy as np, treevo\n"
+            "try:\n    treevo.Policy.load(sys.argv[1]).act(np.zeros(65535))\n"
+            "except ValueError as e:\n    print(e)\n")
+    path = write(tmp_path, data)
+    result = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr  # no SIGSEGV
+    assert result.stdout.strip() == (f"{path}: tree.weights: expected at most 16777216 weights in a node, "
+                                     "got 4294967296 (a linear node with 65535 inputs and 65536 outputs)")

@@ -2,6 +2,8 @@
 
 import copy
 import pickle
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -256,5 +258,34 @@ def test_constructor_errors():
         treevo.Tree(2, 1, leaf="relu")
     with pytest.raises(ValueError, match='split must be "linear"'):
         treevo.Tree(2, 1, split="perceptron")
-    with pytest.raises(ValueError, match="at least one input"):
+    with pytest.raises(ValueError, match="inputs: expected at least 1, got 0"):
         treevo.Tree(0, 1)
+
+
+# Shapes whose weight count wraps in 32 bits (65535 x 65536 -> 2^32 -> 0) or
+# overflows into a huge allocation; run in a child so a regression shows as a
+# signal in this test, not as a dead test run.
+@pytest.mark.parametrize(
+    ("inputs", "outputs", "message"),
+    [
+        (65535, 65536, "weights: expected at most 16777216 weights in a node, got 4294967296 "
+                       "(a linear node with 65535 inputs and 65536 outputs)"),
+        (2048, 2**20, "outputs: expected at most 65536, got 1048576"),
+        (70000, 1, "inputs: expected at most 65536, got 70000"),
+    ],
+)
+def test_oversized_shapes_are_refused_before_allocating(inputs, outputs, message):
+    code = ("import numpy as np, treevo\n"
+            f"try:\n    treevo.Tree({inputs}, {outputs}, leaf='linear').activate(np.zeros({inputs}))\n"
+            "except ValueError as e:\n    print(e)\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == message
+
+
+def test_the_limits_are_exported():
+    from treevo import _core
+
+    assert (_core.MAX_INPUTS, _core.MAX_OUTPUTS, _core.MAX_FUNCTION_WEIGHTS) == (2**16, 2**16, 2**24)
+    assert (_core.MAX_TREE_WEIGHTS, _core.MAX_TREE_DEPTH, _core.MAX_POLICY_FILE_BYTES) == (2**26, 256, 64 << 20)
+    assert _core.MAX_NESTING > _core.MAX_TREE_DEPTH + 3  # room for a valid file's levels around the tree

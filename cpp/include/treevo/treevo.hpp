@@ -1,6 +1,8 @@
 #pragma once
 #include "treevo/action_space.hpp"
 #include "treevo/function.hpp"
+#include "treevo/json_text.hpp"
+#include "treevo/limits.hpp"
 #include "treevo/node.hpp"
 #include "treevo/policy.hpp"
 #include "treevo/render.hpp"
