@@ -2,10 +2,12 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <system_error>
 
 #include "errors.hpp"
+#include "treevo/json_text.hpp"
 
 namespace treevo::eval {
 
@@ -19,15 +21,26 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' |
 
 // The whole token as a finite double. A leading '+' is accepted (Python's
 // float() takes it, std::from_chars does not); nan and inf are not, as no
-// environment observes them and they usually mean a bug upstream.
+// environment observes them and they usually mean a bug upstream. A value
+// too small for a double reads as Python's float() reads it (1e-400 is 0.0,
+// 1e-320 the nearest subnormal); one too large is an error.
 double parse_number(std::string_view token, std::size_t line_number, std::size_t index) {
   const std::string_view digits =
       token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+' ? token.substr(1) : token;
   double value = 0.0;
-  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  const std::string where = "value " + std::to_string(index + 1) + " '" + std::string(token) + "'";
+  auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  // A short printable excerpt: the token may be megabytes long or hold a NUL.
+  const std::string where = "value " + std::to_string(index + 1) + " '" + excerpt(token) + "'";
+  if (error == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
+    // from_chars leaves `value` unset out of range; strtod (correctly
+    // rounded, as float() is) tells underflow (finite) from overflow.
+    const std::string copy(digits);
+    value = std::strtod(copy.c_str(), nullptr);
+    if (std::isfinite(value)) error = std::errc();
+  }
+  if (end != digits.data() + digits.size() || (error != std::errc() && error != std::errc::result_out_of_range))
+    fail(line_number, where + " is not a number");
   if (error == std::errc::result_out_of_range) fail(line_number, where + " is out of range for a double");
-  if (error != std::errc() || end != digits.data() + digits.size()) fail(line_number, where + " is not a number");
   if (!std::isfinite(value)) fail(line_number, where + " is not a finite number");
   return value;
 }

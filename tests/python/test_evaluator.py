@@ -150,6 +150,11 @@ def test_windows_line_endings_are_accepted(evaluator):
         ("0.1,,0.3,0.4", "stdin line 3: value 2 is empty"),
         ("0.1,0.2,0.3,0.4,", "stdin line 3: value 5 is empty (the line ends with a comma)"),
         ("1e999 0 0 0", "stdin line 3: value 1 '1e999' is out of range"),
+        ("0 0 0 1e-400x", "stdin line 3: value 4 '1e-400x' is not a number"),
+        # Echoed as a short printable excerpt: a NUL neither cuts the message nor reaches the terminal.
+        ("0 0 0 1\x002", "stdin line 3: value 4 '1\\x002' is not a number"),
+        ("0 0 0 1\x1b[2J", "stdin line 3: value 4 '1\\x1b[2J' is not a number"),
+        ("0 0 0 " + "7" * 5000 + "x", "stdin line 3: value 4 '" + "7" * 40 + "... (5001 bytes)' is not a number"),
     ],
 )
 def test_a_bad_observation_line_stops_with_its_line_number(evaluator, bad_line, message):
@@ -159,6 +164,19 @@ def test_a_bad_observation_line_stops_with_its_line_number(evaluator, bad_line, 
     assert result.returncode == 2
     assert message in result.stderr
     assert result.stdout.splitlines() == expected[:2]  # the lines before were answered, none after
+
+
+def test_values_below_a_doubles_range_read_as_python_reads_them(evaluator):
+    # float() gives 0.0 for 1e-400 and the nearest subnormal for 1e-320; so does --stdin.
+    path = GOLDEN / "pendulum_box.policy.json"
+    policy = Policy.load(path)
+    lines = [" ".join(["1e-400"] * policy.observation_dim), " ".join(["-1e-320"] * policy.observation_dim),
+             " ".join(["4.9e-324"] * policy.observation_dim)]
+    result = run(evaluator, path, "--stdin", stdin="\n".join(lines) + "\n")
+    assert result.returncode == 0, result.stderr
+    got = [[float(x) for x in line.split()] for line in result.stdout.splitlines()]
+    assert got == [list(policy.act(parse_observation(line))) for line in lines]
+    assert parse_observation(lines[0]).tolist() == [0.0] * policy.observation_dim
 
 
 # -- malformed policy files: the core's one validation, named by field -----------------------
