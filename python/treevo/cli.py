@@ -14,11 +14,52 @@ EXIT_USAGE = 2
 EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that raises)
 
 
+def _run_files() -> tuple[str, ...]:
+    """Any of these marks a folder as holding a run."""
+    from .rundir import CHECKPOINT, CONFIG, METRICS
+
+    return (CONFIG, METRICS, CHECKPOINT)
+
+
+def _clear_run(run_dir: Path) -> None:
+    """Delete the files a run writes (rundir.py's layout), and nothing else the folder holds."""
+    for name in (*_run_files(), "activations.json"):
+        (run_dir / name).unlink(missing_ok=True)
+    written = {
+        "policies": lambda f: f.name == "best.json" or (f.name.startswith("nodes-") and f.suffix == ".json"),
+        "plots": lambda f: f.name in ("score.png", "population_means.png", "tree_size.png"),
+    }
+    for folder, is_written in written.items():
+        sub = run_dir / folder
+        if not sub.is_dir():
+            continue
+        for file in sub.iterdir():
+            if file.is_file() and is_written(file):
+                file.unlink()
+        if not any(sub.iterdir()):
+            sub.rmdir()
+
+
+def _prepare_out(run_dir: Path, overwrite: bool) -> None:
+    """Refuse a folder that holds a run (training into it would append to its
+    metrics and replace its policies), unless asked to clear it first."""
+    found = [name for name in _run_files() if (run_dir / name).exists()]
+    if found and not overwrite:
+        raise ValueError(f"{run_dir}: --out expected a new or empty run folder, got one that holds a run "
+                         f"({', '.join(found)}); continue it with --resume {run_dir}, or pass --overwrite to "
+                         f"replace it")
+    if found:
+        _clear_run(run_dir)
+
+
 def _train(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .rundir import CONFIG, new_run_dir
     from .train import train
 
+    if args.overwrite and (args.resume or not args.out):
+        raise ValueError("--overwrite: expected with --out DIR (a new run into an existing folder), "
+                         + ("got --resume" if args.resume else "got no --out"))
     if args.resume:
         run_dir = Path(args.resume)
         config_path = run_dir / CONFIG
@@ -31,6 +72,8 @@ def _train(args: argparse.Namespace) -> int:
         overrides = list(args.set) + ([f"seed={args.seed}"] if args.seed is not None else [])
         config = load_config(args.config, overrides)
         run_dir = Path(args.out) if args.out else new_run_dir("runs", config.name)
+        if args.out:
+            _prepare_out(run_dir, args.overwrite)
         run_dir.mkdir(parents=True, exist_ok=True)
     progress = Progress(quiet=args.quiet)
     progress.note(f"run folder: {run_dir}")
@@ -42,9 +85,17 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    from . import _core
     from .evaluate import evaluate_policy
     from .policy import Policy
 
+    # Checked here, as one line, rather than deep in the evaluation.
+    if not 1 <= args.episodes <= 2**31 - 1:
+        raise ValueError(f"--episodes: expected an integer in [1, {2**31 - 1}], got {args.episodes}")
+    max_seed = 2**64 - 1 - _core.HELD_OUT_SEED_BASE - args.episodes  # held-out seeds 2^31 + seed + i fit 64 bits
+    if not 0 <= args.seed <= max_seed:
+        raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
+                         f"got {args.seed}")
     policy = Policy.load(args.policy)
     report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif)
     print(json.dumps(report.as_dict()) if args.json else report.text())
@@ -95,6 +146,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="override a config key")
     p.add_argument("--seed", type=int, help="same as --set seed=N")
     p.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
+    p.add_argument("--overwrite", action="store_true",
+                   help="with --out: replace the run already in that folder (its files are deleted first)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_train)
 

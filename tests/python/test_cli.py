@@ -90,3 +90,83 @@ def test_an_episode_that_raises_stops_training_with_its_traceback(tmp_path, monk
     err = capsys.readouterr().err
     assert err.startswith("treevo train: error: failing_env:FailingCartPole-v1: the episode of individual ")
     assert f"on seed {generation_seeds(0, 0, 2)[1]} raised:" in err and "is cursed" in err
+
+
+# -- --out at an existing run: refused, or replaced with --overwrite ---------------------------
+
+def train_args(out, *extra):
+    return ["train", "configs/cartpole.toml", "--out", str(out), "--quiet", "--set", "budget.generations=2",
+            "--set", "budget.target=none", "--set", "evaluation.backend=serial", *extra]
+
+
+@pytest.mark.parametrize("run_file", ["config.toml", "metrics.jsonl", "checkpoint.pkl"])
+def test_out_at_a_folder_holding_a_run_is_refused_and_left_alone(tmp_path, capsys, run_file):
+    out = tmp_path / "R1"
+    out.mkdir()
+    (out / run_file).write_text("earlier run\n")
+    assert main(train_args(out)) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"treevo train: error: {out}: --out expected a new or empty ")
+    assert f"({run_file})" in err and "--overwrite" in err and f"--resume {out}" in err
+    assert sorted(p.name for p in out.iterdir()) == [run_file]  # nothing written, nothing removed
+    assert (out / run_file).read_text() == "earlier run\n"
+
+
+def test_training_twice_into_one_folder_needs_overwrite_and_then_starts_afresh(tmp_path, capsys):
+    out = tmp_path / "R1"
+    assert main(train_args(out)) == 0
+    first = (out / "metrics.jsonl").read_text().splitlines()
+    (out / "policies" / "nodes-99.json").write_text("{}")  # as a larger tree of the first run would leave
+    (out / "notes.txt").write_text("mine")  # not a run file: kept
+    assert main(train_args(out)) == 2  # the default: refused, the run untouched
+    assert (out / "metrics.jsonl").read_text().splitlines() == first
+    assert main(train_args(out, "--overwrite")) == 0
+    rows = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    assert [r["generation"] for r in rows] == [0, 1]  # each generation once, not appended to the first run's
+    assert not (out / "policies" / "nodes-99.json").exists() and (out / "policies" / "best.json").is_file()
+    assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_out_at_an_empty_or_unrelated_folder_is_fine(tmp_path):
+    out = tmp_path / "R1"
+    out.mkdir()
+    (out / "README").write_text("x")
+    assert main(train_args(out)) == 0 and (out / "metrics.jsonl").is_file()
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["train", "configs/cartpole.toml", "--overwrite"], "--overwrite: expected with --out DIR"),
+        (["train", "--resume", "runs/x", "--overwrite"], "--overwrite: expected with --out DIR"),
+    ],
+)
+def test_overwrite_without_out_is_an_error(args, message, capsys):
+    assert main(args) == 2
+    assert message in capsys.readouterr().err
+
+
+# -- treevo eval's numbers, checked up front --------------------------------------------------
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--episodes", "0"], "--episodes: expected an integer in [1, 2147483647], got 0"),
+        (["--episodes", "-3"], "--episodes: expected an integer in [1, 2147483647], got -3"),
+        (["--seed", "-5"], "--seed: expected an integer in [0, 18446744071562067867] (for 100 episodes), got -5"),
+        (["--seed", str(2**64)], f"--seed: expected an integer in [0, 18446744071562067867] (for 100 episodes), "
+                                 f"got {2**64}"),
+        (["--seed", str(2**64 - 2**31 - 100)], "(for 100 episodes), got 18446744071562067868"),  # one too many
+    ],
+)
+def test_eval_rejects_episode_counts_and_seeds_out_of_range(args, message, capsys):
+    # Checked before the policy is read: the file need not exist.
+    assert main(["eval", "missing.json", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("treevo eval: error: ") and message in err
+
+
+def test_eval_accepts_the_largest_seed(trained):
+    largest = 2**64 - 1 - 2**31 - 2
+    result = run("eval", str(trained / "policies/best.json"), "--episodes", "2", "--seed", str(largest), "--json")
+    assert result.returncode == 0, result.stderr
