@@ -151,7 +151,8 @@ drive the policy through a pipe: an integer for a discrete action space, or
 space-separated floats (shortest text that reads back to the same double) for
 a box. It stops at the first bad line (a wrong count of numbers, a token that
 is not a finite number, an empty value between commas) with a message naming
-the line on stderr and exit status 2.
+the line (and echoing at most 40 characters of the token) on stderr and exit
+status 2. A value below a double's range reads as 0.0, as Python's float().
 
 --bench: activations per second (and ns per activation) of the policy's act,
 on 4096 random observations uniform in [-1, 1] drawn from --seed.
@@ -161,7 +162,9 @@ on 4096 random observations uniform in [-1, 1] drawn from --seed.
   --version        the treevo version
 
 Exit status: 0 success; 1 the policy file cannot be read or is invalid (the
-message names the file and the field, or the JSON line and column), the
+message names the file and the field, or the JSON line and column; files over
+64 MiB, with a byte order mark, not UTF-8 or nested deeper than 264 levels are
+refused, as Python's Policy.load refuses them), the
 environment is unknown or does not fit the policy, or output failed;
 2 a malformed command line or a bad observation line on stdin.
 )";
