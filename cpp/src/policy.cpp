@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "treevo/json_text.hpp"
+#include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
 
 namespace treevo {
@@ -28,12 +30,12 @@ Policy Policy::from_spec(const Value& spec) {
   ObjectReader in(spec, "");
   const std::string format = in.string("format");
   if (format != kPolicyFormat)
-    throw SpecError("format", std::string("expected \"") + kPolicyFormat + "\", got \"" + format + "\"");
+    throw SpecError("format", std::string("expected \"") + kPolicyFormat + "\", got \"" + excerpt(format) + "\"");
   const auto version = in.integer("version", 0, 1 << 20);
   if (version != kPolicyVersion)
     throw SpecError("version", "this treevo reads version " + std::to_string(kPolicyVersion) + ", got " +
                                    std::to_string(version));
-  const auto observation_dim = in.integer("observation_dim", 1, 1 << 20);
+  const auto observation_dim = in.integer("observation_dim", 1, kMaxInputs);
   ActionSpace space = ActionSpace::from_spec(in.required("action_space"), "action_space");
   std::optional<std::string> env_id;
   if (const Value* id = in.optional("env_id")) {
