@@ -92,11 +92,11 @@ class NativeEvaluator:
                 if self._settings.observe else None)
         returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
                                              self._settings.max_steps, self.threads, sums)
-        return Episodes(returns, lengths, sums)
+        return Episodes(returns, lengths, returns, sums)  # never shaped: raw returns are the returns
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps)
-        return Episodes(returns[None, :], lengths[None, :])
+        return Episodes(returns[None, :], lengths[None, :], returns[None, :])
 
     def close(self) -> None:
         self._tree = None

@@ -64,7 +64,6 @@ class Optimizer(Protocol):
     def ask(self) -> np.ndarray: ...
     def tell(self, solutions: np.ndarray, fitness: np.ndarray) -> None: ...
     def grow(self, growth_map: np.ndarray, new_weights: np.ndarray) -> None: ...
-    def describe(self) -> dict[str, Any]: ...
 
 
 def make_optimizer(
@@ -382,22 +381,6 @@ class CMAOptimizer:
         es.pc = mapped.pc
         self.es = es
 
-    def describe(self) -> dict[str, Any]:
-        es = self.es
-        std = es.sigma * np.broadcast_to(es.sigma_vec.scaling, (es.N,)) * np.sqrt(es.sm.variances)
-        return {
-            "kind": self.kind,
-            "generation": self.generation,
-            "dim": self.dim,
-            "popsize": self.popsize,
-            "sigma": self.sigma,
-            "condition": float(es.sm.condition_number),  # of C, from its last eigendecomposition
-            "std_min": float(std.min()),
-            "std_max": float(std.max()),
-            "growths": self.growths,
-            "growth_cma": self.growth_cma,
-        }
-
 
 
 # ----------------------------------------------------------------------------- augmented random search
@@ -478,10 +461,6 @@ class AugmentedRandomSearch:
         self.theta = w
         self._deltas = None
 
-    def describe(self) -> dict[str, Any]:
-        return {"kind": self.kind, "generation": self.generation, "dim": self.dim, "popsize": self.popsize,
-                "noise": self.noise, "step_size": self.step_size, "top_directions": self.top}
-
 
 # ----------------------------------------------------------------------------- random weight guessing
 
@@ -537,14 +516,4 @@ class RandomWeightGuessing:
         self.x0 = w
         self.best_x = None
         self.best_fitness = -math.inf
-
-    def describe(self) -> dict[str, Any]:
-        return {
-            "kind": self.kind,
-            "generation": self.generation,
-            "dim": self.dim,
-            "popsize": self.popsize,
-            "sigma": self.sigma,
-            "best_fitness": self.best_fitness,
-        }
 

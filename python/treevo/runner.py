@@ -37,6 +37,7 @@ class Episodes:
 
     returns: np.ndarray  # float64, the (shaped) return of each episode
     lengths: np.ndarray  # int64, the env steps of each episode
+    raw_returns: np.ndarray  # float64, the env's own return of each episode (returns, unless shaped)
     # Each episode's observation sums, (individuals, seeds, 1 + 2 * inputs):
     # count, sum and sum of squares of every input acted on; None unless observed.
     observations: np.ndarray | None = None
@@ -44,11 +45,12 @@ class Episodes:
     @classmethod
     def empty(cls, individuals: int, seeds: int, inputs: int | None = None) -> Episodes:
         sums = None if inputs is None else np.zeros((individuals, seeds, 1 + 2 * inputs))
-        return cls(np.zeros((individuals, seeds)), np.zeros((individuals, seeds), dtype=np.int64), sums)
+        shape = (individuals, seeds)
+        return cls(np.zeros(shape), np.zeros(shape, dtype=np.int64), np.zeros(shape), sums)
 
-    def record(self, task: int, ret: float, steps: int, sums: np.ndarray | None) -> None:
+    def record(self, task: int, ret: float, steps: int, raw: float, sums: np.ndarray | None) -> None:
         """Episode `task` (individual ``task // seeds``, seed ``task % seeds``) as a worker reported it."""
-        self.returns.flat[task], self.lengths.flat[task] = ret, steps
+        self.returns.flat[task], self.lengths.flat[task], self.raw_returns.flat[task] = ret, steps, raw
         if self.observations is not None:
             self.observations.reshape(-1, self.observations.shape[-1])[task] = sums
 
@@ -115,16 +117,16 @@ class EpisodeRunner:
     def set_structure(self, spec: dict[str, Any]) -> None:
         self.policy = Policy(Tree.from_dict(spec), self.env.action_space)
 
-    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int, np.ndarray | None]:
-        """One episode's (shaped) return, length and observation sums (None unless observed)."""
+    def episode(self, weights: np.ndarray, seed: int) -> tuple[float, int, float, np.ndarray | None]:
+        """One episode's (shaped) return, length, raw return and observation sums (None unless observed)."""
         assert self.policy is not None, "set_structure first"
         self.policy.tree.set_weights(weights)
         sums = None if self.inputs is None else np.zeros(1 + 2 * self.inputs)
         e = run_episode(self.env, self.policy, seed, self.max_steps, self.shaping, observations=sums)
-        return e.ret, e.steps, sums
+        return e.ret, e.steps, e.raw_return, sums
 
-    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple[int, float, int, np.ndarray | None]:
-        """(task, return, length, sums) of a generation's episode `task`: individual
+    def task(self, population: np.ndarray, seeds: list[int], task: int) -> tuple:
+        """(task, return, length, raw return, sums) of a generation's episode `task`: individual
         ``task // len(seeds)`` on seed ``task % len(seeds)`` (as `episode_name` names it)."""
         individual, seed = divmod(task, len(seeds))
         return (task, *self.episode(population[individual], seeds[seed]))
@@ -142,7 +144,7 @@ class EpisodeRunner:
         out = Episodes.empty(1, len(seeds))
         for k, seed in enumerate(seeds):
             e = run_episode(self.env, policy, seed, self.max_steps, self.shaping)
-            out.returns[0, k], out.lengths[0, k] = e.ret, e.steps
+            out.record(k, e.ret, e.steps, e.raw_return, None)
         return out
 
     def close(self) -> None:

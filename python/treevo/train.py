@@ -255,9 +255,10 @@ class Trainer:
         return None
 
     def _confirm(self) -> float:
-        """The best's score on `confirm_episodes` fresh episodes (its generation's few
-        may have been lucky). Short of the target, that better estimate becomes the
-        best to beat; on target, the best policy is saved with it."""
+        """The best's mean raw return (the env's own score: shaping only guides the
+        search) on `confirm_episodes` fresh episodes, since its generation's few may
+        have been lucky. Short of the target, that better estimate becomes the best
+        to beat; on target, the best policy is saved with it."""
         s, episodes = self.state, self.config.budget.confirm_episodes
         if episodes == 0:
             return s.best
@@ -265,7 +266,7 @@ class Trainer:
         seeds = [int(x) for x in rng.integers(0, 2**31, size=episodes)]
         played = self.evaluator.evaluate(s.best_weights[None, :], seeds)
         s.env_steps += played.steps
-        score = float(fitness(played)[0])
+        score = float(played.raw_returns.mean())
         self.progress.note(f"best {s.best:.1f} scored {score:.1f} on {episodes} fresh episodes")
         if score < self.config.budget.target:
             s.best = score

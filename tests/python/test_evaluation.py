@@ -226,7 +226,8 @@ def test_every_backend_profiles_the_same_activations(env_id):
 def test_fitness_is_the_mean_return_over_the_seeds():
     from treevo.runner import Episodes
 
-    episodes = Episodes(np.array([[1.0, 2.0, 6.0], [0.0, -3.0, 0.0]]), np.ones((2, 3), dtype=np.int64))
+    returns = np.array([[1.0, 2.0, 6.0], [0.0, -3.0, 0.0]])
+    episodes = Episodes(returns, np.ones((2, 3), dtype=np.int64), returns)
     np.testing.assert_array_equal(fitness(episodes), [3.0, -1.0])
     assert episodes.steps == 6
 

@@ -97,9 +97,7 @@ def test_cma_improves_and_reaches_the_target():
     assert quadratic(opt.mean[None])[0] > first
     np.testing.assert_allclose(opt.mean, TARGET, atol=1e-6)
     assert opt.generation == 150
-    info = opt.describe()
-    assert info["generation"] == 150 and info["dim"] == 5 and info["sigma"] == opt.sigma
-    assert info["condition"] >= 1.0
+    assert opt.dim == 5 and opt.sigma > 0
 
 
 def test_cma_keeps_optimising_after_warm_growth():
@@ -135,7 +133,7 @@ def test_rwg_samples_in_range_and_tracks_the_best():
             best, best_x = f.max(), X[np.argmax(f)]
     assert opt.best_fitness == best
     np.testing.assert_array_equal(opt.mean, best_x)
-    assert opt.describe()["best_fitness"] == best and opt.generation == 20
+    assert opt.best_fitness == best and opt.generation == 20
 
 
 def test_rwg_grow_changes_dimension_and_resets_best():
@@ -232,7 +230,7 @@ def test_a_pickled_optimizer_continues_identically(kind, growth_cma):
             assert c.rng is c.es.sm.randn.rng is c.es.opts["randn"].rng
     expected = run(opt, 10)
     for c in clones:
-        assert (c.generation, c.dim, c.describe()["dim"]) == (11, 8, 8)
+        assert (c.generation, c.dim) == (11, 8)
         got = run(c, 10)
         for x, y in zip(expected, got):
             np.testing.assert_array_equal(x, y)

@@ -68,7 +68,7 @@ def test_the_normaliser_is_the_mean_and_std_of_what_was_observed():
     np.testing.assert_array_equal(space.shift_and_scale()[1], [1.0, 1.0])  # nothing seen: identity
     xs = np.array([[1.0, 5.0], [3.0, 5.0], [2.0, 5.0]])
     sums = np.concatenate([[len(xs)], xs.sum(axis=0), (xs**2).sum(axis=0)])
-    space.observe(Episodes(np.zeros((1, 1)), np.ones((1, 1), dtype=np.int64), sums.reshape(1, 1, -1)))
+    space.observe(Episodes(np.zeros((1, 1)), np.ones((1, 1), dtype=np.int64), np.zeros((1, 1)), sums.reshape(1, 1, -1)))
     mean, scale = space.shift_and_scale()
     np.testing.assert_allclose(mean, [2.0, 5.0])
     np.testing.assert_allclose(scale, [1 / np.std([1.0, 3.0, 2.0]), 0.0])  # a constant input reads 0
