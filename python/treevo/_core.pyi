@@ -78,6 +78,12 @@ class Tree:
         the normalised observation (x - shift) * scale, rewritten for functions that
         read x itself: the same policy up to rounding. Returns new arrays.
         """
+    def fold_leaf_outputs(self, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scale: typing.SupportsFloat | typing.SupportsIndex, offset: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Weight vectors (one, or one per row) rewritten so that every leaf outputs
+        scale * y + offset where it output y (linear and constant leaves only).
+        Returns new arrays.
+        """
     def get_weights(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         The learnable weights as one float64 vector, pre-order over nodes.
@@ -314,7 +320,7 @@ def native_env_ids() -> list[str]:
     """
     The ids of the native environments (without the treevo/ namespace).
     """
-def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
     Episodes of a population of weight vectors on the native environment `env_id`,
     in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
@@ -329,7 +335,11 @@ def native_population(tree: Tree, env_id: str, population: typing.Annotated[nump
     Returns (returns, lengths), (individuals, seeds) arrays of float64 and int64:
     row i is what native_rollouts gives with individual i's weights, bit for
     bit. `threads`:
-    0 for one per hardware thread; the results never depend on it. ValueError for
+    0 for one per hardware thread; the results never depend on it.
+    `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
+    1 + 2 * inputs) values, gets each episode's observation sums added: count, the
+    sum of each input and the sum of its squares, over the observations acted on.
+    ValueError for
     a wrong population shape, a non-finite weight (naming its row and column), no
     seeds, or a tree that does not fit the env.
     """
@@ -353,14 +363,16 @@ def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typ
     """
     native_rollouts with a bare tree, acting in the env's own action space.
     """
-def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typing.SupportsInt | typing.SupportsIndex, shaping: typing.Any = None, on_step: typing.Any = None) -> tuple[float, int, float]:
+def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typing.SupportsInt | typing.SupportsIndex, shaping: typing.Any = None, on_step: typing.Any = None, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[float, int, float]:
     """
     Steps an env from observation ``obs`` until it terminates, truncates or has
     taken ``max_steps`` steps, acting with ``policy`` (as ``Policy.actor`` does).
     ``step`` is the env's step function; ``shaping(reward, terminated, obs)``, if
     given, gives the shaped reward of each step, and ``on_step()`` is called after
     each step. Returns (shaped return, steps, raw return); without shaping the two
-    returns are equal.
+    returns are equal. ``observations``, if given (float64, 1 + 2 * inputs values),
+    gets the observation sums of the episode added: count, each input's sum and
+    the sum of its squares, over the observations acted on.
     """
 HELD_OUT_SEED_BASE: int = 2147483648
 MAX_FUNCTION_WEIGHTS: int = 16777216
