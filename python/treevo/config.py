@@ -325,6 +325,9 @@ class GrowthConfig(_Section):
     cma: str = _choice("warm", GrowthCma)
     """on growth, carry the CMA-ES distribution over through the growth map ("warm"),
     or start a new one ("reset", the thesis)"""
+    sigma_floor: float = _float(0.0, 0.0, strict=False)
+    """with cma = "warm": after a growth CMA-ES's step size is at least this times optimizer.sigma0
+    (a search that stagnated has often collapsed); 0 keeps it as it was"""
     stagnation_factor: float = _float(2.0, 0.0, strict=True)
     """grow after this many generations without improvement per weight of the tree (the thesis: 2)"""
     max_nodes: int = _int(15, 1, odd=True)

@@ -76,10 +76,11 @@ def make_optimizer(
     growth_cma: str = "warm",
     step_size: float = 0.02,
     top_directions: int = 0,
+    sigma_floor: float = 0.0,
 ) -> Optimizer:
     """The optimiser ``kind`` ("cma", "ars" or "rwg") for the start weights ``x0``."""
     if kind == "cma":
-        return CMAOptimizer(x0, popsize, sigma0, x0_range, seed, growth_cma)
+        return CMAOptimizer(x0, popsize, sigma0, x0_range, seed, growth_cma, sigma_floor)
     if kind == "ars":
         return AugmentedRandomSearch(x0, popsize, sigma0, step_size, top_directions, seed)
     if kind == "rwg":
@@ -297,9 +298,13 @@ class CMAOptimizer:
         x0_range: tuple[float, float],
         seed: int,
         growth_cma: str = "warm",
+        sigma_floor: float = 0.0,
     ) -> None:
         x0 = _vector(x0, "x0")
         self._popsize = _check_popsize(popsize, 2)
+        if not (math.isfinite(sigma_floor) and sigma_floor >= 0):
+            raise ValueError(f"sigma_floor must be finite and >= 0, got {sigma_floor!r}")
+        self.sigma_floor = float(sigma_floor)
         try:
             sigma0 = float(sigma0)
         except (TypeError, ValueError):
@@ -356,11 +361,14 @@ class CMAOptimizer:
             low, high = self.x0_range
             self.es = self._new_es(rng.uniform(low, high, size=g.size), rng)
             return
-        sigma = self.sigma
+        # A tree grows because its search stagnated, so sigma has often collapsed by
+        # then: at least sigma_floor * sigma0 lets the grown search move again
+        # (C keeps its shape; fresh coordinates still get an absolute std of sigma0).
+        sigma = max(self.sigma, self.sigma_floor * self.sigma0)
         mapped = warm_start(*_phenotype_distribution(self.es), sigma, self.sigma0, g, w)
         es = self._new_es(mapped.mean, rng)
-        # Step size: kept. es.sigma0 stays the user's sigma0, as in the first segment,
-        # for pycma's checks relative to the initial step size.
+        # Step size: kept (or raised to the floor). es.sigma0 stays the user's sigma0, as
+        # in the first segment, for pycma's checks relative to the initial step size.
         es.sigma = es._sigma_old = sigma
         # Covariance: install C' into the sampler and decompose it now. A fresh sampler
         # has count_tell == last_update == 0, so its lazy update (in sample()) would keep

@@ -124,6 +124,7 @@ def _initial_state(config: Config, inputs: int, outputs: int, action_space: Any)
         growth_cma=config.growth.cma,
         step_size=config.optimizer.step_size,
         top_directions=config.optimizer.top_directions,
+        sigma_floor=config.growth.sigma_floor,
     )
     return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
 

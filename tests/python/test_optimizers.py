@@ -518,3 +518,16 @@ def test_ars_grows_theta_through_the_map_and_rejects_odd_populations():
         make_optimizer("ars", np.zeros(3), 5, 0.1, (-1.0, 1.0), seed=0)
     with pytest.raises(ValueError, match="top_directions must be from 1 to popsize / 2 = 2"):
         make_optimizer("ars", np.zeros(3), 4, 0.1, (-1.0, 1.0), seed=0, top_directions=3)
+
+
+def test_a_warm_growth_raises_a_collapsed_sigma_to_its_floor():
+    for floor, expected in ((0.0, None), (0.5, 0.15), (1e-12, None)):  # a floor below sigma changes nothing
+        opt = make_optimizer("cma", np.zeros(5), 10, 0.3, (-1.0, 1.0), seed=3, sigma_floor=floor)
+        run(opt, 150)  # converged on the quadratic: sigma far below 0.3
+        collapsed = opt.sigma
+        assert collapsed < 0.01
+        g = np.array(GROWTH_MAPS["root"])
+        opt.grow(g, new_weights_for(opt, g))
+        assert opt.sigma == (expected if expected is not None else collapsed)
+    with pytest.raises(ValueError, match="sigma_floor"):
+        make_optimizer("cma", np.zeros(5), 10, 0.3, (-1.0, 1.0), seed=3, sigma_floor=-1.0)
