@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import platform
 import shutil
 import statistics
 import time
 from pathlib import Path
+
+import numpy as np
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
@@ -38,6 +41,31 @@ def spread(values: list[float]) -> str:
         return f"{values[0]:,.0f}"
     q = statistics.quantiles(values, n=4, method="inclusive")
     return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
+
+
+def cost(run: dict) -> float:
+    """Evaluations to the target; a run that never reached it costs infinitely much."""
+    return run["evaluations"] if run["reached"] else math.inf
+
+
+def paired(runs: list[dict], resamples: int = 10_000) -> list[str]:
+    """Per-seed warm/reset ratios of `cost`, their median and a bootstrap 95 % interval of it
+    (seeds resampled; inf/inf, both censored, is left out), and the two medians' ratio."""
+    by_seed = {(r["seed"], r["mode"]): r for r in runs}
+    seeds = sorted({r["seed"] for r in runs})
+    ratios = []
+    for s in seeds:
+        warm, reset = cost(by_seed[s, "warm"]), cost(by_seed[s, "reset"])
+        if not (math.isinf(warm) and math.isinf(reset)):
+            ratios.append(warm / reset)
+    medians = {m: statistics.median(cost(by_seed[s, m]) for s in seeds) for m in MODES}
+    rng = np.random.default_rng(0)
+    boot = sorted(float(np.median(rng.choice(ratios, len(ratios)))) for _ in range(resamples))
+    low, high = boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+    return [f"Paired, a run that never reached the target counted as infinite: median of the per-seed "
+            f"warm/reset ratios {statistics.median(ratios):.2f}, bootstrap 95 % interval [{low:.2f}, {high:.2f}] "
+            f"({len(ratios)} seeds); median evaluations warm {medians['warm']:,.0f}, reset "
+            f"{medians['reset']:,.0f}: ratio of medians {medians['warm'] / medians['reset']:.2f}."]
 
 
 def finished_state(run_dir: Path) -> TrainState | None:
@@ -92,6 +120,7 @@ def main() -> None:
         total = sum(1 for r in runs if r["mode"] == mode)
         lines.append(f"| {mode} | {len(done)}/{total} | {spread([r['evaluations'] for r in done])} | "
                      f"{spread([r['seconds'] for r in done])} | {spread([r['env_steps'] for r in done])} |")
+    lines += ["", *paired(runs)]
     lines += ["", "| seed | mode | reached | evaluations | seconds | nodes | growths |", "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['seed']} | {r['mode']} | {'yes' if r['reached'] else 'no'} | {r['evaluations']:,} | "
               f"{r['seconds']:.0f} | {r['nodes']} | {r['growths']} |" for r in runs]

@@ -120,10 +120,10 @@ def test_lunar_lander_config_is_the_defaults_with_a_higher_target():
 def test_bipedal_walker_config():
     config = load_config(CONFIGS / "bipedal_walker.toml")
     assert config.name == "bipedal_walker"
-    assert config.env == EnvConfig(id="BipedalWalker-v3", max_steps=1600, episodes=2, shaping="none")
-    assert config.tree.leaf == "constant"
-    assert config.growth.stagnation_factor == 0.2 and config.growth.max_nodes == 15
-    assert config.budget.target == 300.0 and config.budget.seconds == 3600.0
+    assert config.env == EnvConfig(id="BipedalWalker-v3", max_steps=1600, episodes=1, shaping="clip")
+    assert (config.tree.leaf, config.tree.box_leaves) == ("linear", "centred")
+    assert (config.optimizer.kind, config.optimizer.popsize, config.optimizer.normalize_observations) == ("ars", 32, True)
+    assert config.budget.target == 300.0 and config.budget.seconds == 900.0
 
 
 def test_cartpole_config_is_small_and_serial():
