@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import signal
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
@@ -108,6 +109,10 @@ def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter
     # episodes, and takes episodes one at a time from the shared counter until
     # none are left. `running[slot]` names the episode it is in, so that the
     # parent knows which one was under way if this process dies.
+    # Ctrl-C reaches the whole process group: the parent alone handles it
+    # (it finishes the generation and checkpoints, train.py), so a worker
+    # neither dies mid-episode nor prints a KeyboardInterrupt traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     claimed, current = np.frombuffer(counter, dtype=np.int64), np.frombuffer(running, dtype=np.int64)
     try:
         runner = EpisodeRunner(settings)

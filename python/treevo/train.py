@@ -7,6 +7,8 @@ optimiser's generator, each generation's episode seeds and each growth.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -128,6 +130,37 @@ def _initial_state(config: Config, inputs: int, outputs: int, action_space: Any)
     return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
 
 
+class _HeldInterrupt:
+    """Holds a first Ctrl-C (SIGINT) until the generation under way is complete.
+
+    A generation mutates the state from the optimiser's ask() on (its RNG, then
+    tell, the normaliser, the best, a growth), so a state interrupted mid-way
+    cannot be checkpointed; and keeping a snapshot of every generation's state
+    costs more than a fast native generation. So the loop finishes the
+    generation, appends its row, checkpoints, and only then raises
+    KeyboardInterrupt; resuming continues exactly. A second Ctrl-C raises at
+    once, without a checkpoint (the last periodic one stays). Only in the main
+    thread, and only over Python's own handler, which it puts back.
+    """
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._installed = (threading.current_thread() is threading.main_thread()
+                           and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+        if self._installed:
+            signal.signal(signal.SIGINT, self._handle)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def release(self) -> None:
+        if self._installed:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+            self._installed = False
+
+
 class Trainer:
     """Runs one experiment into a run folder: ``run_loop()`` returns a Summary.
 
@@ -175,6 +208,7 @@ class Trainer:
         # rows) gain nothing from threads, and extra threads would wait on the
         # cores the evaluation workers use (benchmarks/README.md).
         blas = threadpool_limits(limits=1, user_api="blas")
+        interrupt = _HeldInterrupt()
         try:
             s.stop_reason = self._budget_spent()  # a finished run resumed as it was runs nothing
             while s.stop_reason is None:
@@ -194,9 +228,12 @@ class Trainer:
                 row.update(best=s.best, overall_best=s.overall_best, env_steps=s.env_steps)
                 self.run.append_metrics(row)
                 self.progress.update(row)
-                if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0:
+                if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0 or interrupt.requested:
                     self._checkpoint(started)
+                if interrupt.requested and s.stop_reason is None:
+                    raise KeyboardInterrupt
         finally:
+            interrupt.release()
             blas.restore_original_limits()
             self.evaluator.close()
             self.run.close()
