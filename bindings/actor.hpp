@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -20,9 +21,22 @@ namespace py = pybind11;
 
 // The action for one observation: an int for a discrete space; for a box, a
 // float64 array: `*reusable` again while nothing else holds it, else a new one.
+// A policy acts on finite observations only: a NaN would send the tree down an
+// arbitrary branch (every comparison false) without a word. ValueError in Python.
+template <class Array>
+void check_finite(const Array& obs, int inputs) {
+  const auto* values = obs.data();
+  for (int i = 0; i < inputs; ++i)
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument("observation[" + std::to_string(i) + "] is " +
+                                  (std::isnan(values[i]) ? "nan" : values[i] > 0 ? "inf" : "-inf") +
+                                  ": a policy acts on finite observations only");
+}
+
 template <class Array>
 py::object act_on(Policy& policy, const Array& obs, py::array_t<double>* reusable = nullptr) {
   check_observation(obs, policy.tree().inputs());
+  check_finite(obs, policy.tree().inputs());
   if (policy.action_space().is_discrete()) return py::int_(policy.act_discrete(obs.data()));
   const int outputs = policy.action_space().tree_outputs();
   if (reusable == nullptr) {

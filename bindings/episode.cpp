@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 
@@ -52,7 +53,12 @@ std::tuple<double, int, double> play_steps(const std::shared_ptr<Policy>& policy
   double raw = 0.0, total = 0.0;
   int steps = 0;
   while (steps < max_steps) {
-    py::object action = act(observation);  // checks the observation, so recording can read it
+    py::object action;
+    try {
+      action = act(observation);  // checks the observation (shape, finite), so recording can read it
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + " (after step " + std::to_string(steps) + ")");
+    }
     if (observations) {
       const py::array array = py::isinstance<py::array>(observation) ? py::reinterpret_borrow<py::array>(observation)
                                                                       : py::array(Float64Array::ensure(observation));

@@ -6,6 +6,7 @@
 #include <exception>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -38,6 +39,24 @@ const float* agent_view(Buffers& buffers) {
   return buffers.seen.data();
 }
 
+// A NaN or infinite input would send the tree down an arbitrary branch (every
+// comparison false) or make the action NaN: the env is broken, so say so.
+void check_finite_observation(const float* seen, std::size_t n, int steps) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(seen[i]))
+      throw std::invalid_argument("observation[" + std::to_string(i) + "] is " +
+                                  (std::isnan(seen[i]) ? "nan" : seen[i] > 0 ? "inf" : "-inf") + " after step " +
+                                  std::to_string(steps) + ": an env must return finite observations");
+}
+
+// "treevo/CartPole-v1: the episode [of individual 3] on seed 7: <what>".
+std::invalid_argument episode_failure(const Env& env, std::optional<Eigen::Index> individual, std::uint64_t seed,
+                                      const std::invalid_argument& what) {
+  return std::invalid_argument(std::string(env.id()) + ": the episode " +
+                               (individual ? "of individual " + std::to_string(*individual) + " " : "") + "on seed " +
+                               std::to_string(seed) + ": " + what.what());
+}
+
 // The episode loop itself; the caller has checked the policy against the env
 // and capped `limit`.
 EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers,
@@ -50,6 +69,7 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
   env.reset(seed, obs);
   while (result.steps < limit) {
     const float* seen = agent_view(buffers);
+    check_finite_observation(seen, buffers.seen.size(), result.steps);
     observed.add(seen);
     // env.hpp: a discrete env reads the index into its actions (start, start
     // + 1, ...) from action[0]; check_compatible made the starts equal.
@@ -135,8 +155,13 @@ void check_compatible(const Policy& policy, const Env& env) {
 
 EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_steps) {
   check_compatible(policy, env);
+  const int limit = episode_limit(env, max_steps);
   Buffers buffers(policy);
-  return play(policy, env, seed, episode_limit(env, max_steps), buffers);
+  try {
+    return play(policy, env, seed, limit, buffers);
+  } catch (const std::invalid_argument& e) {
+    throw episode_failure(env, std::nullopt, seed, e);
+  }
 }
 
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
@@ -146,7 +171,13 @@ std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<cons
   Buffers buffers(policy);
   std::vector<EpisodeResult> out;
   out.reserve(seeds.size());
-  for (const std::uint64_t seed : seeds) out.push_back(play(policy, env, seed, limit, buffers));
+  for (const std::uint64_t seed : seeds) {
+    try {
+      out.push_back(play(policy, env, seed, limit, buffers));
+    } catch (const std::invalid_argument& e) {
+      throw episode_failure(env, std::nullopt, seed, e);
+    }
+  }
   return out;
 }
 
@@ -194,8 +225,13 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
           const std::size_t episode_index = static_cast<std::size_t>(i) * seeds.size() + static_cast<std::size_t>(k);
           const ObservationSums observed(
               observations.empty() ? nullptr : observations.data() + episode_index * sums_size, tree.inputs());
-          const EpisodeResult episode =
-              play(policy, *own_env, seeds[static_cast<std::size_t>(k)], limit, buffers, observed);
+          const std::uint64_t seed = seeds[static_cast<std::size_t>(k)];
+          EpisodeResult episode;
+          try {
+            episode = play(policy, *own_env, seed, limit, buffers, observed);
+          } catch (const std::invalid_argument& e) {
+            throw episode_failure(env, i, seed, e);
+          }
           result.returns(i, k) = episode.ret;
           result.lengths(i, k) = episode.steps;
         }

@@ -42,6 +42,7 @@ class SerialEvaluator:
     """Every episode in this process, one after the other."""
 
     def __init__(self, settings: EpisodeSettings) -> None:
+        self._settings = settings
         self._runner = EpisodeRunner(settings)
         self._has_tree = False
 
@@ -52,7 +53,16 @@ class SerialEvaluator:
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if not self._has_tree:
             raise RuntimeError("set_tree before evaluate")
-        return self._runner.play(np.ascontiguousarray(population, dtype=np.float64), list(seeds))
+        # EpisodeRunner.play's loop, so that an episode that raises (a broken
+        # env, a NaN observation) is named as the pool's workers name it.
+        population, seeds = np.ascontiguousarray(population, dtype=np.float64), list(seeds)
+        out = Episodes.empty(len(population), len(seeds), self._runner.inputs)
+        for t in range(len(population) * len(seeds)):
+            try:
+                out.record(*self._runner.task(population, seeds, t))
+            except Exception as e:
+                raise EvaluationError(f"{self._settings.env_id}: {episode_error(t, seeds)}") from e
+        return out
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         return self._runner.profile(tree, list(seeds))
@@ -91,8 +101,13 @@ class NativeEvaluator:
             raise RuntimeError("set_tree before evaluate")
         sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
                 if self._settings.observe else None)
-        returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                             self._settings.max_steps, self.threads, sums)
+        try:
+            returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
+                                                 self._settings.max_steps, self.threads, sums)
+        except ValueError as e:
+            # The arguments are this class's own; what fails is an episode (a
+            # non-finite observation), which the message names with env and seed.
+            raise EvaluationError(str(e)) from e
         return Episodes(returns, lengths, sums)
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:

@@ -335,5 +335,64 @@ TEST(Rollout, PopulationRejectsBadArgumentsWithClearMessages) {
             std::string::npos);
 }
 
+// Observes (0.1, 0) until step `bad_after`, then (0.1, `bad`): an env gone wrong.
+class BrokenEnv final : public Env {
+ public:
+  BrokenEnv(double bad, int bad_after) : bad_(bad), bad_after_(bad_after) {}
+  std::string_view id() const override { return "Broken-v0"; }
+  int observation_dim() const override { return 2; }
+  ActionSpace action_space() const override { return ActionSpace::discrete(2); }
+  int max_episode_steps() const override { return 100; }
+  std::optional<double> reward_threshold() const override { return std::nullopt; }
+  void reset(std::uint64_t, double* obs) override {
+    steps_ = 0;
+    write(obs);
+  }
+  StepResult step(const double*, double* obs) override {
+    ++steps_;
+    write(obs);
+    return {1.0, false};
+  }
+  std::vector<double> get_state() const override { return {}; }
+  void set_state(std::span<const double>, double* obs) override { write(obs); }
+  std::unique_ptr<Env> clone() const override { return std::make_unique<BrokenEnv>(*this); }
+
+ private:
+  void write(double* obs) const {
+    obs[0] = 0.1;
+    obs[1] = steps_ >= bad_after_ ? bad_ : 0.0;
+  }
+  double bad_;
+  int bad_after_;
+  int steps_ = 0;
+};
+
+std::string episode_error(Policy& policy, Env& env) {
+  try {
+    run_episode(policy, env, 3, 100);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Rollout, ANonFiniteObservationIsAnErrorNamingTheEnvTheSeedAndTheStep) {
+  Policy policy = push_right();
+  BrokenEnv nan_env(std::nan(""), 5);
+  EXPECT_EQ(episode_error(policy, nan_env),
+            "Broken-v0: the episode on seed 3: observation[1] is nan after step 5: an env must return finite "
+            "observations");
+  BrokenEnv inf_env(-std::numeric_limits<double>::infinity(), 0);
+  EXPECT_NE(episode_error(policy, inf_env).find("observation[1] is -inf after step 0"), std::string::npos);
+  // A double beyond float's range is infinite as the policy sees it (float32).
+  BrokenEnv huge_env(1e300, 2);
+  EXPECT_NE(episode_error(policy, huge_env).find("observation[1] is inf after step 2"), std::string::npos);
+
+  const Tree tree = grow_random_tree(2, 2, FunctionKind::perceptron, 3, 1);
+  EXPECT_EQ(population_error(tree, nan_env, random_population(3, tree.num_weights(), 1), {11, 12}, 100, 1),
+            "Broken-v0: the episode of individual 0 on seed 11: observation[1] is nan after step 5: an env must "
+            "return finite observations");
+}
+
 }  // namespace
 }  // namespace treevo
