@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test, from a fresh Debian machine: installs the Debian packages that are
 # missing, pip-installs treevo with its test and ray extras into .venv, then runs one
-# ctest, which runs the GoogleTest units and the pytest suite.
+# ctest, which runs the GoogleTest units and the pytest suite, and then the
+# GoogleTest units (and treevo-eval's build) again under ASan and UBSan.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -26,3 +27,5 @@ python -m pip install -q --upgrade pip
 python -m pip install -q ".[test,ray]"
 
 cmake --workflow --preset dev
+# The C++ units only: a few minutes on two cores (the pytest suite ran above).
+cmake --workflow --preset sanitize

@@ -15,6 +15,21 @@
 #include "treevo/policy.hpp"
 #include "treevo/tree.hpp"
 
+// AddressSanitizer owns malloc and operator new; replacing them under it would
+// hand ASan blocks it never allocated. So under ASan nothing is replaced and
+// every test skips itself (the unsanitized presets run them).
+#if defined(__SANITIZE_ADDRESS__)
+#define TREEVO_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TREEVO_ASAN 1
+#endif
+#endif
+#ifndef TREEVO_ASAN
+#define TREEVO_ASAN 0
+#endif
+
+#if !TREEVO_ASAN
 namespace {
 
 // Plain counters: the tests are single-threaded, and a counter that itself
@@ -129,6 +144,13 @@ void free(void* p) noexcept { __libc_free(p); }
 #else
 #define TREEVO_COUNTS_MALLOC 0
 #endif
+#else  // TREEVO_ASAN
+namespace {
+std::size_t g_news = 0;
+std::size_t g_mallocs = 0;
+}  // namespace
+#define TREEVO_COUNTS_MALLOC 0
+#endif
 
 namespace treevo {
 namespace {
@@ -169,9 +191,16 @@ Fixture make_fixture(FunctionKind leaf) {
   return f;
 }
 
-class NoAllocation : public ::testing::TestWithParam<FunctionKind> {};
+#define TREEVO_SKIP_UNDER_ASAN() \
+  if (TREEVO_ASAN) GTEST_SKIP() << "AddressSanitizer replaces the allocator this test counts"
+
+class NoAllocation : public ::testing::TestWithParam<FunctionKind> {
+ protected:
+  void SetUp() override { TREEVO_SKIP_UNDER_ASAN(); }
+};
 
 TEST(AllocationCounter, SeesOperatorNewAndEigen) {
+  TREEVO_SKIP_UNDER_ASAN();
   // Without this, a broken counter would make every test below pass. The
   // volatile pointers keep the compiler from eliding the allocations.
   const Allocations vector = allocations_during([] {
