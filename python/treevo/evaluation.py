@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import signal
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
@@ -90,8 +91,13 @@ class NativeEvaluator:
             raise RuntimeError("set_tree before evaluate")
         sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
                 if self._settings.observe else None)
-        returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                             self._settings.max_steps, self.threads, sums)
+        try:
+            returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
+                                                 self._settings.max_steps, self.threads, sums)
+        except ValueError as e:
+            # The arguments are this class's own; what fails is an episode (a
+            # non-finite observation), which the message names with env and seed.
+            raise EvaluationError(str(e)) from e
         return Episodes(returns, lengths, returns, sums)  # never shaped: raw returns are the returns
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
@@ -108,6 +114,10 @@ def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter
     # episodes, and takes episodes one at a time from the shared counter until
     # none are left. `running[slot]` names the episode it is in, so that the
     # parent knows which one was under way if this process dies.
+    # Ctrl-C reaches the whole process group: the parent alone handles it
+    # (it finishes the generation and checkpoints, train.py), so a worker
+    # neither dies mid-episode nor prints a KeyboardInterrupt traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     claimed, current = np.frombuffer(counter, dtype=np.int64), np.frombuffer(running, dtype=np.int64)
     try:
         runner = EpisodeRunner(settings)

@@ -102,6 +102,7 @@ class EpisodeRunner:
     """An environment and a tree in one process, playing episodes of weight vectors."""
 
     def __init__(self, settings: EpisodeSettings) -> None:
+        self.env_id = settings.env_id
         self.env = make_env(settings.env_id)
         self.max_steps = episode_limit(self.env, settings.max_steps)
         self.shaping = shaping_for(settings.shaping)
@@ -132,10 +133,14 @@ class EpisodeRunner:
         return (task, *self.episode(population[individual], seeds[seed]))
 
     def play(self, population: np.ndarray, seeds: list[int]) -> Episodes:
-        """Every individual on every seed, in this process."""
+        """Every individual on every seed, in this process; an episode that raises (a broken
+        env, a NaN observation) is an EvaluationError named as the pool's workers name it."""
         out = Episodes.empty(len(population), len(seeds), self.inputs)
         for t in range(len(population) * len(seeds)):
-            out.record(*self.task(population, seeds, t))
+            try:
+                out.record(*self.task(population, seeds, t))
+            except Exception as e:
+                raise EvaluationError(f"{self.env_id}: {episode_error(t, seeds)}") from e
         return out
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:

@@ -17,7 +17,6 @@ from hypothesis import strategies as st
 from treevo.optimizers import (
     CMAOptimizer,
     Optimizer,
-    RandomWeightGuessing,
     make_optimizer,
     warm_start,
 )

@@ -12,7 +12,7 @@ from treevo.held_out import evaluate_policy
 from treevo.rundir import read_metrics
 from treevo.runner import Episodes
 from treevo.search_space import SearchSpace
-from treevo.train import Trainer, train
+from treevo.train import train
 
 
 def grown(leaf, nodes, seed, inputs=3, outputs=2):
@@ -98,7 +98,6 @@ def test_a_normalised_run_is_the_same_on_every_backend_and_saves_a_plain_policy(
     from treevo.evaluation import make_evaluator
     from treevo.runner import EpisodeSettings, fitness
 
-    seeds = Trainer  # noqa: F841 - (imported for its module's seeds below)
     from treevo.envs import generation_seeds
 
     evaluator = make_evaluator("serial", EpisodeSettings("treevo/Pendulum-v1", 1000))
