@@ -112,7 +112,8 @@ def main() -> None:
 
     lines = [f"# Warm start vs reset on growth: `{args.config}`", "",
              f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; seeds {args.seeds}; "
-             f"cap {args.evaluations:,} evaluations per run; target and confirmation as in the config.", "",
+             f"cap {args.evaluations:,} evaluations per run; target and confirmation as in the config; "
+             f"overrides {args.set or 'none'}.", "",
              "| mode | reached target | evaluations to target: median [q1, q3] | wall s to target | env steps |",
              "|---|---|---|---|---|"]
     for mode in MODES:
