@@ -77,7 +77,12 @@ def _train(args: argparse.Namespace) -> int:
         run_dir.mkdir(parents=True, exist_ok=True)
     progress = Progress(quiet=args.quiet)
     progress.note(f"run folder: {run_dir}")
-    summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+    try:
+        summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+    except BaseException:
+        if not args.resume and not any(run_dir.iterdir()):
+            run_dir.rmdir()  # a run that failed before writing anything leaves no empty folder behind
+        raise
     print(f"{summary.run_dir}: stopped on {summary.stop_reason} after {summary.generations} generations, "
           f"{summary.evaluations} evaluations, {summary.env_steps:,} env steps, {summary.elapsed_s:.0f} s; "
           f"best fitness {summary.best:.2f} with {summary.nodes} nodes")

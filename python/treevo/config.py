@@ -363,7 +363,7 @@ class EvaluationConfig(_Section):
 
     backend: str = _choice("process", Backend)
     """"serial" (in this process), "process" (a local process pool) or "ray" (a cluster)"""
-    workers: int = _int(0, 0)
+    workers: int = _int(0, 0, 1024)
     """parallel workers; 0 = one per core"""
     address: str = _str("", nonempty=False)
     """Ray cluster address; "" = start Ray locally"""

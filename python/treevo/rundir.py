@@ -84,8 +84,12 @@ class RunDir:
         path = self.path / CHECKPOINT
         if not path.exists():
             raise ValueError(f"{self.path}: no {CHECKPOINT} to resume from")
-        with open(path, "rb") as f:
-            return pickle.load(f)
+        try:
+            with open(path, "rb") as f:
+                return pickle.load(f)
+        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, IndexError, TypeError) as e:
+            raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e}); "
+                             "it is truncated or from another treevo version") from None
 
     def write_json(self, name: str, data: Any) -> None:
         atomic_write_text(self.path / name, json.dumps(data, indent=1) + "\n")

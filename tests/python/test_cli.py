@@ -170,3 +170,20 @@ def test_eval_accepts_the_largest_seed(trained):
     largest = 2**64 - 1 - 2**31 - 2
     result = run("eval", str(trained / "policies/best.json"), "--episodes", "2", "--seed", str(largest), "--json")
     assert result.returncode == 0, result.stderr
+
+
+def test_a_run_that_fails_before_writing_anything_leaves_no_folder(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "configs/cartpole.toml", "--out", str(out), "--set", "env.id=CarRacing-v3"]) == 2
+    assert "a tree reads a flat vector observation" in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("content", [b"", b"\x80\x04\x95"])  # empty; a pickle cut short
+def test_a_damaged_checkpoint_is_a_one_line_error(tmp_path, capsys, content):
+    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--quiet",
+                 "--set", "budget.generations=1", "--set", "evaluation.backend=serial"]) == 0
+    (tmp_path / "checkpoint.pkl").write_bytes(content)
+    assert main(["train", "--resume", str(tmp_path), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "checkpoint.pkl: not a readable checkpoint" in err and len(err.strip().splitlines()) == 1

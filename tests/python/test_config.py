@@ -185,7 +185,8 @@ BAD_VALUES = [
     ("[budget]\nseconds = -1.0", "budget.seconds", "a finite number >= 0", "-1.0"),
     ('[budget]\nseconds = "1h"', "budget.seconds", "a finite number >= 0", '"1h"'),
     ('[evaluation]\nbackend = "threads"', "evaluation.backend", 'one of "serial", "process", "ray"', '"threads"'),
-    ("[evaluation]\nworkers = -1", "evaluation.workers", "an integer >= 0", "-1"),
+    ("[evaluation]\nworkers = -1", "evaluation.workers", "an integer from 0 to 1024", "-1"),
+    ("[evaluation]\nworkers = 100000", "evaluation.workers", "an integer from 0 to 1024", "100000"),
     ("[evaluation]\naddress = 6379", "evaluation.address", "a string", "6379"),
     ("[tree.leaf]\nkind = 1", "tree.leaf", "one of", "a table"),
 ]
