@@ -20,6 +20,9 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, target)
+    except OSError as e:  # a full disk, say: name the file, which the bare errno does not
+        Path(tmp).unlink(missing_ok=True)
+        raise OSError(e.errno, f"{target}: cannot write: {e.strerror or e}") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -102,7 +102,10 @@ def _eval(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
                          f"got {args.seed}")
     policy = Policy.load(args.policy)
-    report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
+    try:
+        report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
+    except (ValueError, EvaluationError) as e:  # the policy does not fit the env, say: name its file
+        raise type(e)(f"{args.policy}: {e}") from None
     print(json.dumps(report.as_dict()) if args.json else report.text())
     return 0
 

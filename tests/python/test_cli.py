@@ -187,3 +187,22 @@ def test_a_damaged_checkpoint_is_a_one_line_error(tmp_path, capsys, content):
     assert main(["train", "--resume", str(tmp_path), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "checkpoint.pkl: not a readable checkpoint" in err and len(err.strip().splitlines()) == 1
+
+
+def test_eval_of_a_policy_on_an_env_it_does_not_fit_names_the_file(trained, capsys):
+    policy = str(trained / "policies" / "best.json")
+    assert main(["eval", policy, "--env", "treevo/Acrobot-v1", "--episodes", "2"]) in (1, 2)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"treevo eval: error: {policy}: ") and len(err.splitlines()) == 1
+
+
+def test_a_write_that_fails_names_the_file(tmp_path, monkeypatch):
+    from treevo import atomic
+
+    def full_disk(fd):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(atomic.os, "fsync", full_disk)
+    with pytest.raises(OSError, match=r"policy.json: cannot write: No space left on device"):
+        atomic.atomic_write_text(tmp_path / "policy.json", "{}")
+    assert list(tmp_path.iterdir()) == []  # no temporary file left behind
