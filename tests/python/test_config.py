@@ -472,20 +472,25 @@ configs = st.builds(
         id=text,
         max_steps=ints(1),
         episodes=ints(1),
-        shaping=st.sampled_from(["none", "bipedal"]),
+        shaping=st.sampled_from(["none", "bipedal", "clip"]),
     ),
-    tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]), split=st.just("linear")),
+    tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]), split=st.just("linear"),
+                   box_leaves=st.sampled_from(["centred", "unit"])),
     optimizer=st.builds(
         OptimizerConfig,
         kind=st.sampled_from(["cma", "ars", "rwg"]),
         popsize=ints(2),
         sigma0=positive,
+        step_size=positive,
+        top_directions=ints(0),
+        normalize_observations=st.booleans(),
         x0_range=ranges,
     ),
     growth=st.builds(
         GrowthConfig,
         strategy=st.sampled_from(["random", "most-activated", "none"]),
         cma=st.sampled_from(["warm", "reset"]),
+        sigma_floor=positive | st.just(0.0),
         stagnation_factor=positive | st.integers(1, 10),  # ints are converted to floats
         max_nodes=ints(0, 2**62 - 1).map(lambda k: 2 * k + 1),
     ),
@@ -500,7 +505,7 @@ configs = st.builds(
     evaluation=st.builds(
         EvaluationConfig,
         backend=st.sampled_from(["serial", "process", "ray"]),
-        workers=ints(0),
+        workers=ints(0, 1024),
         address=st.text(),
     ),
 )
