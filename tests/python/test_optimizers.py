@@ -494,7 +494,7 @@ def test_ars_asks_antithetic_pairs_and_climbs():
     opt.tell(X, quadratic(X))
     start = quadratic(np.zeros((1, 5)))[0]
     run(opt, 150)
-    assert quadratic(opt.mean[None, :])[0] > 0.99 * start + 0.01 * 0  # it moves toward the target ...
+    assert quadratic(opt.mean[None, :])[0] > 0.99 * start  # it moves toward the target (start < 0) ...
     assert np.linalg.norm(opt.mean - TARGET) < 0.1 * np.linalg.norm(TARGET)  # ... and gets close
 
 
