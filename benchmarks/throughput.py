@@ -10,10 +10,7 @@ that balances) one generation is timed, repeatedly, in these modes:
        actions recorded beforehand;
   (a2) raw in --workers processes at once: the machine's own parallel ceiling;
   (b)  serial: SerialEvaluator;
-  (c)  process: ProcessEvaluator, treevo's pool (shared-memory episode counter);
-  (e)  executor: the baseline, a plain concurrent.futures.ProcessPoolExecutor
-       with persistent workers (an initializer builds each one's
-       EpisodeRunner) and the episodes mapped with a chunk size;
+  (c)  process: ProcessEvaluator, a ProcessPoolExecutor with persistent workers;
   (d)  ray: RayEvaluator on a local Ray (with Ray running, against (a) again).
 
 The modes are interleaved within each repeat so that load changes hit them
@@ -32,8 +29,6 @@ import statistics
 import sys
 import time
 import timeit
-from concurrent.futures import ProcessPoolExecutor
-from itertools import repeat
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -46,7 +41,7 @@ import treevo
 from treevo.config import load_config
 from treevo.envs import episode_limit, generation_seeds, make_env, reset_episode
 from treevo.evaluation import Evaluator, ProcessEvaluator, SerialEvaluator
-from treevo.runner import EpisodeRunner, Episodes, EpisodeSettings
+from treevo.runner import Episodes, EpisodeSettings
 from treevo.optimizers import _cma_options, make_optimizer
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
@@ -236,44 +231,6 @@ def evaluator_run(case: Case, ev: Evaluator, min_seconds: float):
     return lambda: timed(lambda: ev.evaluate(case.population, case.seeds).steps, min_seconds)
 
 
-_runner: EpisodeRunner | None = None  # an executor worker's own, made by its initializer
-
-
-def _executor_init(settings: EpisodeSettings, spec: dict) -> None:
-    global _runner
-    _runner = EpisodeRunner(settings)
-    _runner.set_structure(spec)
-
-
-def _executor_episode(population: np.ndarray, seeds: list[int], task: int) -> tuple:
-    return _runner.task(population, seeds, task)
-
-
-class ExecutorEvaluator:
-    """(e): the plain baseline. One chunk's tasks are pickled together, so the
-    population they share travels once per chunk (pickle's memo)."""
-
-    def __init__(self, settings: EpisodeSettings, workers: int, tree: treevo.Tree, chunks_per_worker: int = 4):
-        self._pool = ProcessPoolExecutor(workers, mp.get_context("spawn"), _executor_init,
-                                         (settings, tree.to_dict()))
-        self._chunks = workers * chunks_per_worker
-
-    def set_tree(self, tree: treevo.Tree) -> None:
-        pass  # the structure went to each worker's initializer
-
-    def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
-        out = Episodes.empty(len(population), len(seeds))
-        tasks = out.returns.size
-        chunk = max(1, tasks // self._chunks)
-        for result in self._pool.map(_executor_episode, repeat(population), repeat(seeds), range(tasks),
-                                     chunksize=chunk):
-            out.record(*result)
-        return out
-
-    def close(self) -> None:
-        self._pool.shutdown()
-
-
 def raw_run(case: Case, min_seconds: float):
     return lambda: timed(lambda: raw_generation(case), min_seconds)
 
@@ -286,7 +243,6 @@ def measure(case: Case, args: argparse.Namespace) -> dict[str, list[float]]:
     try:
         evaluators["serial"] = SerialEvaluator(case.settings)
         evaluators["process"] = ProcessEvaluator(case.settings, args.workers)
-        evaluators["executor"] = ExecutorEvaluator(case.settings, args.workers, case.tree)
         runs = {"raw": raw_run(case, args.min_seconds), "raw2": lambda: parallel_raw.timed(args.min_seconds)}
         runs.update({mode: evaluator_run(case, ev, args.min_seconds) for mode, ev in evaluators.items()})
         out = repeated(runs, args.repeats)
@@ -405,7 +361,7 @@ def main() -> None:
                         help=f"cases to measure, of {list(CASES)} (default: all)")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--nodes", type=int, default=7, help="tree size of the population (odd)")
-    parser.add_argument("--workers", type=int, default=2, help="workers for (c), (d) and (e)")
+    parser.add_argument("--workers", type=int, default=2, help="workers for (c) and (d)")
     parser.add_argument("--popsize", type=int, default=None, help="individuals (default: the config's)")
     parser.add_argument("--episodes", type=int, default=None, help="episodes per individual (default: the config's)")
     parser.add_argument("--min-seconds", type=float, default=0.5, help="minimum duration of one measurement")
@@ -440,9 +396,8 @@ def main() -> None:
     finally:
         for case in cases:
             case.env.close()
-    modes = ["raw", "raw2", "serial", "process", "executor"] + ([] if args.no_ray else ["ray", "raw_ray"])
-    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "e/a": ("executor", "raw"),
-              "c/e": ("process", "executor"), "d/a": ("ray", "raw_ray"), "a2/a": ("raw2", "raw"),
+    modes = ["raw", "raw2", "serial", "process"] + ([] if args.no_ray else ["ray", "raw_ray"])
+    ratios = {"b/a": ("serial", "raw"), "c/a": ("process", "raw"), "d/a": ("ray", "raw_ray"), "a2/a": ("raw2", "raw"),
               "c/a2": ("process", "raw2")}
     ratios = {name: pair for name, pair in ratios.items() if pair[0] in modes}
     print(f"\nenv steps per second, medians of {args.repeats} repeats; tree of {args.nodes} nodes; "
@@ -458,7 +413,7 @@ def main() -> None:
                          for top, bottom in ratios.values())
         shape = f"{len(case.population)}x{len(case.seeds)}"
         print(f"{case.name:<17} {shape:>8} {case.steps:>6} | {rates} | {shown}")
-    print("\na2/a is the most any pool of that many workers can reach here; c/e >= 1.10 keeps the custom pool")
+    print("\na2/a is the most any pool of that many workers can reach here")
     print_acting_costs(cases, results)
     if any(c.env_id != "CartPole-v1" for c in cases):
         cma_share(cases, results, args)

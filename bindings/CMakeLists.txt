@@ -8,8 +8,7 @@ pybind11_add_module(_core MODULE
   episode.cpp
   policy.cpp
   rollout.cpp
-  tree.cpp
-  work_counter.cpp)
+  tree.cpp)
 target_link_libraries(_core PRIVATE treevo::core treevo_warnings)
 # scikit-build-core places this relative to the wheel's platlib.
 install(TARGETS _core LIBRARY DESTINATION treevo)

@@ -12,7 +12,6 @@ void init_policy(pybind11::module_& m);
 void init_envs(pybind11::module_& m);
 void init_episode(pybind11::module_& m);
 void init_rollout(pybind11::module_& m);
-void init_work_counter(pybind11::module_& m);
 }  // namespace treevo::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -23,7 +22,6 @@ PYBIND11_MODULE(_core, m) {
   treevo::bindings::init_envs(m);
   treevo::bindings::init_episode(m);
   treevo::bindings::init_rollout(m);
-  treevo::bindings::init_work_counter(m);
 
   // treevo/limits.hpp, for the Python readers and for documentation.
   m.attr("MAX_INPUTS") = treevo::kMaxInputs;

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'claim_next', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class Tree:
     """
     A full binary tree policy: linear splits at internal nodes (go left when the
@@ -303,12 +303,6 @@ def check_json_text(data: bytes) -> None:
     The checks every policy reader makes on a file's bytes before parsing them: no
     UTF-8 byte order mark, valid UTF-8, objects and arrays nested at most
     MAX_NESTING deep. ValueError names the problem (and the top-level field).
-    """
-def claim_next(counter: numpy.ndarray) -> int:
-    """
-    Atomically increment ``counter[0]`` and return its previous value. The
-    counter is an int64 array, typically over shared memory, so that processes
-    take tasks 0, 1, 2, ... in turn with no lock.
     """
 def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
     """

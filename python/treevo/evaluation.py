@@ -11,12 +11,13 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import signal
-from multiprocessing.connection import Connection, wait
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
 import numpy as np
 
-from ._core import Tree, claim_next, native_env_ids, native_population, native_rollouts
+from ._core import Tree, native_env_ids, native_population, native_rollouts
 from .native_envs import is_native
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
                      episode_error, episode_name)
@@ -108,103 +109,71 @@ class NativeEvaluator:
         self._tree = None
 
 
-def _worker_main(conn: Connection, settings: EpisodeSettings, slot: int, counter: Any, running: Any) -> None:
-    # Keeps its env and tree between generations; receives the structure only
-    # when it changes, then per generation the weights and seeds of all the
-    # episodes, and takes episodes one at a time from the shared counter until
-    # none are left. `running[slot]` names the episode it is in, so that the
-    # parent knows which one was under way if this process dies.
-    # Ctrl-C reaches the whole process group: the parent alone handles it
-    # (it finishes the generation and checkpoints, train.py), so a worker
-    # neither dies mid-episode nor prints a KeyboardInterrupt traceback.
+# A pool worker's own state: its settings (from the initializer), and the
+# runner and structure version it made from them on first use.
+_worker_settings: EpisodeSettings | None = None
+_worker_runner: EpisodeRunner | None = None
+_worker_version = -1
+
+
+def _worker_init(settings: EpisodeSettings) -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it (it
+    # finishes the generation and checkpoints, train.py), so a worker neither
+    # dies mid-episode nor prints a KeyboardInterrupt traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    claimed, current = np.frombuffer(counter, dtype=np.int64), np.frombuffer(running, dtype=np.int64)
-    try:
-        runner = EpisodeRunner(settings)
-    except Exception as e:  # noqa: BLE001 - reported to the parent, which raises it
-        conn.send(("error", f"the worker could not set up {settings.env_id!r}: {type(e).__name__}: {e}"))
-        return
-    while True:
-        message = conn.recv()
-        if message is None:
-            return
-        kind, payload = message
-        if kind == "structure":
-            runner.set_structure(payload)
-            continue
-        conn.send(_take_episodes(runner, claimed, current, slot, *payload))
+    global _worker_settings
+    _worker_settings = settings
 
 
-def _take_episodes(runner: EpisodeRunner, claimed: np.ndarray, current: np.ndarray, slot: int, population: np.ndarray,
-                   seeds: list[int], tasks: range | list[int]) -> tuple[str, Any]:
-    """Episodes from the shared counter until none are left; the message for the parent."""
+def _worker_chunk(version: int, spec: dict[str, Any], population: np.ndarray, seeds: list[int],
+                  tasks: list[int]) -> list[tuple]:
+    """Episodes `tasks` of a generation in a pool worker, which keeps its env and
+    tree between calls and rebuilds the tree only when the structure changed."""
+    global _worker_runner, _worker_version
+    assert _worker_settings is not None, "the pool's initializer sets the settings"
+    if _worker_runner is None:
+        try:  # the env is built here, not in the initializer, so that its error reaches the parent
+            _worker_runner = EpisodeRunner(_worker_settings)
+        except Exception as e:  # noqa: BLE001 - raised in the parent
+            raise EvaluationError(f"the worker could not set up {_worker_settings.env_id!r}: "
+                                  f"{type(e).__name__}: {e}") from None
+    if _worker_version != version:
+        _worker_runner.set_structure(spec)
+        _worker_version = version
     results = []
-    try:
-        while (i := claim_next(claimed)) < len(tasks):
-            t = current[slot] = tasks[i]
-            results.append(runner.task(population, seeds, t))
-    except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
-        return "error", episode_error(t, seeds)
-    finally:
-        current[slot] = -1
-    return "results", results
-
-
-class _Worker:
-    def __init__(self, context: Any, settings: EpisodeSettings, slot: int, counter: Any, running: Any) -> None:
-        self.conn, child = context.Pipe()
-        self.process = context.Process(target=_worker_main, args=(child, settings, slot, counter, running),
-                                       daemon=True)
-        self.process.start()
-        child.close()
-        self.slot = slot
-        self.version = -1  # structure version this worker holds
-
-    def stop(self) -> None:
+    for t in tasks:
         try:
-            self.conn.send(None)
-        except (BrokenPipeError, OSError):
-            pass
-        self.process.join(timeout=5)
-        if self.process.is_alive():
-            self.process.kill()
-        self.conn.close()
+            results.append(_worker_runner.task(population, seeds, t))
+        except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
+            raise EvaluationError(episode_error(t, seeds)) from None
+    return results
 
 
 class ProcessEvaluator(LocalProfiles):
-    """Persistent local workers that share out the episodes (individual × seed)
-    themselves: each takes the next one from a counter in shared memory
-    (``_core.claim_next``) whenever it finishes one. The parent sends one
-    message per worker per generation and receives one back, so it neither
-    balances episode by episode nor competes with the workers for the cores;
-    a generation waits at most one episode for its slowest worker.
+    """Local worker processes: a ``concurrent.futures.ProcessPoolExecutor``
+    whose workers keep their env and tree between generations. A generation's
+    episodes (individual × seed) go out in a few chunks per worker.
 
-    A worker that dies is replaced and the episodes it had not reported are
-    run again, so no generation is lost. An exception in a worker (the env
-    cannot be built, an episode raises) is raised here, with its traceback.
+    A worker that dies breaks the executor: a fresh one takes its place and the
+    episodes not yet reported run again. If a worker dies again, the rest run
+    one at a time, so that a death is charged to the episode that caused it;
+    the ``WorkerDeaths.MAX_ATTEMPTS``-th on one episode is an EvaluationError.
+    An exception in a worker (the env cannot be built, an episode raises) is
+    raised here, with its traceback.
     """
+
+    CHUNKS_PER_WORKER = 4  # enough to even out episodes of unequal length, few enough to cost little
 
     def __init__(self, settings: EpisodeSettings, workers: int = 0) -> None:
         self._settings = settings
-        self._context = mp.get_context("spawn")
-        count = workers or os.cpu_count() or 1
-        # Inherited by every worker at its start, replacements included.
-        self._counter = self._context.RawArray("q", 1)
-        self._running = self._context.RawArray("q", count)
-        self._claimed = np.frombuffer(self._counter, dtype=np.int64)
-        self._current = np.frombuffer(self._running, dtype=np.int64)
-        self._current[:] = -1
-        self._workers = [self._start(slot) for slot in range(count)]
+        self.workers = workers or os.cpu_count() or 1
+        self._executor: ProcessPoolExecutor | None = self._start()
         self._spec: dict[str, Any] | None = None
         self._version = 0
         self.restarts = 0
 
-    def _start(self, slot: int) -> _Worker:
-        return _Worker(self._context, self._settings, slot, self._counter, self._running)
-
-    @property
-    def workers(self) -> int:
-        return len(self._workers)
+    def _start(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(self.workers, mp.get_context("spawn"), _worker_init, (self._settings,))
 
     def set_tree(self, tree: Tree) -> None:
         self._spec = tree.to_dict()
@@ -214,84 +183,70 @@ class ProcessEvaluator(LocalProfiles):
     def evaluate(self, population: np.ndarray, seeds: list[int]) -> Episodes:
         if self._spec is None:
             raise RuntimeError("set_tree before evaluate")
-        if not self._workers:
+        if self._executor is None:
             raise RuntimeError("the evaluator is closed")
         population = np.ascontiguousarray(population, dtype=np.float64)
+        seeds = list(seeds)
         out = Episodes.empty(len(population), len(seeds), self._observed_inputs)
-        tasks: range | list[int] = range(out.returns.size)  # task t: individual t // k on seed t % k
+        left = self._play(population, seeds, list(range(out.returns.size)), out)  # task t: individual t // k, seed t % k
+        if left:  # a worker died (rare): the rest runs on a fresh pool
+            self._restart()
+            left = self._play(population, seeds, left, out)
         deaths = WorkerDeaths()
-        while tasks:
-            reported = self._round(population, list(seeds), tasks, out, deaths)
-            tasks = [t for t in tasks if t not in reported]
+        while left:  # it died again: each episode left runs alone, so that a death is charged to its own
+            self._restart()
+            if not self._play(population, seeds, left[:1], out):
+                left.pop(0)
+            elif deaths.record(left[0]):
+                self.close()
+                raise EvaluationError(
+                    f"{self._settings.env_id}: {episode_name(left[0], seeds)} took down "
+                    f"{WorkerDeaths.MAX_ATTEMPTS} workers in a row, running alone; run it with "
+                    "evaluation.backend = 'serial' to see why")
         return out
 
-    def _round(self, population: np.ndarray, seeds: list[int], tasks: range | list[int], out: Episodes,
-               deaths: WorkerDeaths) -> set[int]:
-        """Every worker takes `tasks` from the counter until none are left; the tasks reported."""
-        self._claimed[0] = 0  # no worker is claiming: each has reported or died
-        waiting: list[_Worker] = []
-        dead: list[_Worker] = []
-        for worker in self._workers:
+    def _play(self, population: np.ndarray, seeds: list[int], tasks: list[int], out: Episodes) -> list[int]:
+        """`tasks` on the pool, in a few chunks per worker, recorded in `out`; the tasks
+        not reported because a worker died (the pool is then broken)."""
+        assert self._executor is not None
+        size = max(1, -(-len(tasks) // (self.workers * self.CHUNKS_PER_WORKER)))
+        chunks = [tasks[i:i + size] for i in range(0, len(tasks), size)]
+        try:
+            futures = {self._executor.submit(_worker_chunk, self._version, self._spec, population, seeds, chunk):
+                       chunk for chunk in chunks}
+        except BrokenProcessPool:  # a worker died between generations
+            return tasks
+        left: list[int] = []
+        error: EvaluationError | None = None
+        for future in as_completed(futures):  # every chunk ends before anything is raised
             try:
-                if worker.version != self._version:
-                    worker.conn.send(("structure", self._spec))
-                    worker.version = self._version
-                worker.conn.send(("episodes", (population, seeds, tasks)))
-                waiting.append(worker)
-            except (BrokenPipeError, OSError):
-                dead.append(worker)
-        reported: set[int] = set()
-        error: str | None = None
-        while waiting:
-            ready = set(wait([w.conn for w in waiting] + [w.process.sentinel for w in waiting]))
-            for worker in [w for w in waiting if w.conn in ready or w.process.sentinel in ready]:
-                try:  # a message first: a worker may have sent its results just before it died
-                    message = worker.conn.recv() if worker.conn.poll() else None
-                except (EOFError, OSError):  # it died: the pipe's end is closed
-                    message = None
-                if message is None:
-                    if worker.process.sentinel in ready or not worker.process.is_alive():
-                        waiting.remove(worker)
-                        dead.append(worker)
-                    continue
-                kind, payload = message
-                waiting.remove(worker)
-                if kind == "error":  # deterministic: it would fail again, so it is raised, not retried
-                    error = error or payload
-                    continue
-                for result in payload:
+                for result in future.result():
                     out.record(*result)
-                    reported.add(result[0])
-        for worker in dead:
-            self._replace(worker, seeds, deaths)
-        if error is not None:  # raised once every worker is idle again, so the pool stays usable
-            raise EvaluationError(f"{self._settings.env_id}: {error}")
-        return reported
+            except BrokenProcessPool:
+                left += futures[future]
+            except EvaluationError as e:  # deterministic: it would fail again, so it is raised, not retried
+                error = error or e
+        if error is not None:
+            if left:
+                self._restart()  # the pool stays usable after the error
+            raise EvaluationError(f"{self._settings.env_id}: {error}") from None
+        return sorted(left)
 
-    def _replace(self, worker: _Worker, seeds: list[int], deaths: WorkerDeaths) -> None:
-        """A fresh worker in a dead one's place; counts the death against the episode it was running."""
-        worker.process.join(timeout=1)
-        worker.conn.close()
-        episode = int(self._current[worker.slot])
-        if deaths.record(episode):
-            n = WorkerDeaths.MAX_ATTEMPTS
-            what = (f"{episode_name(episode, seeds)} took down {n} workers" if episode >= 0 else
-                    f"{n} workers died before they took an episode")
-            self.close()
-            raise EvaluationError(f"{self._settings.env_id}: {what} (the last exited with code "
-                               f"{worker.process.exitcode}); run it with evaluation.backend = 'serial' to see why")
-        self._current[worker.slot] = -1
-        self._workers[self._workers.index(worker)] = self._start(worker.slot)
+    def _restart(self) -> None:
+        """A fresh executor in a broken one's place."""
+        assert self._executor is not None
+        self._executor.shutdown(wait=True, cancel_futures=True)
+        self._executor = self._start()
         self.restarts += 1
 
     def close(self) -> None:
-        for worker in self._workers:
-            worker.stop()
-        self._workers = []
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
         self._close_profiler()
 
     def __del__(self) -> None:
-        if getattr(self, "_workers", None):
+        if getattr(self, "_executor", None) is not None:
             self.close()
 
 

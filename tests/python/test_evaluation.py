@@ -8,10 +8,8 @@ import failing_env
 import gymnasium as gym
 import numpy as np
 import pytest
-from claiming import claim_until
 
 import treevo
-from treevo._core import claim_next
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
                          held_out_seeds, make_env, run_episode, shaping_for)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
@@ -163,8 +161,9 @@ def test_a_dead_worker_is_replaced_and_its_work_redone():
     try:
         pool.set_tree(tree)
         expected = pool.evaluate(pop, seeds)
-        pool._workers[0].process.kill()
-        pool._workers[0].process.join()
+        worker = multiprocessing.active_children()[0]  # the pool's workers are this process's children
+        worker.kill()
+        worker.join()
         got = pool.evaluate(pop, seeds)
         np.testing.assert_array_equal(got.returns, expected.returns)
         assert pool.restarts == 1
@@ -291,7 +290,7 @@ def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch):
     tree, pop, seeds = failing_case()
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(
-            EvaluationError, match=rf"individual 0 on seed {seeds[2]} took down 3 workers \(the last exited with code -9\)"):
+            EvaluationError, match=rf"individual 0 on seed {seeds[2]} took down 3 workers in a row"):
         pool.evaluate(pop, seeds)
 
 
@@ -307,30 +306,6 @@ def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypat
         np.testing.assert_array_equal(pool.evaluate(pop, seeds[1:]).returns,  # the pool is still whole
                                       serial.evaluate(pop, seeds[1:]).returns)
         assert pool.restarts == 0
-
-
-def test_claim_next_hands_out_each_number_once_across_processes():
-    context = multiprocessing.get_context("spawn")
-    counter, hits, start = context.RawArray("q", 1), context.RawArray("b", 400_000), context.Barrier(2)
-    processes = [context.Process(target=claim_until, args=(counter, hits, start)) for _ in range(2)]
-    for process in processes:
-        process.start()
-    for process in processes:
-        process.join(timeout=60)
-    assert [p.exitcode for p in processes] == [0, 0]
-    assert np.all(np.frombuffer(hits, dtype=np.int8) == 1)  # none lost, none twice
-    assert np.frombuffer(counter, dtype=np.int64)[0] == 400_002  # each process's last claim was past the end
-
-
-def test_claim_next_rejects_what_is_not_a_writeable_int64_counter():
-    with pytest.raises(ValueError, match="non-empty int64 array, got dtype int32"):
-        claim_next(np.zeros(1, dtype=np.int32))
-    with pytest.raises(ValueError, match="got dtype int64 with 0 elements"):
-        claim_next(np.zeros(0, dtype=np.int64))
-    frozen = np.zeros(1, dtype=np.int64)
-    frozen.flags.writeable = False
-    with pytest.raises(ValueError, match="must be writeable"):
-        claim_next(frozen)
 
 
 @pytest.mark.parametrize("env_id", sorted(OBSERVATION_NAMES))

@@ -199,7 +199,7 @@ NESTING = f"expected at most {treevo._core.MAX_NESTING} nested levels of objects
 def test_deep_python_data_is_refused_without_a_stack_overflow():
     # 100,000 levels once killed the process (a recursive conversion building a path per level);
     # in a child so that a regression fails this test rather than the run.
-    code = f"""
+    code = """
 import treevo
 node = 0
 for _ in range(100_000):
