@@ -1,13 +1,14 @@
 """BipedalWalker: the default config against ARS on a one-leaf linear tree, same seeds, side by side.
 
-    python benchmarks/vs_ars.py [--seeds 0 1 2] [--seconds 900] [--episodes 100] [--out results/vs_ars]
+    python benchmarks/vs_ars.py [--seeds 0 1 2] [--modes default ars] [--seconds 900] [--episodes 100]
+                                [--out results/vs_ars]
 
 For each seed, trains `configs/bipedal_walker.toml` as it is ("default") and
 the same config as plain ARS ("ars": optimizer.kind = "ars" on one linear
 leaf that never grows, observations normalised, rewards clipped while
 training, 16 antithetic directions, step 0.02, noise 0.03: Mania et al.'s
-V2-t), one after the other on the same machine, each until its confirmed
-target or --seconds. Then each run's best policy is scored on --episodes
+V2-t as the reference run used it), one after the other on the same machine,
+each until its confirmed target or --seconds. Then each run's best policy is scored on --episodes
 held-out episodes. Prints and writes (OUT.md, OUT.json) per run: wall time and
 env steps at the stop, held-out mean ± std, min, share of episodes >= 300;
 and per mode: the success rate (held-out mean >= 300) and the medians.
@@ -62,12 +63,13 @@ def run_once(mode: str, seed: int, seconds: float, episodes: int, out: Path) -> 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--modes", nargs="+", choices=sorted(MODES), default=list(MODES))
     parser.add_argument("--seconds", type=float, default=900.0, help="wall-time budget per run")
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
     parser.add_argument("--out", default="results/vs_ars")
     args = parser.parse_args()
     out = Path(args.out)
-    rows = [run_once(mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in MODES]
+    rows = [run_once(mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in args.modes]
     lines = [f"# BipedalWalker-v3: default config vs ARS on a linear leaf ({platform.node()}, "
              f"{args.seconds:.0f} s per run, {args.episodes} held-out episodes)", "",
              "| mode | seed | solved | held-out | min | share >= 300 | nodes | weights | seconds | env steps |",
@@ -77,7 +79,7 @@ def main() -> None:
                      f"{r['std']:.1f} | {r['min']:.1f} | {100 * r['share_300']:.0f} % | {r['nodes']} | {r['weights']} | "
                      f"{r['seconds']:.0f} | {r['env_steps']:,} |")
     lines += ["", "| mode | solved | median held-out | median seconds | median env steps |", "|---|---|---|---|---|"]
-    for mode in MODES:
+    for mode in args.modes:
         mine = [r for r in rows if r["mode"] == mode]
         lines.append(f"| {mode} | {sum(r['solved'] for r in mine)}/{len(mine)} | "
                      f"{statistics.median(r['held_out'] for r in mine):.1f} | "

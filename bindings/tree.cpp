@@ -168,6 +168,18 @@ scale * y + offset where it output y (linear and constant leaves only).
 Returns new arrays.
 )doc");
   cls.def(
+      "input_terms",
+      [](const Tree& t) {
+        const std::vector<bool> terms = t.input_terms();
+        py::array_t<bool> out(static_cast<py::ssize_t>(terms.size()));
+        std::copy(terms.begin(), terms.end(), out.mutable_data());
+        return out;
+      },
+      R"doc(
+One bool per flat weight (get_weights' order): True where it multiplies an
+input (an entry of a linear or perceptron W), False for biases and constants.
+)doc");
+  cls.def(
       "activation_counts",
       [](const Tree& t) {
         const auto counts = t.activation_counts();

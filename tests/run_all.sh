@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-debian_packages=(g++ cmake libgtest-dev libeigen3-dev nlohmann-json3-dev)
+debian_packages=(g++ cmake libgtest-dev libeigen3-dev nlohmann-json3-dev graphviz)
 missing=()
 for package in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

@@ -97,17 +97,21 @@ std::string escape(const std::string& s) {
   return out;
 }
 
-int dot(const Node& node, int& next_id, const RenderOptions& options, std::ostringstream& out) {
+// `steps`: the root's activations, one per step acted on; 0 before any.
+int dot(const Node& node, std::uint64_t steps, int& next_id, const RenderOptions& options, std::ostringstream& out) {
   const int id = next_id++;
-  const std::string count = "\\n(" + std::to_string(node.fn.activations()) + " activations)";
+  const std::string count =
+      steps == 0 ? std::string()
+                 : "\\n" + number(100.0 * static_cast<double>(node.fn.activations()) / static_cast<double>(steps), 3) +
+                       " % of steps (" + std::to_string(node.fn.activations()) + ")";
   if (node.is_leaf()) {
     out << "  n" << id << " [shape=box, label=\"" << escape(leaf_expression(node.fn, options)) << count << "\"];\n";
     return id;
   }
   out << "  n" << id << " [shape=ellipse, label=\"" << escape(split_expression(node.fn, options)) << " >= 0"
       << count << "\"];\n";
-  const int left = dot(*node.left, next_id, options, out);
-  const int right = dot(*node.right, next_id, options, out);
+  const int left = dot(*node.left, steps, next_id, options, out);
+  const int right = dot(*node.right, steps, next_id, options, out);
   out << "  n" << id << " -> n" << left << " [label=\"yes\"];\n";
   out << "  n" << id << " -> n" << right << " [label=\"no\"];\n";
   return id;
@@ -125,7 +129,7 @@ std::string to_dot(const Tree& tree, const RenderOptions& options) {
   std::ostringstream out;
   out << "digraph tree {\n";
   int next_id = 0;
-  dot(tree.root(), next_id, options, out);
+  dot(tree.root(), tree.root().fn.activations(), next_id, options, out);
   out << "}\n";
   return out.str();
 }

@@ -328,6 +328,18 @@ void Tree::fold_leaf_outputs(std::span<double> weights, double scale, double off
   });
 }
 
+std::vector<bool> Tree::input_terms() const {
+  std::vector<bool> terms;
+  terms.reserve(static_cast<std::size_t>(num_weights()));
+  preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
+    const Function& fn = node->fn;
+    if (!fn.learnable()) return;
+    const int matrix = fn.kind() == FunctionKind::constant ? 0 : fn.outputs() * fn.inputs();
+    for (int i = 0; i < fn.num_weights(); ++i) terms.push_back(i < matrix);
+  });
+  return terms;
+}
+
 int Tree::pick_random_leaf(Rng& rng) const {
   return descend(*root_, [&](const Node&) { return rng.uniform01() >= 0.5; });
 }

@@ -88,6 +88,11 @@ class Tree:
         """
         The learnable weights as one float64 vector, pre-order over nodes.
         """
+    def input_terms(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        One bool per flat weight (get_weights' order): True where it multiplies an
+        input (an entry of a linear or perceptron W), False for biases and constants.
+        """
     def leaf_index(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
         """
         Pre-order index of the leaf the observation reaches; counts nothing.

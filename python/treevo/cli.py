@@ -1,4 +1,4 @@
-"""The `treevo` command line: train, eval, plot, show."""
+"""The `treevo` command line: train, eval, plot, show, simplify, config."""
 
 from __future__ import annotations
 
@@ -115,27 +115,67 @@ def _plot(args: argparse.Namespace) -> int:
 
     for path in plot_run(args.run, args.out):
         print(path)
+    best = Path(args.run) / "policies" / "best.json"
+    if best.exists():  # the run's best policy, drawn
+        from .picture import draw_png
+        from .policy import Policy
+
+        policy = Policy.load(best)
+        try:
+            print(draw_png(policy.tree, Path(args.out or Path(args.run) / "plots") / "tree.png", _names(policy)))
+        except ValueError as e:  # the plots are written; say why the picture is not
+            print(f"treevo plot: no tree.png: {e}", file=sys.stderr)
     return 0
 
 
+def _names(policy) -> list[str] | None:
+    """The env's observation names for the policy's inputs, if treevo knows them."""
+    from .envs import OBSERVATION_NAMES
+
+    names = OBSERVATION_NAMES.get(policy.env_id or "")
+    return names if names is not None and len(names) == policy.tree.inputs else None
+
+
 def _show(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from .policy import Policy
 
     policy = Policy.load(args.policy)
     tree = policy.tree
+    names = None if args.raw_names else _names(policy)
     if args.dot:
-        print(tree.to_dot(), end="")
+        print(tree.to_dot(names=names, precision=args.precision), end="")
+        return 0
+    if args.png:
+        from .picture import draw_png
+
+        print(draw_png(tree, args.png, names, args.precision))
         return 0
     space = policy.action_space
+    weights = tree.get_weights()
     print(f"{args.policy}: {policy.env_id or 'no env'}, {tree.num_nodes} nodes, depth {tree.depth}, "
-          f"{tree.num_weights} weights; {space.type} actions"
+          f"{tree.num_weights} weights ({np.count_nonzero(weights)} nonzero, "
+          f"{np.count_nonzero(weights[tree.input_terms()])} input terms); {space.type} actions"
           + (f" (argmax of {space.n} outputs)" if space.type == "discrete" else " (outputs in [0, 1] rescaled)"))
-    from .envs import OBSERVATION_NAMES
-
-    names = None if args.raw_names else OBSERVATION_NAMES.get(policy.env_id or "")
-    if names is not None and len(names) != tree.inputs:
-        names = None
     print(tree.rules(names=names, precision=args.precision), end="")
+    return 0
+
+
+def _simplify(args: argparse.Namespace) -> int:
+    from .policy import Policy
+    from .simplify import simplify
+
+    source = Path(args.policy)
+    out = Path(args.out) if args.out else source.with_name(source.stem + "-simplified.json")
+    if out.exists() and not args.overwrite:
+        raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
+    policy = Policy.load(source)
+    result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
+                      refit_generations=args.refit, workers=args.workers,
+                      note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
+    result.policy.save(out)
+    print(f"{out}: {result.text()}")
     return 0
 
 
@@ -174,12 +214,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="folder for the PNGs (default RUN/plots)")
     p.set_defaults(func=_plot)
 
-    p = sub.add_parser("show", help="print a policy's rules (or Graphviz DOT)")
+    p = sub.add_parser("show", help="print a policy's rules (or Graphviz DOT, or a PNG picture)")
     p.add_argument("policy")
     p.add_argument("--dot", action="store_true")
+    p.add_argument("--png", metavar="FILE", help="draw the tree into this PNG (needs Graphviz's dot)")
     p.add_argument("--precision", type=int, default=3)
     p.add_argument("--raw-names", action="store_true", help="x0, x1, ... instead of the env's observation names")
     p.set_defaults(func=_show)
+
+    p = sub.add_parser("simplify", help="remove a policy's terms while its score stays within a tolerance")
+    p.add_argument("policy")
+    p.add_argument("--env", help="environment id (default: the policy's)")
+    p.add_argument("--episodes", type=int, default=10, help="episodes each candidate is scored on")
+    p.add_argument("--tolerance", type=float, default=5.0, help="how far below the original score it may fall")
+    p.add_argument("--refit", type=int, default=0, metavar="GENERATIONS",
+                   help="CMA-ES generations re-fitting the weights left (0: none)")
+    p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
+    p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
+    p.add_argument("--out", help="the simplified policy (default POLICY-simplified.json)")
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_simplify)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config")

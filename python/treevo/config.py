@@ -353,6 +353,9 @@ class BudgetConfig(_Section):
     confirm_episodes: int = _int(10, 0)
     """fresh episodes a best that reached the target must reach it on too (a few lucky
     episodes are not a solution); 0 = stop on the first best that reaches the target"""
+    confirm_mean: bool = _bool(True)
+    """the confirmation plays the optimiser's mean too (CMA-ES's mean, ARS's theta: its
+    estimate of the optimum, where the best sample is partly luck) and keeps the better"""
 
 
 @dataclass(frozen=True)

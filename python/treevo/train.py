@@ -295,19 +295,28 @@ class Trainer:
     def _confirm(self) -> float:
         """The best's mean raw return (the env's own score: shaping only guides the
         search) on `confirm_episodes` fresh episodes, since its generation's few may
-        have been lucky. Short of the target, that better estimate becomes the best
-        to beat; on target, the best policy is saved with it."""
-        s, episodes = self.state, self.config.budget.confirm_episodes
-        if episodes == 0:
+        have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
+        the better of the two is the best from here. Short of the target, that better
+        estimate becomes the best to beat; on target, that policy is saved with it."""
+        s, budget = self.state, self.config.budget
+        if budget.confirm_episodes == 0:
             return s.best
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
-        seeds = [int(x) for x in rng.integers(0, 2**31, size=episodes)]
-        played = self.evaluator.evaluate(s.best_weights[None, :], seeds)
+        seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
+        candidates = [s.best_weights]
+        if budget.confirm_mean and s.optimizer.kind != "rwg":  # rwg's "mean" is its best guess
+            candidates.append(s.space.to_tree(self.tree, s.optimizer.mean[None, :])[0])
+        played = self.evaluator.evaluate(np.stack(candidates), seeds)
         s.env_steps += played.steps
-        score = float(played.raw_returns.mean())
-        self.progress.note(f"best {s.best:.1f} scored {score:.1f} on {episodes} fresh episodes")
-        if score < self.config.budget.target:
+        scores = played.raw_returns.mean(axis=1)
+        pick = int(np.argmax(scores))  # the best sample on a tie
+        score = float(scores[pick])
+        means = f", the optimiser's mean {scores[1]:.1f}," if len(scores) > 1 else ""
+        self.progress.note(f"best {s.best:.1f} scored {scores[0]:.1f}{means} on {len(seeds)} fresh episodes")
+        s.best_weights = candidates[pick]
+        if score < budget.target:
             s.best = score
+            self.tree.set_weights(s.best_weights)  # the tree holds the best's weights
         else:
             s.overall_best = -math.inf  # the confirmed policy is the one to keep
             self._save_best(s.best_weights, score, seeds)

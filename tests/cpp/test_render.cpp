@@ -86,17 +86,24 @@ TEST(Rules, NestedSplitsIndentFourSpacesPerLevel) {
             "    return [3]\n");
 }
 
-TEST(Dot, ThreeNodeTree) {
+TEST(Dot, ThreeNodeTreeLabelsEachNodeWithItsShareOfTheSteps) {
   Tree tree = three_node_tree();
-  tree.activate(Eigen::Vector4d(1, 0, 0, 0));
+  for (int step = 0; step < 3; ++step) tree.activate(Eigen::Vector4d(1, 0, 0, 0));
+  tree.activate(Eigen::Vector4d(0, 0, 0, 1));
   EXPECT_EQ(to_dot(tree),
             "digraph tree {\n"
-            "  n0 [shape=ellipse, label=\"0.31*x0 - 1.2*x3 + 0.1 >= 0\\n(1 activations)\"];\n"
-            "  n1 [shape=box, label=\"[1, -0.5]\\n(1 activations)\"];\n"
-            "  n2 [shape=box, label=\"[2*x1 + 0.5, -3]\\n(0 activations)\"];\n"
+            "  n0 [shape=ellipse, label=\"0.31*x0 - 1.2*x3 + 0.1 >= 0\\n100 % of steps (4)\"];\n"
+            "  n1 [shape=box, label=\"[1, -0.5]\\n75 % of steps (3)\"];\n"
+            "  n2 [shape=box, label=\"[2*x1 + 0.5, -3]\\n25 % of steps (1)\"];\n"
             "  n0 -> n1 [label=\"yes\"];\n"
             "  n0 -> n2 [label=\"no\"];\n"
             "}\n");
+}
+
+TEST(Dot, AnUnprofiledTreeHasNoShares) {
+  const std::string text = to_dot(three_node_tree());
+  EXPECT_EQ(text.find("% of steps"), std::string::npos) << text;
+  EXPECT_NE(text.find("label=\"[1, -0.5]\"]"), std::string::npos) << text;
 }
 
 TEST(Dot, OneLinePerNodeAndLabelledEdges) {

@@ -16,9 +16,9 @@ def test_throughput_prints_every_ratio_for_every_case():
          "--popsize", "3", "--episodes", "1", "--repeats", "1", "--min-seconds", "0.01", "--cma-generations", "2"],
         capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
-    assert re.search(r"\|\s+b/a\s+c/a\s+e/a\s+c/e\s+d/a\s+a2/a\s+c/a2\n", result.stdout), result.stdout
+    assert re.search(r"\|\s+b/a\s+c/a\s+d/a\s+a2/a\s+c/a2\n", result.stdout), result.stdout
     for case in cases:
-        row = re.search(rf"^{re.escape(case)}\s+3x1\s+\d+ \|((?:\s+\d+){{7}}) \|((?:\s+[\d.]+){{7}})$", result.stdout,
+        row = re.search(rf"^{re.escape(case)}\s+3x1\s+\d+ \|((?:\s+\d+){{6}}) \|((?:\s+[\d.]+){{5}})$", result.stdout,
                         re.M)
         assert row, f"no throughput row for {case}:\n{result.stdout}"
         assert all(float(x) > 0 for x in row.group(1).split() + row.group(2).split())

@@ -39,7 +39,7 @@ def test_eval_reports_mean_std_and_share(trained):
 def test_plot_writes_the_figures(trained):
     result = run("plot", str(trained))
     assert result.returncode == 0, result.stderr
-    for name in ("score.png", "population_means.png", "tree_size.png"):
+    for name in ("score.png", "population_means.png", "tree_size.png", "tree.png"):
         path = trained / "plots" / name
         assert path.stat().st_size > 5000 and path.read_bytes()[:4] == b"\x89PNG"
 
@@ -49,7 +49,34 @@ def test_show_prints_rules_and_dot(trained):
     assert rules.returncode == 0 and "CartPole-v1" in rules.stdout
     assert "if " in rules.stdout and "pole_angle" in rules.stdout and "logistic(" in rules.stdout
     dot = run("show", str(trained / "policies/best.json"), "--dot")
-    assert dot.stdout.startswith("digraph tree {")
+    assert dot.stdout.startswith("digraph tree {") and "pole_angle" in dot.stdout
+    assert "% of steps" in dot.stdout  # the saved best carries its activation profile
+
+
+def test_show_counts_the_nonzero_weights_and_input_terms(trained):
+    import numpy as np
+
+    import treevo
+
+    tree = treevo.Policy.load(trained / "policies/best.json").tree
+    w = tree.get_weights()
+    header = run("show", str(trained / "policies/best.json")).stdout.splitlines()[0]
+    assert (f"{tree.num_weights} weights ({np.count_nonzero(w)} nonzero, "
+            f"{np.count_nonzero(w[tree.input_terms()])} input terms)") in header
+
+
+def test_show_png_draws_the_tree(trained, tmp_path):
+    out = tmp_path / "tree.png"
+    result = run("show", str(trained / "policies/best.json"), "--png", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_size > 1000
+
+
+def test_show_png_without_graphviz_says_what_to_install(trained, tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("PATH", str(tmp_path))  # no dot here
+    assert main(["show", str(trained / "policies/best.json"), "--png", str(tmp_path / "t.png")]) == 2
+    assert "needs Graphviz's `dot` on PATH (Debian: apt-get install graphviz)" in capsys.readouterr().err
+    assert not (tmp_path / "t.png").exists()
 
 
 def test_gif(trained, tmp_path):

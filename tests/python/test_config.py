@@ -56,7 +56,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
                       "normalize_observations": False, "x0_range": [-1.0, 1.0]},
         "growth": {"strategy": "random", "cma": "warm", "sigma_floor": 0.0, "stagnation_factor": 2.0,
                    "max_nodes": 15},
-        "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0, "confirm_episodes": 10},
+        "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
+                   "confirm_episodes": 10, "confirm_mean": True},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
     }
     assert type(config.budget.seconds) is float and type(config.optimizer.popsize) is int
@@ -122,7 +123,7 @@ def test_bipedal_walker_config():
     assert config.name == "bipedal_walker"
     assert config.env == EnvConfig(id="BipedalWalker-v3", max_steps=1600, episodes=1, shaping="clip")
     assert (config.tree.leaf, config.tree.box_leaves) == ("linear", "centred")
-    assert (config.optimizer.kind, config.optimizer.popsize, config.optimizer.normalize_observations) == ("ars", 32, True)
+    assert (config.optimizer.kind, config.optimizer.popsize, config.optimizer.normalize_observations) == ("ars", 16, True)
     assert config.budget.target == 300.0 and config.budget.seconds == 900.0
 
 

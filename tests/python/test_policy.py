@@ -203,8 +203,8 @@ def test_deep_python_data_is_refused_without_a_stack_overflow():
 import treevo
 node = 0
 for _ in range(100_000):
-    node = {{"left": node}}
-for read in (treevo.Tree.from_dict, lambda d: treevo.Policy.from_dict({{"format": "treevo-policy", "tree": d}})):
+    node = {"left": node}
+for read in (treevo.Tree.from_dict, lambda d: treevo.Policy.from_dict({"format": "treevo-policy", "tree": d})):
     try:
         read(node)
     except ValueError as e:

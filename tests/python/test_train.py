@@ -117,6 +117,29 @@ def test_target_stops_the_run_after_confirmation(tmp_path):
     assert read_metrics(tmp_path)[-1]["best"] >= 150.0
 
 
+@pytest.mark.parametrize("confirm_mean", [True, False])
+def test_confirmation_keeps_the_better_of_the_best_sample_and_the_optimisers_mean(tmp_path, confirm_mean):
+    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.confirm_episodes=4",
+                                 f"budget.confirm_mean={str(confirm_mean).lower()}"])
+    trainer = Trainer(run, tmp_path)
+    confirmations = []
+    original = trainer.evaluator.evaluate
+    def recorded(population, seeds):
+        episodes = original(population, seeds)
+        if len(seeds) == 4:  # a confirmation (a generation plays env.episodes = 3)
+            confirmations.append((population.copy(), episodes.raw_returns.mean(axis=1)))
+        return episodes
+    trainer.evaluator.evaluate = recorded
+    trainer.run_loop()
+    confirmed = [r["confirmed"] for r in read_metrics(tmp_path) if "confirmed" in r]
+    assert confirmations and len(confirmed) == len(confirmations)
+    for (population, scores), score in zip(confirmations, confirmed):
+        assert len(population) == (2 if confirm_mean else 1) and score == scores.max()
+    population, scores = confirmations[-1]
+    saved = treevo.Policy.load(tmp_path / "policies" / "best.json").tree.get_weights()
+    np.testing.assert_array_equal(saved, population[int(np.argmax(scores))])  # the winner is the policy kept
+
+
 def test_rwg_runs_and_grows(tmp_path):
     train(config("optimizer.kind=rwg"), tmp_path)
     assert any(r["grew"] for r in read_metrics(tmp_path))

@@ -86,6 +86,10 @@ class Tree {
   // output y: the leaves must be linear or constant (a perceptron's logistic
   // does not commute with it), else std::invalid_argument.
   void fold_leaf_outputs(std::span<double> weights, double scale, double offset) const;
+  // One flag per flat weight: true where it multiplies an input (an entry of
+  // a linear or perceptron function's W), false for biases and constants.
+  // The terms a sparse policy can drop (treevo simplify).
+  std::vector<bool> input_terms() const;
 
   // Algorithm 3: walk from the root choosing a side at random (left when the
   // draw is >= 0.5) to a leaf; returns its pre-order index.

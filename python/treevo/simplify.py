@@ -1,0 +1,144 @@
+"""`treevo simplify`: a policy with fewer terms, scoring within a tolerance of the original.
+
+A term is a weight that multiplies an input (``Tree.input_terms``); a term set to
+0 is gone from the rules `treevo show` prints. Removal is greedy, the cheapest
+first: each round plays the policy with each remaining term removed (one
+population, all in parallel), then removes the cheapest 1, 2, 4, ... at once,
+as many as keep the score at or above ``original - tolerance``. It stops when
+even the cheapest single removal would fall below that floor. The score is the
+mean raw return on ``episodes`` seeds drawn below 2^31 (the training range, so
+never a held-out seed). An optional CMA-ES re-fit then tunes the weights that
+are left (zeros stay zero) and is kept only if it scores higher.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .evaluation import Evaluator, make_evaluator
+from .policy import Policy
+from .runner import EpisodeSettings
+
+_SEED_STREAM = 3  # default_rng([seed, 3, 0]): apart from a run's generations ([seed, g]) and confirmations ([seed, 2, n])
+
+
+def simplify_seeds(seed: int, episodes: int) -> list[int]:
+    """The episode seeds a simplification scores on: below 2^31, like training's, never held-out."""
+    return [int(x) for x in np.random.default_rng([seed, _SEED_STREAM, 0]).integers(0, 2**31, size=episodes)]
+
+
+@dataclass
+class Simplified:
+    policy: Policy
+    original: float  # score of the given policy on the seeds
+    score: float  # score of the simplified one, >= original - tolerance
+    terms_before: int  # nonzero input terms
+    terms_after: int
+    nonzero_before: int  # nonzero weights of every kind
+    nonzero_after: int
+
+    def text(self) -> str:
+        return (f"terms {self.terms_before} -> {self.terms_after}, nonzero weights {self.nonzero_before} -> "
+                f"{self.nonzero_after}; score {self.original:.2f} -> {self.score:.2f}")
+
+
+class _Scorer:
+    """Mean raw return of weight vectors (rows) on fixed seeds."""
+
+    def __init__(self, evaluator: Evaluator, seeds: list[int]) -> None:
+        self.evaluator, self.seeds, self.episodes = evaluator, seeds, 0
+
+    def __call__(self, rows: np.ndarray) -> np.ndarray:
+        played = self.evaluator.evaluate(np.atleast_2d(rows), self.seeds)
+        self.episodes += played.returns.size
+        return played.raw_returns.mean(axis=1)
+
+
+def _without(weights: np.ndarray, drops: list[np.ndarray]) -> np.ndarray:
+    """One row per index set: `weights` with those entries zeroed."""
+    rows = np.repeat(weights[None, :], len(drops), axis=0)
+    for row, drop in zip(rows, drops):
+        row[drop] = 0.0
+    return rows
+
+
+def remove_terms(weights: np.ndarray, terms: np.ndarray, floor: float, score: Callable[[np.ndarray], np.ndarray],
+                 note: Callable[[str], None] = lambda _: None) -> tuple[np.ndarray, float]:
+    """Greedy removal (see the module docstring); the weights left and their score."""
+    w = weights.copy()
+    current = float(score(w)[0])
+    while True:
+        live = np.flatnonzero(terms & (w != 0.0))
+        if live.size == 0:
+            return w, current
+        single = score(_without(w, [np.array([i]) for i in live]))
+        order = live[np.argsort(-single, kind="stable")]  # cheapest removal first
+        if single.max() < floor:
+            return w, current
+        sizes = [k for k in (2 ** j for j in range(1, 32)) if k <= order.size]
+        batch = score(_without(w, [order[:k] for k in sizes])) if sizes else np.empty(0)
+        passing = [k for k, s in zip(sizes, batch) if s >= floor]
+        k = max(passing, default=1)
+        w[order[:k]] = 0.0
+        current = float(single.max()) if k == 1 else float(batch[sizes.index(k)])
+        note(f"removed {k} term{'s' * (k > 1)}: {live.size - k} left, score {current:.2f} (floor {floor:.2f})")
+
+
+def refit(weights: np.ndarray, current: float, generations: int, seed: int,
+          score: Callable[[np.ndarray], np.ndarray], note: Callable[[str], None] = lambda _: None
+          ) -> tuple[np.ndarray, float]:
+    """CMA-ES on the nonzero weights from `weights`; the better of the re-fit and `weights`."""
+    import cma
+
+    free = np.flatnonzero(weights != 0.0)
+    if generations == 0 or free.size < 2:  # pycma needs two dimensions
+        return weights, current
+    sigma0 = 0.1 * float(np.abs(weights[free]).mean())
+    es = cma.CMAEvolutionStrategy(weights[free], sigma0, {"seed": seed + 1, "verbose": -9})
+    best_w, best = weights, current
+    for g in range(generations):
+        points = np.asarray(es.ask())
+        rows = np.zeros((len(points), weights.size))
+        rows[:, free] = points
+        scores = score(rows)
+        es.tell(list(points), list(-scores))
+        top = int(np.argmax(scores))
+        if scores[top] > best:
+            best_w, best = rows[top].copy(), float(scores[top])
+        note(f"re-fit generation {g + 1}/{generations}: best {best:.2f}")
+    return best_w, best
+
+
+def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
+             refit_generations: int = 0, workers: int = 0, note: Callable[[str], None] = lambda _: None
+             ) -> Simplified:
+    env_id = env_id or policy.env_id
+    if not env_id:
+        raise ValueError("the policy names no environment; pass --env")
+    if episodes < 1:
+        raise ValueError(f"--episodes: expected at least 1, got {episodes}")
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+    if refit_generations < 0:
+        raise ValueError(f"--refit: expected generations >= 0, got {refit_generations}")
+    tree = policy.tree
+    evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9), workers)
+    try:
+        evaluator.set_tree(tree)
+        score = _Scorer(evaluator, simplify_seeds(seed, episodes))
+        weights, terms = tree.get_weights(), tree.input_terms()
+        original = float(score(weights)[0])
+        floor = original - tolerance
+        w, current = remove_terms(weights, terms, floor, score, note)
+        w, current = refit(w, current, refit_generations, seed, score, note)
+    finally:
+        evaluator.close()
+    simplified = Policy.from_dict(policy.to_dict())
+    simplified.tree.set_weights(w)
+    simplified.tree.reset_activation_counts()
+    return Simplified(simplified, original, current, int(np.count_nonzero(terms & (weights != 0))),
+                      int(np.count_nonzero(terms & (w != 0))), int(np.count_nonzero(weights)),
+                      int(np.count_nonzero(w)))

@@ -1,0 +1,94 @@
+"""treevo simplify and the input terms it removes."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import treevo
+from treevo.cli import main
+from treevo.simplify import simplify, simplify_seeds
+
+ENV = "treevo/CartPole-v1"  # native: a simplification's many episodes take milliseconds
+
+
+@settings(max_examples=40, deadline=None)
+@given(inputs=st.integers(1, 5), outputs=st.integers(1, 3), leaf=st.sampled_from(["constant", "linear", "perceptron"]),
+       growths=st.integers(0, 3), seed=st.integers(0, 2**32 - 1))
+def test_input_terms_are_exactly_the_weights_that_multiply_an_input(inputs, outputs, leaf, growths, seed):
+    tree = treevo.Tree(inputs, outputs, leaf=leaf, seed=seed)
+    for g in range(growths):
+        tree.add_node(seed + g)
+    rng = np.random.default_rng(seed)
+    tree.set_weights(rng.normal(size=tree.num_weights))
+    terms = tree.input_terms()
+    assert terms.dtype == bool and terms.shape == (tree.num_weights,)
+    xs = rng.normal(size=(6, inputs))
+    # Without its terms a tree ignores its input ...
+    no_terms = tree.copy()
+    no_terms.set_weights(np.where(terms, 0.0, tree.get_weights()))
+    outputs_ = [no_terms.activate(x) for x in xs]
+    assert all(np.array_equal(o, outputs_[0]) for o in outputs_)
+    # ... and at x = 0 its terms change nothing, while every other weight reaches the output somewhere.
+    changed = tree.copy()
+    changed.set_weights(np.where(terms, rng.normal(size=tree.num_weights), tree.get_weights()))
+    zero = np.zeros(inputs)
+    assert np.array_equal(changed.activate(zero), tree.activate(zero))
+
+
+def balancing_policy(noise_terms: float) -> treevo.Policy:
+    """Push toward the pole's fall (angle and angular velocity), plus small terms that do little."""
+    tree = treevo.Tree(4, 2, leaf="linear", seed=0)
+    z = np.array([noise_terms, noise_terms, 10.0, 2.0])
+    tree.set_weights(np.concatenate([-z, z, [0.0, 0.0]]))  # W (2 x 4) row-major, then b
+    return treevo.Policy(tree, gym.spaces.Discrete(2), env_id=ENV)
+
+
+def score(policy: treevo.Policy, episodes: int, seed: int = 0) -> float:
+    ev = treevo.evaluation.make_evaluator("serial", treevo.runner.EpisodeSettings(ENV, 10**9))
+    ev.set_tree(policy.tree)
+    return float(ev.evaluate(policy.tree.get_weights()[None, :], simplify_seeds(seed, episodes)).raw_returns.mean())
+
+
+@pytest.mark.parametrize("tolerance", [0.0, 50.0])
+def test_simplify_removes_terms_and_never_scores_below_the_tolerance(tolerance):
+    policy = balancing_policy(0.01)
+    result = simplify(policy, None, episodes=5, tolerance=tolerance)
+    assert result.original == pytest.approx(score(policy, 5))
+    assert result.terms_after < result.terms_before == 8
+    assert result.nonzero_after <= result.nonzero_before
+    # What is written scores what simplify says, on its seeds, within the tolerance.
+    assert score(result.policy, 5) == result.score >= result.original - tolerance
+    w = result.policy.tree.get_weights()
+    assert set(np.flatnonzero(w)) <= set(np.flatnonzero(policy.tree.get_weights()))  # only removals
+
+
+def test_a_policy_whose_every_term_matters_is_left_as_it_is():
+    tree = treevo.Tree(4, 2, leaf="constant", seed=0)  # no input terms at all
+    tree.set_weights([0.2, 0.7])
+    policy = treevo.Policy(tree, gym.spaces.Discrete(2), env_id=ENV)
+    result = simplify(policy, None, episodes=2, tolerance=0.0)
+    assert result.terms_before == result.terms_after == 0
+    np.testing.assert_array_equal(result.policy.tree.get_weights(), tree.get_weights())
+
+
+def test_refit_is_kept_only_when_it_scores_higher():
+    result = simplify(balancing_policy(0.01), None, episodes=3, tolerance=400.0, refit_generations=3)
+    plain = simplify(balancing_policy(0.01), None, episodes=3, tolerance=400.0)
+    assert result.score >= plain.score
+    assert result.terms_after == plain.terms_after  # the same removals; zeros stay zero
+
+
+def test_cli_simplify_writes_a_smaller_policy_and_refuses_to_overwrite(tmp_path, capsys):
+    source = tmp_path / "p.json"
+    balancing_policy(0.01).save(source)
+    assert main(["simplify", str(source), "--episodes", "3", "--tolerance", "5", "--quiet"]) == 0
+    out = tmp_path / "p-simplified.json"
+    assert "terms 8 ->" in capsys.readouterr().out
+    small = treevo.Policy.load(out)
+    assert np.count_nonzero(small.tree.get_weights()) < 8
+    assert main(["simplify", str(source), "--episodes", "3", "--quiet"]) == 2
+    assert "exists; pass --overwrite" in capsys.readouterr().err
+    assert main(["simplify", str(source), "--tolerance", "-1", "--overwrite", "--quiet"]) == 2
+    assert "--tolerance: expected a finite number >= 0, got -1.0" in capsys.readouterr().err
