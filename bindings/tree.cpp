@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -77,8 +78,9 @@ py::array_t<double> fold_rows(const WeightRows& weights, Fold&& fold) {
 
 void init_tree(py::module_& m) {
   py::class_<Tree, std::shared_ptr<Tree>> cls(m, "Tree", R"doc(
-A full binary tree policy: linear splits at internal nodes (go left when the
-value is >= 0), leaf functions that produce the output.
+A full binary tree policy: splits at internal nodes (linear: go left when
+W x + b >= 0; axis: when x[feature] >= threshold), leaf functions that produce
+the output.
 
 Tree(inputs, outputs, leaf="perceptron", split="linear", seed=None) is a single
 leaf whose weights are drawn uniformly in [-1, 1] from `seed` (from the
@@ -91,6 +93,11 @@ operating system when None).
           }),
           "inputs"_a, "outputs"_a, "leaf"_a = "perceptron", "split"_a = "linear", "seed"_a = py::none());
 
+  cls.def_property(
+      "split", [](const Tree& t) { return std::string(to_string(t.split_kind())); },
+      [](Tree& t, const std::string& split) { t.set_split_kind(parse_function_kind(split)); },
+      "The split kind growth creates: \"linear\" or \"axis\" (a tree read from a dict keeps its root's, "
+      "else \"linear\").");
   cls.def_property_readonly("inputs", &Tree::inputs, "Length of an observation.");
   cls.def_property_readonly("outputs", &Tree::outputs, "Length of a leaf output.");
   cls.def_property_readonly("num_nodes", &Tree::num_nodes);
@@ -168,16 +175,31 @@ scale * y + offset where it output y (linear and constant leaves only).
 Returns new arrays.
 )doc");
   cls.def(
+      "weight_roles",
+      [](const Tree& t) {
+        const auto roles = t.weight_roles();
+        py::array_t<std::int8_t> out(static_cast<py::ssize_t>(roles.size()));
+        std::transform(roles.begin(), roles.end(), out.mutable_data(),
+                       [](Tree::WeightRole role) { return static_cast<std::int8_t>(role); });
+        return out;
+      },
+      R"doc(
+One int8 per flat weight (get_weights' order): 0 where it multiplies an input
+(an entry of a linear or perceptron W), 1 for such a function's bias, 2 for a
+constant leaf's output.
+)doc");
+  cls.def(
       "input_terms",
       [](const Tree& t) {
-        const std::vector<bool> terms = t.input_terms();
-        py::array_t<bool> out(static_cast<py::ssize_t>(terms.size()));
-        std::copy(terms.begin(), terms.end(), out.mutable_data());
+        const auto roles = t.weight_roles();
+        py::array_t<bool> out(static_cast<py::ssize_t>(roles.size()));
+        std::transform(roles.begin(), roles.end(), out.mutable_data(),
+                       [](Tree::WeightRole role) { return role == Tree::WeightRole::input_term; });
         return out;
       },
       R"doc(
 One bool per flat weight (get_weights' order): True where it multiplies an
-input (an entry of a linear or perceptron W), False for biases and constants.
+input (weight_roles() == 0).
 )doc");
   cls.def(
       "activation_counts",
@@ -208,8 +230,13 @@ input (an entry of a linear or perceptron W), False for biases and constants.
   cls.def("copy", [](const Tree& t) { return std::make_shared<Tree>(t); }, "A deep copy.");
   cls.def("__copy__", [](const Tree& t) { return std::make_shared<Tree>(t); });
   cls.def("__deepcopy__", [](const Tree& t, py::dict) { return std::make_shared<Tree>(t); }, "memo"_a);
-  cls.def(py::pickle([](const Tree& t) { return t.to_spec(); },
-                     [](const Value& spec) { return std::make_shared<Tree>(Tree::from_spec(spec)); }));
+  // The split kind travels with the nodes: a single leaf's spec cannot say it.
+  cls.def(py::pickle([](const Tree& t) { return py::make_tuple(t.to_spec(), std::string(to_string(t.split_kind()))); },
+                     [](const py::tuple& state) {
+                       auto tree = std::make_shared<Tree>(Tree::from_spec(state[0].cast<Value>()));
+                       tree->set_split_kind(parse_function_kind(state[1].cast<std::string>()));
+                       return tree;
+                     }));
   cls.def("__repr__", [](const Tree& t) {
     return "Tree(inputs=" + std::to_string(t.inputs()) + ", outputs=" + std::to_string(t.outputs()) +
            ", nodes=" + std::to_string(t.num_nodes()) + ", weights=" + std::to_string(t.num_weights()) + ")";

@@ -25,6 +25,7 @@ std::string_view to_string(FunctionKind kind) {
     case FunctionKind::constant: return "constant";
     case FunctionKind::linear: return "linear";
     case FunctionKind::perceptron: return "perceptron";
+    case FunctionKind::axis: return "axis";
   }
   return "?";
 }
@@ -33,12 +34,14 @@ FunctionKind parse_function_kind(std::string_view name) {
   if (name == "constant") return FunctionKind::constant;
   if (name == "linear") return FunctionKind::linear;
   if (name == "perceptron") return FunctionKind::perceptron;
+  if (name == "axis") return FunctionKind::axis;
   throw std::invalid_argument("unknown function kind \"" + excerpt(name) +
-                              "\": expected \"constant\", \"linear\" or \"perceptron\"");
+                              "\": expected \"constant\", \"linear\", \"perceptron\" or \"axis\"");
 }
 
 std::int64_t weight_count(FunctionKind kind, std::int64_t inputs, std::int64_t outputs) {
   // Callers bound inputs and outputs first (shape_problem), so this cannot overflow.
+  if (kind == FunctionKind::axis) return outputs;  // a threshold per output; shape_problem allows one
   return kind == FunctionKind::constant ? outputs : outputs * (inputs + 1);
 }
 
@@ -50,6 +53,8 @@ std::string shape_problem(FunctionKind kind, std::int64_t inputs, std::int64_t o
   };
   if (auto problem = range("inputs", inputs, kMaxInputs); !problem.empty()) return problem;
   if (auto problem = range("outputs", outputs, kMaxOutputs); !problem.empty()) return problem;
+  if (kind == FunctionKind::axis && outputs != 1)
+    return "outputs: expected 1 (an axis split has one threshold), got " + std::to_string(outputs);
   const std::int64_t count = weight_count(kind, inputs, outputs);
   if (count > kMaxFunctionWeights)
     return "weights: expected at most " + std::to_string(kMaxFunctionWeights) + " weights in a node, got " +
@@ -71,6 +76,16 @@ void Function::set_weights(std::span<const double> weights) {
                                 std::to_string(weights_.size()) + " weights, got " + std::to_string(weights.size()));
   require_finite(weights, "weights");
   std::copy(weights.begin(), weights.end(), weights_.begin());
+}
+
+void Function::set_feature(int feature) {
+  if (kind_ != FunctionKind::axis)
+    throw std::invalid_argument("only an axis split tests a feature, this is a " + std::string(to_string(kind_)) +
+                                " function");
+  if (feature < 0 || feature >= inputs_)
+    throw std::invalid_argument("feature: expected an input index from 0 to " + std::to_string(inputs_ - 1) +
+                                ", got " + std::to_string(feature));
+  feature_ = feature;
 }
 
 void Function::randomize(Rng& rng, double low, double high) {
@@ -99,7 +114,9 @@ std::span<double> Function::put_weights(std::span<double> flat) const {
 void Function::evaluate(const double* x, double* out) {
   ++activations_;
   Eigen::Map<Eigen::VectorXd> y(out, outputs_);
-  if (kind_ == FunctionKind::constant) {
+  if (kind_ == FunctionKind::axis) {
+    out[0] = x[feature_] - weights_[0];
+  } else if (kind_ == FunctionKind::constant) {
     y = Eigen::Map<const Eigen::VectorXd>(weights_.data(), outputs_);
   } else {
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -116,7 +133,9 @@ void Function::evaluate(const double* x, double* out) {
 
 double Function::first_output(const double* x) const {
   double value;
-  if (kind_ == FunctionKind::constant) {
+  if (kind_ == FunctionKind::axis) {
+    value = x[feature_] - weights_[0];
+  } else if (kind_ == FunctionKind::constant) {
     value = weights_[0];
   } else {
     value = Eigen::Map<const Eigen::VectorXd>(weights_.data(), inputs_).dot(Eigen::Map<const Eigen::VectorXd>(x, inputs_)) +

@@ -19,7 +19,7 @@ Policy::Policy(std::shared_ptr<Tree> tree, ActionSpace space, std::optional<std:
 
 Value Policy::to_spec() const {
   return Value(Value::Object{{"format", kPolicyFormat},
-                             {"version", kPolicyVersion},
+                             {"version", tree_->has_axis_splits() ? kPolicyVersion : kPolicyVersionWithoutAxis},
                              {"observation_dim", tree_->inputs()},
                              {"action_space", space_.to_spec()},
                              {"env_id", env_id_ ? Value(*env_id_) : Value()},
@@ -32,9 +32,9 @@ Policy Policy::from_spec(const Value& spec) {
   if (format != kPolicyFormat)
     throw SpecError("format", std::string("expected \"") + kPolicyFormat + "\", got \"" + excerpt(format) + "\"");
   const auto version = in.integer("version", 0, 1 << 20);
-  if (version != kPolicyVersion)
-    throw SpecError("version", "this treevo reads version " + std::to_string(kPolicyVersion) + ", got " +
-                                   std::to_string(version));
+  if (version < kPolicyVersionWithoutAxis || version > kPolicyVersion)
+    throw SpecError("version", "this treevo reads versions " + std::to_string(kPolicyVersionWithoutAxis) + " to " +
+                                   std::to_string(kPolicyVersion) + ", got " + std::to_string(version));
   const auto observation_dim = in.integer("observation_dim", 1, kMaxInputs);
   ActionSpace space = ActionSpace::from_spec(in.required("action_space"), "action_space");
   std::optional<std::string> env_id;
@@ -44,6 +44,9 @@ Policy Policy::from_spec(const Value& spec) {
   }
   auto tree = std::make_shared<Tree>(Tree::from_spec(in.required("tree"), "tree"));
   in.reject_unknown();
+  if (version < kPolicyVersion && tree->has_axis_splits())
+    throw SpecError("version", "axis splits need version " + std::to_string(kPolicyVersion) + ", got " +
+                                   std::to_string(version));
   if (tree->inputs() != observation_dim)
     throw SpecError("tree.inputs", "the tree takes " + std::to_string(tree->inputs()) +
                                        " inputs, observation_dim says " + std::to_string(observation_dim));

@@ -71,9 +71,11 @@ std::string leaf_expression(const Function& fn, const RenderOptions& options, co
   return out;
 }
 
-std::string split_expression(const Function& fn, const RenderOptions& options) {
+// "x3 >= 0.5" for an axis split, "0.31*x0 - 1.2*x3 + 0.1 >= 0" for a linear one.
+std::string split_condition(const Function& fn, const RenderOptions& options) {
   const auto w = fn.weights();
-  return affine(w.data(), w[fn.inputs()], fn.inputs(), options);
+  if (fn.kind() == FunctionKind::axis) return input_name(options, fn.feature()) + " >= " + number(w[0], options.precision);
+  return affine(w.data(), w[fn.inputs()], fn.inputs(), options) + " >= 0";
 }
 
 void rules(const Node& node, int indent, const RenderOptions& options, std::ostringstream& out) {
@@ -82,7 +84,7 @@ void rules(const Node& node, int indent, const RenderOptions& options, std::ostr
     out << pad << "return " << leaf_expression(node.fn, options, pad, true) << '\n';
     return;
   }
-  out << pad << "if " << split_expression(node.fn, options) << " >= 0:\n";
+  out << pad << "if " << split_condition(node.fn, options) << ":\n";
   rules(*node.left, indent + 1, options, out);
   out << pad << "else:\n";
   rules(*node.right, indent + 1, options, out);
@@ -108,8 +110,7 @@ int dot(const Node& node, std::uint64_t steps, int& next_id, const RenderOptions
     out << "  n" << id << " [shape=box, label=\"" << escape(leaf_expression(node.fn, options)) << count << "\"];\n";
     return id;
   }
-  out << "  n" << id << " [shape=ellipse, label=\"" << escape(split_expression(node.fn, options)) << " >= 0"
-      << count << "\"];\n";
+  out << "  n" << id << " [shape=ellipse, label=\"" << escape(split_condition(node.fn, options)) << count << "\"];\n";
   const int left = dot(*node.left, steps, next_id, options, out);
   const int right = dot(*node.right, steps, next_id, options, out);
   out << "  n" << id << " -> n" << left << " [label=\"yes\"];\n";

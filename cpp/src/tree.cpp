@@ -110,7 +110,7 @@ std::unique_ptr<Node> node_from_spec(const Value& spec, const std::string& path,
     throw SpecError(path, "the tree is deeper than " + std::to_string(kMaxTreeDepth) + " levels");
   ObjectReader in(spec, path);
   const FunctionKind kind =
-      parse_function_kind(in.string_choice("function", {"constant", "linear", "perceptron"}));
+      parse_function_kind(in.string_choice("function", {"constant", "linear", "perceptron", "axis"}));
   const auto inputs = static_cast<int>(in.integer("inputs", 1, kMaxInputs));
   const auto outputs = static_cast<int>(in.integer("outputs", 1, kMaxOutputs));
   if (shape.inputs < 0) shape.inputs = inputs;
@@ -127,6 +127,10 @@ std::unique_ptr<Node> node_from_spec(const Value& spec, const std::string& path,
                                                     " weights in a tree, got " + std::to_string(shape.weights) +
                                                     " up to this node");
   Function fn(kind, inputs, outputs);
+  if (kind == FunctionKind::axis) {
+    const auto feature = in.integer("feature", 0, inputs - 1);
+    fn.set_feature(static_cast<int>(feature));
+  }
   fn.set_weights(in.numbers("weights", fn.num_weights()));
   fn.set_learnable(in.boolean_or("learnable", true));
   fn.set_activations(static_cast<std::uint64_t>(
@@ -147,15 +151,18 @@ std::unique_ptr<Node> node_from_spec(const Value& spec, const std::string& path,
 
   auto node = std::make_unique<Node>(std::move(fn));
   if (has_left) {
-    if (kind != FunctionKind::linear)
-      throw SpecError(join_path(path, "function"),
-                      "an internal node splits on a linear function, got \"" + std::string(to_string(kind)) + "\"");
+    if (kind != FunctionKind::linear && kind != FunctionKind::axis)
+      throw SpecError(join_path(path, "function"), "an internal node splits on a linear or axis function, got \"" +
+                                                       std::string(to_string(kind)) + "\"");
     if (outputs != 1)
       throw SpecError(join_path(path, "outputs"),
                       "an internal node's split has 1 output, got " + std::to_string(outputs));
     node->left = node_from_spec(*spec.find("left"), join_path(path, "left"), shape, depth + 1);
     node->right = node_from_spec(*spec.find("right"), join_path(path, "right"), shape, depth + 1);
   } else {
+    if (kind == FunctionKind::axis)
+      throw SpecError(join_path(path, "function"), "an axis function only splits; a leaf is \"constant\", "
+                                                   "\"linear\" or \"perceptron\"");
     if (shape.outputs < 0) shape.outputs = outputs;
     if (outputs != shape.outputs)
       throw SpecError(join_path(path, "outputs"), "every leaf must have the same number of outputs (" +
@@ -169,10 +176,11 @@ Value node_to_spec(const Node& node) {
   const Function& fn = node.fn;
   Value::Object out{{"function", std::string(to_string(fn.kind()))},
                     {"inputs", fn.inputs()},
-                    {"outputs", fn.outputs()},
-                    {"weights", Value::numbers(fn.weights())},
-                    {"learnable", fn.learnable()},
-                    {"activations", fn.activations()}};
+                    {"outputs", fn.outputs()}};
+  if (fn.kind() == FunctionKind::axis) out.emplace_back("feature", fn.feature());
+  out.emplace_back("weights", Value::numbers(fn.weights()));
+  out.emplace_back("learnable", fn.learnable());
+  out.emplace_back("activations", fn.activations());
   if (fn.range()) out.emplace_back("range", Value::numbers(std::vector<double>{fn.range()->low, fn.range()->high}));
   if (!node.is_leaf()) {
     out.emplace_back("left", node_to_spec(*node.left));
@@ -194,11 +202,11 @@ GrowthStrategy parse_growth_strategy(std::string_view name) {
                               "\": expected \"random\" or \"most-activated\"");
 }
 
-Tree::Tree(int inputs, int outputs, FunctionKind leaf, FunctionKind split, std::uint64_t seed) : split_(split) {
-  if (split != FunctionKind::linear)
-    throw std::invalid_argument("split must be \"linear\", got \"" + std::string(to_string(split)) +
-                                "\": a split goes left when its value is >= 0, which a constant "
-                                "never changes and a perceptron (always > 0) always does");
+Tree::Tree(int inputs, int outputs, FunctionKind leaf, FunctionKind split, std::uint64_t seed) {
+  set_split_kind(split);
+  if (leaf == FunctionKind::axis)
+    throw std::invalid_argument("leaf must be \"constant\", \"linear\" or \"perceptron\", got \"axis\": "
+                                "an axis function only splits");
   Rng rng(seed);
   Function fn(leaf, inputs, outputs);
   fn.randomize(rng, kInitLow, kInitHigh);
@@ -214,6 +222,21 @@ Tree::Tree(std::unique_ptr<Node> root, FunctionKind split) : root_(std::move(roo
                                 " weights in a tree, got " + std::to_string(total));
   recount(root_.get());
   allocate_scratch();
+}
+
+void Tree::set_split_kind(FunctionKind split) {
+  if (split != FunctionKind::linear && split != FunctionKind::axis)
+    throw std::invalid_argument("split must be \"linear\" or \"axis\", got \"" + std::string(to_string(split)) +
+                                "\": a split goes left when its value is >= 0, which a constant "
+                                "never changes and a perceptron (always > 0) always does");
+  split_ = split;
+}
+
+bool Tree::has_axis_splits() const {
+  bool found = false;
+  preorder(static_cast<const Node*>(root_.get()),
+           [&](const Node* n) { found = found || (!n->is_leaf() && n->fn.kind() == FunctionKind::axis); });
+  return found;
 }
 
 Tree::Tree(const Tree& other) : root_(clone(*other.root_)), split_(other.split_) { allocate_scratch(); }
@@ -291,7 +314,15 @@ void Tree::fold_input_scaling(std::span<double> weights, std::span<const double>
   preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
     const Function& fn = node->fn;
     if (!fn.learnable()) return;
-    if (fn.kind() != FunctionKind::constant) {
+    if (fn.kind() == FunctionKind::axis) {
+      // z[f] - t with z = (x - shift) * scale is >= 0 where x[f] >= shift[f] + t / scale[f]. An
+      // input read as 0 (scale 0) makes the split constant: -t >= 0 always or never, which the
+      // largest finite threshold of either sign keeps for every finite observation.
+      const auto f = static_cast<std::size_t>(fn.feature());
+      double& t = weights[offset];
+      t = scale[f] > 0 ? shift[f] + t / scale[f]
+                       : (t <= 0 ? -std::numeric_limits<double>::max() : std::numeric_limits<double>::max());
+    } else if (fn.kind() != FunctionKind::constant) {
       // W (z) + b with z = (x - shift) * scale is (W * scale) x + (b - (W * scale) shift).
       double* w = weights.data() + offset;
       double* bias = w + static_cast<std::size_t>(fn.outputs()) * n;
@@ -328,16 +359,20 @@ void Tree::fold_leaf_outputs(std::span<double> weights, double scale, double off
   });
 }
 
-std::vector<bool> Tree::input_terms() const {
-  std::vector<bool> terms;
-  terms.reserve(static_cast<std::size_t>(num_weights()));
+std::vector<Tree::WeightRole> Tree::weight_roles() const {
+  std::vector<WeightRole> roles;
+  roles.reserve(static_cast<std::size_t>(num_weights()));
   preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
     const Function& fn = node->fn;
     if (!fn.learnable()) return;
-    const int matrix = fn.kind() == FunctionKind::constant ? 0 : fn.outputs() * fn.inputs();
-    for (int i = 0; i < fn.num_weights(); ++i) terms.push_back(i < matrix);
+    const int matrix =
+        fn.kind() == FunctionKind::constant || fn.kind() == FunctionKind::axis ? 0 : fn.outputs() * fn.inputs();
+    for (int i = 0; i < fn.num_weights(); ++i)
+      roles.push_back(fn.kind() == FunctionKind::constant ? WeightRole::constant
+                      : i < matrix                        ? WeightRole::input_term
+                                                          : WeightRole::bias);
   });
-  return terms;
+  return roles;
 }
 
 int Tree::pick_random_leaf(Rng& rng) const {
@@ -375,8 +410,9 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng) {
     throw std::invalid_argument("cannot grow at node " + std::to_string(leaf_index) + ": the tree would be " +
                                 std::to_string(leaf_depth + 1) + " levels deep, at most " +
                                 std::to_string(kMaxTreeDepth) + " are allowed");
+  const bool fresh_split = leaf->parent == nullptr || split_ == FunctionKind::axis;
   const std::int64_t grown = total_weights(*root_) + leaf->fn.num_weights() +
-                             (leaf->parent ? leaf->parent->fn.num_weights() : weight_count(split_, inputs(), 1));
+                             (fresh_split ? weight_count(split_, inputs(), 1) : leaf->parent->fn.num_weights());
   if (grown > kMaxTreeWeights)
     throw std::invalid_argument("cannot grow at node " + std::to_string(leaf_index) + ": the tree would have " +
                                 std::to_string(grown) + " weights, at most " + std::to_string(kMaxTreeWeights) +
@@ -392,8 +428,11 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng) {
 
   Node* old_parent = leaf->parent;
   std::unique_ptr<Node> parent;
-  if (old_parent == nullptr) {
+  if (fresh_split) {
+    // An axis split tests a feature drawn here, once: which one is structure, not a weight.
     Function split(split_, inputs(), 1);
+    if (split_ == FunctionKind::axis)
+      split.set_feature(std::min(inputs() - 1, static_cast<int>(rng.uniform01() * inputs())));
     split.randomize(rng, kInitLow, kInitHigh);
     split.set_activations(leaf->fn.activations());
     parent = std::make_unique<Node>(std::move(split));
@@ -437,7 +476,7 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng) {
   preorder(root_.get(), [&](const Node* n) {
     std::int64_t source = -1;
     if (n == copy) source = old_offset.at(leaf);
-    else if (n == inserted) source = old_parent ? old_offset.at(old_parent) : -1;
+    else if (n == inserted) source = fresh_split ? -1 : old_offset.at(old_parent);
     else source = old_offset.at(n);
     for (int k = 0; k < n->fn.num_learnable(); ++k) map.push_back(source < 0 ? -1 : source + k);
   });
@@ -466,7 +505,9 @@ Value Tree::to_spec() const { return node_to_spec(*root_); }
 Tree Tree::from_spec(const Value& spec, const std::string& path) {
   NodeShape shape{-1, -1};
   try {
-    return Tree(node_from_spec(spec, path, shape, 0), FunctionKind::linear);
+    std::unique_ptr<Node> root = node_from_spec(spec, path, shape, 0);
+    const FunctionKind split = root->is_leaf() ? FunctionKind::linear : root->fn.kind();
+    return Tree(std::move(root), split);
   } catch (const SpecError&) {
     throw;
   } catch (const std::invalid_argument& e) {

@@ -9,8 +9,9 @@ import typing
 __all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class Tree:
     """
-    A full binary tree policy: linear splits at internal nodes (go left when the
-    value is >= 0), leaf functions that produce the output.
+    A full binary tree policy: splits at internal nodes (linear: go left when
+    W x + b >= 0; axis: when x[feature] >= threshold), leaf functions that produce
+    the output.
     
     Tree(inputs, outputs, leaf="perceptron", split="linear", seed=None) is a single
     leaf whose weights are drawn uniformly in [-1, 1] from `seed` (from the
@@ -25,13 +26,13 @@ class Tree:
         ...
     def __deepcopy__(self, memo: dict) -> Tree:
         ...
-    def __getstate__(self) -> dict[str, typing.Any]:
+    def __getstate__(self) -> tuple[dict[str, typing.Any], str]:
         ...
     def __init__(self, inputs: typing.SupportsInt | typing.SupportsIndex, outputs: typing.SupportsInt | typing.SupportsIndex, leaf: str = 'perceptron', split: str = 'linear', seed: typing.SupportsInt | typing.SupportsIndex | None = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
-    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @typing.overload
     def activate(self, obs: numpy.ndarray) -> numpy.typing.NDArray[numpy.float64]:
@@ -91,7 +92,7 @@ class Tree:
     def input_terms(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         One bool per flat weight (get_weights' order): True where it multiplies an
-        input (an entry of a linear or perceptron W), False for biases and constants.
+        input (weight_roles() == 0).
         """
     def leaf_index(self, obs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
         """
@@ -119,6 +120,12 @@ class Tree:
         """
         Graphviz DOT text.
         """
+    def weight_roles(self) -> numpy.typing.NDArray[numpy.int8]:
+        """
+        One int8 per flat weight (get_weights' order): 0 where it multiplies an input
+        (an entry of a linear or perceptron W), 1 for such a function's bias, 2 for a
+        constant leaf's output.
+        """
     @property
     def depth(self) -> int:
         """
@@ -145,6 +152,14 @@ class Tree:
         """
         Length of a leaf output.
         """
+    @property
+    def split(self) -> str:
+        """
+        The split kind growth creates: "linear" or "axis" (a tree read from a dict keeps its root's, else "linear").
+        """
+    @split.setter
+    def split(self, arg1: str) -> None:
+        ...
 class ActionSpace:
     """
     How a leaf output becomes an action: the index of the largest output for a

@@ -172,7 +172,7 @@ def _simplify(args: argparse.Namespace) -> int:
         raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
-                      refit_generations=args.refit, workers=args.workers,
+                      refit_generations=args.refit, keep_biases=args.keep_biases, workers=args.workers,
                       note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
@@ -229,6 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tolerance", type=float, default=5.0, help="how far below the original score it may fall")
     p.add_argument("--refit", type=int, default=0, metavar="GENERATIONS",
                    help="CMA-ES generations re-fitting the weights left (0: none)")
+    p.add_argument("--keep-biases", action="store_true", help="remove only weights that multiply an input")
     p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     p.add_argument("--out", help="the simplified policy (default POLICY-simplified.json)")

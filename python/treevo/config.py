@@ -53,7 +53,7 @@ __all__ = [
 
 Shaping = Literal["none", "bipedal", "clip"]
 LeafKind = Literal["constant", "linear", "perceptron"]
-SplitKind = Literal["linear"]
+SplitKind = Literal["linear", "axis"]
 BoxLeaves = Literal["centred", "unit"]
 OptimizerKind = Literal["cma", "ars", "rwg"]
 GrowthStrategy = Literal["random", "most-activated", "none"]
@@ -281,7 +281,8 @@ class TreeConfig(_Section):
     leaf: str = _choice("perceptron", LeafKind)
     """leaf function: "constant", "linear" (W·x + b) or "perceptron" (logistic(W·x + b))"""
     split: str = _choice("linear", SplitKind)
-    """split function at internal nodes; only linear splits exist"""
+    """split that growth creates: "linear" (a hyperplane, W x + b >= 0) or "axis" (one feature
+    against a learned threshold, x[i] >= t; the feature drawn when the split is made)"""
     box_leaves: str = _choice("centred", BoxLeaves)
     """for box actions, where a linear or constant leaf's outputs land: "centred" (0 is the box's
     centre, [-1, 1] spans it) or "unit" ([0, 1] spans it, the thesis); perceptron leaves are unit"""

@@ -1,7 +1,9 @@
 """`treevo simplify`: a policy with fewer terms, scoring within a tolerance of the original.
 
-A term is a weight that multiplies an input (``Tree.input_terms``); a term set to
-0 is gone from the rules `treevo show` prints. Removal is greedy, the cheapest
+A term is a weight that multiplies an input or, unless ``keep_biases``, the bias
+of a split or of a linear or perceptron leaf (``Tree.weight_roles``; a constant
+leaf's outputs are never removed); a term set to 0 is gone from the rules
+`treevo show` prints. Removal is greedy, the cheapest
 first: each round plays the policy with each remaining term removed (one
 population, all in parallel), then removes the cheapest 1, 2, 4, ... at once,
 as many as keep the score at or above ``original - tolerance``. It stops when
@@ -35,13 +37,13 @@ class Simplified:
     policy: Policy
     original: float  # score of the given policy on the seeds
     score: float  # score of the simplified one, >= original - tolerance
-    terms_before: int  # nonzero input terms
+    terms_before: int  # nonzero weights that multiply an input
     terms_after: int
     nonzero_before: int  # nonzero weights of every kind
     nonzero_after: int
 
     def text(self) -> str:
-        return (f"terms {self.terms_before} -> {self.terms_after}, nonzero weights {self.nonzero_before} -> "
+        return (f"input terms {self.terms_before} -> {self.terms_after}, nonzero weights {self.nonzero_before} -> "
                 f"{self.nonzero_after}; score {self.original:.2f} -> {self.score:.2f}")
 
 
@@ -113,8 +115,8 @@ def refit(weights: np.ndarray, current: float, generations: int, seed: int,
 
 
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
-             refit_generations: int = 0, workers: int = 0, note: Callable[[str], None] = lambda _: None
-             ) -> Simplified:
+             refit_generations: int = 0, keep_biases: bool = False, workers: int = 0,
+             note: Callable[[str], None] = lambda _: None) -> Simplified:
     env_id = env_id or policy.env_id
     if not env_id:
         raise ValueError("the policy names no environment; pass --env")
@@ -129,16 +131,17 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
     try:
         evaluator.set_tree(tree)
         score = _Scorer(evaluator, simplify_seeds(seed, episodes))
-        weights, terms = tree.get_weights(), tree.input_terms()
+        weights, roles = tree.get_weights(), tree.weight_roles()
         original = float(score(weights)[0])
         floor = original - tolerance
-        w, current = remove_terms(weights, terms, floor, score, note)
+        w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor, score, note)
         w, current = refit(w, current, refit_generations, seed, score, note)
     finally:
         evaluator.close()
     simplified = Policy.from_dict(policy.to_dict())
     simplified.tree.set_weights(w)
     simplified.tree.reset_activation_counts()
-    return Simplified(simplified, original, current, int(np.count_nonzero(terms & (weights != 0))),
-                      int(np.count_nonzero(terms & (w != 0))), int(np.count_nonzero(weights)),
+    inputs = roles == 0
+    return Simplified(simplified, original, current, int(np.count_nonzero(inputs & (weights != 0))),
+                      int(np.count_nonzero(inputs & (w != 0))), int(np.count_nonzero(weights)),
                       int(np.count_nonzero(w)))

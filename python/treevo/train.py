@@ -90,7 +90,8 @@ def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
         raise ConfigError(problem + f"is a policy for {policy.env_id}, the config trains on {config.env.id}")
     tree = policy.tree
     _check_fits(tree, inputs, outputs, config, problem)
-    leaves = _leaf_functions(tree.to_dict())  # splits need no check: only linear splits exist
+    tree.split = config.tree.split  # what growth adds from here; the file's own splits stay as they are
+    leaves = _leaf_functions(tree.to_dict())
     if leaves != {config.tree.leaf}:
         raise ConfigError(problem + f"has {'/'.join(sorted(leaves))} leaves, the config says tree.leaf = "
                                     f"{config.tree.leaf!r}")
@@ -190,6 +191,7 @@ class Trainer:
         else:
             self.state = _initial_state(config, inputs, outputs, action_space)
         self.tree = Tree.from_dict(self.state.tree)
+        self.tree.split = config.tree.split  # a single leaf's dict cannot say which splits it grows
         self.policy = Policy(self.tree, action_space, env_id=config.env.id)
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping,
                                    observe=config.optimizer.normalize_observations)
@@ -219,11 +221,14 @@ class Trainer:
                 if self._stagnated():
                     self._grow()
                     row.update(grew=True, nodes_after=self.tree.num_nodes)
-                if target is not None and s.best >= target:
+                if target is not None and max(s.best, row.get("centre", -math.inf)) >= target:
                     row["confirmed"] = score = self._confirm()
                     if score >= target:
                         s.stop_reason = "target"
                 s.stop_reason = s.stop_reason or self._budget_spent()
+                if s.stop_reason is not None and s.stop_reason != "target" and self._plays_centre():
+                    # The run ends with the better of its best sample and the optimiser's mean.
+                    row["confirmed"] = self._confirm(final=True)
                 if s.stop_reason is not None:
                     self._profile_best()
                 row.update(best=s.best, overall_best=s.overall_best, env_steps=s.env_steps)
@@ -247,11 +252,16 @@ class Trainer:
         points = s.optimizer.ask()
         population = s.space.to_tree(self.tree, points)
         seeds = generation_seeds(self.config.seed, s.generation, self.config.env.episodes)
-        episodes = self.evaluator.evaluate(population, seeds)
-        f = fitness(episodes)
+        # With confirm_mean, the optimiser's mean plays the generation's episodes as one more
+        # row: a mean that reaches the target is confirmed even if no sample did.
+        centre = self._plays_centre()
+        rows = np.vstack([population, s.space.to_tree(self.tree, s.optimizer.mean[None, :])]) if centre else population
+        episodes = self.evaluator.evaluate(rows, seeds)
+        f_all = fitness(episodes)
+        f = f_all[:len(population)]
         s.optimizer.tell(points, f)
         s.space.observe(episodes)
-        s.evaluations += len(population)
+        s.evaluations += len(rows)
         s.env_steps += episodes.steps
         top = int(np.argmax(f))
         if f[top] > s.best:
@@ -277,7 +287,14 @@ class Trainer:
             "worst": float(f.min()),
             "sigma": float(s.optimizer.sigma),
             "grew": False,
+            **({"centre": float(f_all[-1])} if centre else {}),
         }
+
+    def _plays_centre(self) -> bool:
+        """Whether the optimiser's mean plays each generation (to be confirmed when it reaches the target)."""
+        budget = self.config.budget
+        return (budget.target is not None and budget.confirm_mean and budget.confirm_episodes > 0
+                and self.state.optimizer.kind != "rwg")
 
     def _budget_spent(self) -> str | None:
         """The budget that is used up, if one is."""
@@ -292,14 +309,15 @@ class Trainer:
             return "seconds"
         return None
 
-    def _confirm(self) -> float:
+    def _confirm(self, final: bool = False) -> float:
         """The best's mean raw return (the env's own score: shaping only guides the
         search) on `confirm_episodes` fresh episodes, since its generation's few may
         have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
         the better of the two is the best from here. Short of the target, that better
-        estimate becomes the best to beat; on target, that policy is saved with it."""
+        estimate becomes the best to beat; on target (or when `final`, as the run stops
+        short of it), that policy is saved with it as the run's best."""
         s, budget = self.state, self.config.budget
-        if budget.confirm_episodes == 0:
+        if budget.confirm_episodes == 0 or s.best_weights is None:  # None: just reset by a growth
             return s.best
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
@@ -314,7 +332,7 @@ class Trainer:
         means = f", the optimiser's mean {scores[1]:.1f}," if len(scores) > 1 else ""
         self.progress.note(f"best {s.best:.1f} scored {scores[0]:.1f}{means} on {len(seeds)} fresh episodes")
         s.best_weights = candidates[pick]
-        if score < budget.target:
+        if score < budget.target and not final:
             s.best = score
             self.tree.set_weights(s.best_weights)  # the tree holds the best's weights
         else:

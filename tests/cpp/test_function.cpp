@@ -302,7 +302,7 @@ TEST(Function, RandomizeDrawsInRangeAndDependsOnlyOnTheSeed) {
 }
 
 TEST(FunctionKind, ParsesEveryKindAndRoundTripsThroughToString) {
-  for (FunctionKind kind : {FunctionKind::constant, FunctionKind::linear, FunctionKind::perceptron})
+  for (FunctionKind kind : {FunctionKind::constant, FunctionKind::linear, FunctionKind::perceptron, FunctionKind::axis})
     EXPECT_EQ(parse_function_kind(to_string(kind)), kind);
   EXPECT_EQ(to_string(FunctionKind::perceptron), "perceptron");
 }

@@ -214,7 +214,7 @@ TEST(TreeSpec, RejectsInternalNodesThatDoNotSplitLinearly) {
     Value& right = at(spec, {"right"});
     at(right, {"function"}) = kind;
     if (std::string(kind) == "constant") at(right, {"weights"}) = Value::Array{0.5};
-    EXPECT_TRUE(tree_rejects(spec, "tree.right.function: an internal node splits on a linear function")) << kind;
+    EXPECT_TRUE(tree_rejects(spec, "tree.right.function: an internal node splits on a linear or axis function")) << kind;
   }
 }
 
@@ -445,7 +445,7 @@ TEST(PolicySpec, RejectsTheWrongFormatOrVersion) {
   EXPECT_TRUE(policy_rejects(missing, "format: required field is missing"));
   EXPECT_TRUE(policy_rejects(with(valid_policy(), "format", "treevo"), "format: expected \"treevo-policy\""));
   EXPECT_TRUE(policy_rejects(with(valid_policy(), "format", 1), "format: expected a string"));
-  EXPECT_TRUE(policy_rejects(with(valid_policy(), "version", 2), "version: this treevo reads version 1, got 2"));
+  EXPECT_TRUE(policy_rejects(with(valid_policy(), "version", 3), "version: this treevo reads versions 1 to 2, got 3"));
   EXPECT_TRUE(policy_rejects(with(valid_policy(), "version", "1"), "version: expected an integer"));
 }
 

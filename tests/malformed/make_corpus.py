@@ -62,6 +62,15 @@ def _chain(depth: int) -> dict:
     return node
 
 
+def _axis_root(version: int = 2, **fields) -> bytes:
+    """The base policy with its root split made axis-aligned (a version 2 file), `fields` over it."""
+    spec = _base()
+    spec["version"] = version
+    spec["tree"].update({"function": "axis", "feature": 2, "weights": [0.5], **fields})
+    spec["tree"] = {k: v for k, v in spec["tree"].items() if v is not None}
+    return json.dumps(spec).encode()
+
+
 def _replace_first(needle: bytes, replacement: bytes) -> bytes:
     text = json.dumps(_base()).encode()
     assert needle in text, needle
@@ -131,6 +140,15 @@ def build() -> list[tuple[Case, bytes | int]]:
         (Case("weight_a_string", ("tree.weights[1]: expected a number, got a string",)),
          _with(["tree", "weights", 1], "0.5")),
         (Case("empty_file", ("not valid JSON: ",)), b""),
+        # Axis splits (version 2): the feature, the shape, the version, the place.
+        (Case("axis_feature_out_of_range", ("tree.feature: expected an integer in [0, 3], got 4",)),
+         _axis_root(feature=4)),
+        (Case("axis_without_feature", ("tree.feature: required field is missing",)), _axis_root(feature=None)),
+        (Case("axis_with_two_outputs", ("tree.outputs: expected 1 (an axis split has one threshold), got 2",)),
+         _axis_root(outputs=2)),
+        (Case("axis_in_a_version_1_file", ("version: axis splits need version 2, got 1",)), _axis_root(version=1)),
+        (Case("axis_as_a_leaf", ("tree.right.function: an axis function only splits",)),
+         _with(["tree", "right"], {"function": "axis", "inputs": 4, "outputs": 1, "feature": 0, "weights": [0.0]})),
         # Sizes: a (sparse) file just over the limit is refused by its size, unread.
         (Case("file_over_64_MiB", (f"expected a policy file of at most {MAX_FILE_BYTES} bytes, got {MAX_FILE_BYTES + 1}",)),
          MAX_FILE_BYTES + 1),

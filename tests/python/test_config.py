@@ -110,7 +110,13 @@ workers = 0
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
     assert shipped == ["bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml",
-                       "lunar_lander.toml"]
+                       "lunar_lander.toml", "lunar_lander_axis.toml"]
+
+
+def test_lunar_lander_axis_config_grows_readable_trees():
+    config = load_config(CONFIGS / "lunar_lander_axis.toml")
+    assert (config.tree.split, config.tree.leaf) == ("axis", "constant")
+    assert config.optimizer.normalize_observations and config.growth.strategy == "most-activated"
 
 
 def test_lunar_lander_config_is_the_defaults_with_a_higher_target():
@@ -411,7 +417,7 @@ def round_trip(config):
     return config_from_dict(tomllib.loads(dump_config(config)), "dump")
 
 
-@pytest.mark.parametrize("name", ["lunar_lander", "bipedal_walker", "cartpole"])
+@pytest.mark.parametrize("name", ["lunar_lander", "lunar_lander_axis", "bipedal_walker", "cartpole"])
 def test_shipped_configs_round_trip(name):
     config = load_config(CONFIGS / f"{name}.toml")
     assert round_trip(config) == config
@@ -475,7 +481,8 @@ configs = st.builds(
         episodes=ints(1),
         shaping=st.sampled_from(["none", "bipedal", "clip"]),
     ),
-    tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]), split=st.just("linear"),
+    tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]),
+                   split=st.sampled_from(["linear", "axis"]),
                    box_leaves=st.sampled_from(["centred", "unit"])),
     optimizer=st.builds(
         OptimizerConfig,

@@ -12,7 +12,8 @@ def trees(draw):
     inputs = draw(st.integers(1, 24))
     outputs = draw(st.integers(1, 6))
     leaf = draw(st.sampled_from(["constant", "linear", "perceptron"]))
-    tree = treevo.Tree(inputs, outputs, leaf=leaf, seed=draw(st.integers(0, 2**32)))
+    split = draw(st.sampled_from(["linear", "axis"]))
+    tree = treevo.Tree(inputs, outputs, leaf=leaf, split=split, seed=draw(st.integers(0, 2**32)))
     for _ in range(draw(st.integers(0, 14))):  # up to 29 nodes, so one more growth reaches 31
         tree.add_node(draw(st.integers(0, 2**63)))
     weights = np.random.default_rng(draw(st.integers(0, 2**32))).uniform(-2, 2, tree.num_weights)
@@ -38,5 +39,7 @@ def test_growth_keeps_policy_and_map(tree, growth_seed, obs_seed, data):
     kept = growth_map >= 0
     np.testing.assert_array_equal(new_weights[kept], old_weights[growth_map[kept]])
     assert set(growth_map[kept].tolist()) == set(range(old_weights.size))
-    # Only a grown root introduces fresh weights: its split's inputs + 1.
-    assert (~kept).sum() == (tree.inputs + 1 if old_nodes == 1 else 0)
+    # Fresh weights: a linear split's inputs + 1 where a root grew (deeper, the parent's split
+    # is copied); an axis split's threshold at every growth (its feature is drawn anew).
+    fresh = 1 if tree.split == "axis" else (tree.inputs + 1 if old_nodes == 1 else 0)
+    assert (~kept).sum() == fresh

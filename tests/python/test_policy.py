@@ -152,7 +152,7 @@ def write(tmp_path, data):
     ("mutate", "message"),
     [
         (lambda d: d.update(format="other"), r"format: expected \"treevo-policy\""),
-        (lambda d: d.update(version=2), r"version: this treevo reads version 1, got 2"),
+        (lambda d: d.update(version=3), r"version: this treevo reads versions 1 to 2, got 3"),
         (lambda d: d.update(observation_dim=6), r"tree\.inputs: the tree takes 8 inputs, observation_dim says 6"),
         (lambda d: d["action_space"].update(n=3), r"tree: the leaves have 4 outputs, action_space needs 3"),
         (lambda d: d["action_space"].update(type="multi"), r"action_space\.type: expected one of"),

@@ -15,8 +15,8 @@ from treevo.search_space import SearchSpace
 from treevo.train import train
 
 
-def grown(leaf, nodes, seed, inputs=3, outputs=2):
-    tree = treevo.Tree(inputs, outputs, leaf=leaf, seed=seed)
+def grown(leaf, nodes, seed, inputs=3, outputs=2, split="linear"):
+    tree = treevo.Tree(inputs, outputs, leaf=leaf, split=split, seed=seed)
     while tree.num_nodes < nodes:
         tree.add_node(seed + tree.num_nodes)
     return tree
@@ -24,10 +24,10 @@ def grown(leaf, nodes, seed, inputs=3, outputs=2):
 
 @settings(max_examples=40, deadline=None)
 @given(leaf=st.sampled_from(["constant", "linear", "perceptron"]), nodes=st.sampled_from([1, 3, 5, 7]),
-       seed=st.integers(0, 1000))
-def test_input_scaling_folds_into_the_weights(leaf, nodes, seed):
+       seed=st.integers(0, 1000), split=st.sampled_from(["linear", "axis"]))
+def test_input_scaling_folds_into_the_weights(leaf, nodes, seed, split):
     rng = np.random.default_rng(seed)
-    tree = grown(leaf, nodes, seed)
+    tree = grown(leaf, nodes, seed, split=split)
     weights = rng.uniform(-2, 2, tree.num_weights)
     shift, scale = rng.uniform(-1, 1, 3), rng.uniform(0.1, 3, 3)
     folded = tree.copy()

@@ -22,8 +22,13 @@ def test_input_terms_are_exactly_the_weights_that_multiply_an_input(inputs, outp
         tree.add_node(seed + g)
     rng = np.random.default_rng(seed)
     tree.set_weights(rng.normal(size=tree.num_weights))
-    terms = tree.input_terms()
-    assert terms.dtype == bool and terms.shape == (tree.num_weights,)
+    terms, roles = tree.input_terms(), tree.weight_roles()
+    assert terms.dtype == bool and terms.shape == roles.shape == (tree.num_weights,)
+    np.testing.assert_array_equal(terms, roles == 0)
+    # Every function but a constant leaf has one bias per output: splits 1, leaves `outputs`.
+    leaves = tree.num_leaves
+    assert np.count_nonzero(roles == 1) == (tree.num_nodes - leaves) + (0 if leaf == "constant" else leaves * outputs)
+    assert np.count_nonzero(roles == 2) == (leaves * outputs if leaf == "constant" else 0)
     xs = rng.normal(size=(6, inputs))
     # Without its terms a tree ignores its input ...
     no_terms = tree.copy()
@@ -57,14 +62,22 @@ def test_simplify_removes_terms_and_never_scores_below_the_tolerance(tolerance):
     result = simplify(policy, None, episodes=5, tolerance=tolerance)
     assert result.original == pytest.approx(score(policy, 5))
     assert result.terms_after < result.terms_before == 8
-    assert result.nonzero_after <= result.nonzero_before
+    assert result.nonzero_after < result.nonzero_before
     # What is written scores what simplify says, on its seeds, within the tolerance.
     assert score(result.policy, 5) == result.score >= result.original - tolerance
     w = result.policy.tree.get_weights()
     assert set(np.flatnonzero(w)) <= set(np.flatnonzero(policy.tree.get_weights()))  # only removals
 
 
-def test_a_policy_whose_every_term_matters_is_left_as_it_is():
+def test_keep_biases_removes_only_input_terms():
+    policy = balancing_policy(0.01)
+    policy.tree.set_weights(np.concatenate([policy.tree.get_weights()[:8], [0.3, -0.2]]))
+    result = simplify(policy, None, episodes=3, tolerance=500.0, keep_biases=True)
+    np.testing.assert_array_equal(result.policy.tree.get_weights()[8:], [0.3, -0.2])
+    assert result.terms_after == 0  # a tolerance of 500 lets every input term go
+
+
+def test_a_policy_without_terms_is_left_as_it_is():
     tree = treevo.Tree(4, 2, leaf="constant", seed=0)  # no input terms at all
     tree.set_weights([0.2, 0.7])
     policy = treevo.Policy(tree, gym.spaces.Discrete(2), env_id=ENV)
@@ -85,7 +98,7 @@ def test_cli_simplify_writes_a_smaller_policy_and_refuses_to_overwrite(tmp_path,
     balancing_policy(0.01).save(source)
     assert main(["simplify", str(source), "--episodes", "3", "--tolerance", "5", "--quiet"]) == 0
     out = tmp_path / "p-simplified.json"
-    assert "terms 8 ->" in capsys.readouterr().out
+    assert "input terms 8 ->" in capsys.readouterr().out
     small = treevo.Policy.load(out)
     assert np.count_nonzero(small.tree.get_weights()) < 8
     assert main(["simplify", str(source), "--episodes", "3", "--quiet"]) == 2

@@ -97,6 +97,23 @@ def test_resume_continues_exactly_as_uninterrupted(tmp_path):
         (whole / "policies/best.json").read_text())
 
 
+def split_kinds(node):
+    return [] if "left" not in node else [node["function"], *split_kinds(node["left"]), *split_kinds(node["right"])]
+
+
+def test_axis_splits_grow_and_survive_a_resume_from_a_single_leaf(tmp_path):
+    train(config("tree.split=axis", generations=1), tmp_path)
+    assert treevo.Policy.load(tmp_path / "policies/best.json").tree.num_nodes == 1  # nothing says "axis" yet
+    train(load_config(tmp_path / "config.toml", ["budget.generations=12"]), tmp_path, resume=True)
+    rows = read_metrics(tmp_path)
+    assert any(r["grew"] for r in rows)
+    spec = json.loads((tmp_path / "policies/best.json").read_text())
+    grown = Trainer(load_config(tmp_path / "config.toml"), tmp_path, resume=True).tree.to_dict()
+    assert set(split_kinds(grown)) == {"axis"}
+    if split_kinds(spec["tree"]):
+        assert spec["version"] == 2 and set(split_kinds(spec["tree"])) == {"axis"}
+
+
 def test_resume_after_a_crash_drops_the_rows_past_the_checkpoint(tmp_path):
     train(config(generations=10), tmp_path)  # checkpoint at generation 10
     with open(tmp_path / "metrics.jsonl", "a") as f:  # a crash after two more rows, mid-line
@@ -138,6 +155,57 @@ def test_confirmation_keeps_the_better_of_the_best_sample_and_the_optimisers_mea
     population, scores = confirmations[-1]
     saved = treevo.Policy.load(tmp_path / "policies" / "best.json").tree.get_weights()
     np.testing.assert_array_equal(saved, population[int(np.argmax(scores))])  # the winner is the policy kept
+
+
+def test_the_optimisers_mean_plays_each_generation_and_can_trigger_the_confirmation(tmp_path):
+    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.generations=6",
+                                 "optimizer.popsize=6"])
+    trainer = Trainer(run, tmp_path)
+    played = []
+    original = trainer.evaluator.evaluate
+    def recorded(population, seeds):
+        mean = trainer.state.space.to_tree(trainer.tree, trainer.state.optimizer.mean[None, :])[0]
+        episodes = original(population, seeds)
+        played.append((population.copy(), mean, fitness(episodes)))
+        return episodes
+    trainer.evaluator.evaluate = recorded
+    trainer.run_loop()
+    rows = read_metrics(tmp_path)
+    generations = [p for p in played if len(p[0]) == 7]  # 6 samples and the mean; confirmations play 2
+    assert len(generations) == len(rows) and rows[0]["evaluations"] == 7
+    for (population, mean, f), row in zip(generations, rows):
+        np.testing.assert_array_equal(population[-1], mean)  # the last row is the optimiser's mean
+        assert row["centre"] == f[-1] and row["generation_best"] == f[:-1].max()
+    assert all("confirmed" in r for r in rows if r["centre"] >= 150.0)  # a mean on target is confirmed
+
+
+def test_a_run_stopped_short_of_its_target_ends_with_the_better_of_best_and_mean(tmp_path):
+    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=10000", "budget.generations=4",
+                                 "optimizer.popsize=6", "budget.confirm_episodes=3"])
+    trainer = Trainer(run, tmp_path)
+    last = []
+    original = trainer.evaluator.evaluate
+    def recorded(population, seeds):
+        episodes = original(population, seeds)
+        if len(seeds) == 3:  # a confirmation (a generation plays env.episodes = 2)
+            last[:] = [population.copy(), episodes.raw_returns.mean(axis=1)]
+        return episodes
+    trainer.evaluator.evaluate = recorded
+    trainer.run_loop()
+    rows = read_metrics(tmp_path)
+    assert [("confirmed" in r) for r in rows] == [False, False, False, True]  # only as it stops
+    population, scores = last
+    assert len(population) == 2 and rows[-1]["confirmed"] == scores.max()
+    saved = treevo.Policy.load(tmp_path / "policies" / "best.json").tree.get_weights()
+    np.testing.assert_array_equal(saved, population[int(np.argmax(scores))])
+
+
+def test_without_a_target_or_with_rwg_nothing_extra_is_played(tmp_path):
+    cases = {"no-target": [], "rwg": ["optimizer.kind=rwg", "budget.target=150.0", "budget.confirm_episodes=2"]}
+    for name, overrides in cases.items():
+        train(config(*overrides, generations=3), tmp_path / name)
+        rows = read_metrics(tmp_path / name)
+        assert all("centre" not in r for r in rows) and rows[0]["evaluations"] == 6
 
 
 def test_rwg_runs_and_grows(tmp_path):

@@ -243,6 +243,24 @@ def test_copy_pickle_and_deepcopy_are_independent():
         assert tree.get_weights().any()
 
 
+def test_the_split_kind_survives_copies_and_pickles_of_a_single_leaf():
+    leaf = treevo.Tree(3, 2, leaf="linear", split="axis", seed=0)
+    for other in (leaf.copy(), copy.deepcopy(leaf), pickle.loads(pickle.dumps(leaf))):
+        assert other.split == "axis"
+    assert treevo.Tree.from_dict(leaf.to_dict()).split == "linear"  # a leaf's dict cannot say
+    with pytest.raises(ValueError, match='split must be "linear" or "axis", got "perceptron"'):
+        leaf.split = "perceptron"
+
+
+def test_axis_rules_name_the_feature_and_threshold():
+    tree = treevo.Tree(3, 1, leaf="constant", split="axis", seed=4)
+    tree.add_node(0)
+    spec = tree.to_dict()
+    name = ["cart", "pole", "speed"][spec["feature"]]
+    tree.set_weights(np.array([0.25, 1.0, -1.0]))
+    assert tree.rules(names=["cart", "pole", "speed"]) == f"if {name} >= 0.25:\n    return [1]\nelse:\n    return [-1]\n"
+
+
 def test_rules_and_dot_are_readable():
     tree = treevo.Tree(2, 1, leaf="constant", seed=0)
     tree.add_node(0)

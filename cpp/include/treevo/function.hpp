@@ -1,6 +1,7 @@
 #pragma once
 // The functions a node can hold: constant (outputs its weights), linear
-// (W x + b) and perceptron (logistic(W x + b)).
+// (W x + b), perceptron (logistic(W x + b)) and, as a split only, axis
+// (x[feature] - threshold: one feature tested against one learned threshold).
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -14,7 +15,7 @@
 
 namespace treevo {
 
-enum class FunctionKind { constant, linear, perceptron };
+enum class FunctionKind { constant, linear, perceptron, axis };
 
 std::string_view to_string(FunctionKind kind);
 // Throws std::invalid_argument naming the accepted kinds.
@@ -45,7 +46,7 @@ class Function {
   int outputs() const { return outputs_; }
 
   // All weights; for linear and perceptron the row-major (outputs x inputs)
-  // matrix W followed by the bias b.
+  // matrix W followed by the bias b; for axis the threshold alone.
   int num_weights() const { return static_cast<int>(weights_.size()); }
   // The weights an optimiser sees: all of them, or none when fixed.
   int num_learnable() const { return learnable_ ? num_weights() : 0; }
@@ -53,6 +54,12 @@ class Function {
   // Exactly num_weights() finite values, else std::invalid_argument.
   void set_weights(std::span<const double> weights);
   void randomize(Rng& rng, double low, double high);
+
+  // The input an axis split tests (0 for every other kind). A structural
+  // choice, not a weight: set when the node is made, never by an optimiser.
+  int feature() const { return feature_; }
+  // 0 <= feature < inputs() on an axis function, else std::invalid_argument.
+  void set_feature(int feature);
 
   bool learnable() const { return learnable_; }
   void set_learnable(bool learnable) { learnable_ = learnable; }
@@ -94,6 +101,7 @@ class Function {
   int inputs_;
   int outputs_;
   std::vector<double> weights_;
+  int feature_ = 0;
   bool learnable_ = true;
   std::optional<OutputRange> range_;
   std::uint64_t activations_ = 0;

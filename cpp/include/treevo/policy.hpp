@@ -11,7 +11,10 @@
 namespace treevo {
 
 inline constexpr const char* kPolicyFormat = "treevo-policy";
-inline constexpr int kPolicyVersion = 1;
+// Version 2 added axis splits ("function": "axis" with a "feature"); a policy
+// without them is written as version 1, which every treevo reads.
+inline constexpr int kPolicyVersion = 2;
+inline constexpr int kPolicyVersionWithoutAxis = 1;
 
 class Policy {
  public:

@@ -28,7 +28,7 @@ using GrowthMap = std::vector<std::int64_t>;
 class Tree {
  public:
   // A single leaf of kind `leaf`; internal nodes created by growth use `split`
-  // (which must be linear). Weights are drawn uniformly in [-1, 1] from `seed`.
+  // (linear or axis). Weights are drawn uniformly in [-1, 1] from `seed`.
   Tree(int inputs, int outputs, FunctionKind leaf, FunctionKind split, std::uint64_t seed);
   // Takes ownership of a validated node structure.
   Tree(std::unique_ptr<Node> root, FunctionKind split);
@@ -46,7 +46,13 @@ class Tree {
   int num_weights() const { return root_->subtree_weights; }
   // Edges on the longest root-to-leaf path: 0 for a single leaf.
   int depth() const;
+  // The kind of split growth creates: linear (the thesis' hyperplane, copied
+  // from the leaf's old parent) or axis (a feature drawn at random, a fresh
+  // threshold). A tree read from a spec keeps its root's kind, else linear.
   FunctionKind split_kind() const { return split_; }
+  void set_split_kind(FunctionKind split);
+  // True when some split is axis-aligned: such a policy is written as version 2.
+  bool has_axis_splits() const;
   const Node& root() const { return *root_; }
 
   // Activation (Algorithm 2). The result refers to storage inside the tree,
@@ -86,10 +92,11 @@ class Tree {
   // output y: the leaves must be linear or constant (a perceptron's logistic
   // does not commute with it), else std::invalid_argument.
   void fold_leaf_outputs(std::span<double> weights, double scale, double offset) const;
-  // One flag per flat weight: true where it multiplies an input (an entry of
-  // a linear or perceptron function's W), false for biases and constants.
-  // The terms a sparse policy can drop (treevo simplify).
-  std::vector<bool> input_terms() const;
+  // What each flat weight is: an entry of a linear or perceptron function's W
+  // (it multiplies an input), such a function's bias, or a constant leaf's
+  // output. A sparse policy drops the first two (treevo simplify).
+  enum class WeightRole : std::int8_t { input_term = 0, bias = 1, constant = 2 };
+  std::vector<WeightRole> weight_roles() const;
 
   // Algorithm 3: walk from the root choosing a side at random (left when the
   // draw is >= 0.5) to a leaf; returns its pre-order index.
