@@ -28,6 +28,19 @@ def config(*overrides, generations=12):
     return load_config(CARTPOLE, [*GROWING, f"budget.generations={generations}", *overrides])
 
 
+def recording(trainer, note=lambda: None):
+    """Every evaluation `trainer` makes from here, as (population, seeds, episodes, note())."""
+    calls = []
+    original = trainer.evaluator.evaluate
+    def recorded(population, seeds):
+        noted = note()  # before the evaluation, while the optimiser is where it was asked
+        episodes = original(population, seeds)
+        calls.append((population.copy(), list(seeds), episodes, noted))
+        return episodes
+    trainer.evaluator.evaluate = recorded
+    return calls
+
+
 def strip_time(rows):
     return [{k: v for k, v in r.items() if k != "elapsed_s"} for r in rows]
 
@@ -139,15 +152,10 @@ def test_confirmation_keeps_the_better_of_the_best_sample_and_the_optimisers_mea
     run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.confirm_episodes=4",
                                  f"budget.confirm_mean={str(confirm_mean).lower()}"])
     trainer = Trainer(run, tmp_path)
-    confirmations = []
-    original = trainer.evaluator.evaluate
-    def recorded(population, seeds):
-        episodes = original(population, seeds)
-        if len(seeds) == 4:  # a confirmation (a generation plays env.episodes = 3)
-            confirmations.append((population.copy(), episodes.raw_returns.mean(axis=1)))
-        return episodes
-    trainer.evaluator.evaluate = recorded
+    calls = recording(trainer)
     trainer.run_loop()
+    confirmations = [(population, episodes.raw_returns.mean(axis=1)) for population, seeds, episodes, _ in calls
+                     if len(seeds) == 4]  # a generation plays env.episodes = 2
     confirmed = [r["confirmed"] for r in read_metrics(tmp_path) if "confirmed" in r]
     assert confirmations and len(confirmed) == len(confirmations)
     for (population, scores), score in zip(confirmations, confirmed):
@@ -161,17 +169,12 @@ def test_the_optimisers_mean_plays_each_generation_and_can_trigger_the_confirmat
     run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.generations=6",
                                  "optimizer.popsize=6"])
     trainer = Trainer(run, tmp_path)
-    played = []
-    original = trainer.evaluator.evaluate
-    def recorded(population, seeds):
-        mean = trainer.state.space.to_tree(trainer.tree, trainer.state.optimizer.mean[None, :])[0]
-        episodes = original(population, seeds)
-        played.append((population.copy(), mean, fitness(episodes)))
-        return episodes
-    trainer.evaluator.evaluate = recorded
+    calls = recording(trainer, lambda: trainer.state.space.to_tree(trainer.tree,
+                                                                   trainer.state.optimizer.mean[None, :])[0])
     trainer.run_loop()
     rows = read_metrics(tmp_path)
-    generations = [p for p in played if len(p[0]) == 7]  # 6 samples and the mean; confirmations play 2
+    generations = [(population, mean, fitness(episodes)) for population, _, episodes, mean in calls
+                   if len(population) == 7]  # 6 samples and the mean; confirmations play 2
     assert len(generations) == len(rows) and rows[0]["evaluations"] == 7
     for (population, mean, f), row in zip(generations, rows):
         np.testing.assert_array_equal(population[-1], mean)  # the last row is the optimiser's mean
@@ -183,16 +186,11 @@ def test_a_run_stopped_short_of_its_target_ends_with_the_better_of_best_and_mean
     run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=10000", "budget.generations=4",
                                  "optimizer.popsize=6", "budget.confirm_episodes=3"])
     trainer = Trainer(run, tmp_path)
-    last = []
-    original = trainer.evaluator.evaluate
-    def recorded(population, seeds):
-        episodes = original(population, seeds)
-        if len(seeds) == 3:  # a confirmation (a generation plays env.episodes = 2)
-            last[:] = [population.copy(), episodes.raw_returns.mean(axis=1)]
-        return episodes
-    trainer.evaluator.evaluate = recorded
+    calls = recording(trainer)
     trainer.run_loop()
     rows = read_metrics(tmp_path)
+    last = [(population, episodes.raw_returns.mean(axis=1)) for population, seeds, episodes, _ in calls
+            if len(seeds) == 3][-1]  # a confirmation (a generation plays env.episodes = 2)
     assert [("confirmed" in r) for r in rows] == [False, False, False, True]  # only as it stops
     population, scores = last
     assert len(population) == 2 and rows[-1]["confirmed"] == scores.max()
