@@ -194,10 +194,10 @@ class ProcessEvaluator(LocalProfiles):
             left = self._play(population, seeds, left, out)
         deaths = WorkerDeaths()
         while left:  # it died again: each episode left runs alone, so that a death is charged to its own
-            self._restart()
-            if not self._play(population, seeds, left[:1], out):
+            self._restart()  # the pool is broken here, and only here
+            while left and not self._play(population, seeds, left[:1], out):
                 left.pop(0)
-            elif deaths.record(left[0]):
+            if left and deaths.record(left[0]):
                 self.close()
                 raise EvaluationError(
                     f"{self._settings.env_id}: {episode_name(left[0], seeds)} took down "

@@ -51,12 +51,10 @@ class _Scorer:
     """Mean raw return of weight vectors (rows) on fixed seeds."""
 
     def __init__(self, evaluator: Evaluator, seeds: list[int]) -> None:
-        self.evaluator, self.seeds, self.episodes = evaluator, seeds, 0
+        self.evaluator, self.seeds = evaluator, seeds
 
     def __call__(self, rows: np.ndarray) -> np.ndarray:
-        played = self.evaluator.evaluate(np.atleast_2d(rows), self.seeds)
-        self.episodes += played.returns.size
-        return played.raw_returns.mean(axis=1)
+        return self.evaluator.evaluate(np.atleast_2d(rows), self.seeds).raw_returns.mean(axis=1)
 
 
 def _without(weights: np.ndarray, drops: list[np.ndarray]) -> np.ndarray:

@@ -221,14 +221,15 @@ class Trainer:
                 if self._stagnated():
                     self._grow()
                     row.update(grew=True, nodes_after=self.tree.num_nodes)
-                if target is not None and max(s.best, row.get("centre", -math.inf)) >= target:
-                    row["confirmed"] = score = self._confirm()
+                # A run that stops short of its target ends with one last confirmation, so it
+                # keeps the better of its best sample and the optimiser's mean; one per row.
+                spent = self._budget_spent()
+                final = spent is not None and self._plays_centre()
+                if target is not None and (final or max(s.best, row.get("centre", -math.inf)) >= target):
+                    row["confirmed"] = score = self._confirm(final=final)
                     if score >= target:
                         s.stop_reason = "target"
-                s.stop_reason = s.stop_reason or self._budget_spent()
-                if s.stop_reason is not None and s.stop_reason != "target" and self._plays_centre():
-                    # The run ends with the better of its best sample and the optimiser's mean.
-                    row["confirmed"] = self._confirm(final=True)
+                s.stop_reason = s.stop_reason or spent or self._budget_spent()  # a confirmation's steps count
                 if s.stop_reason is not None:
                     self._profile_best()
                 row.update(best=s.best, overall_best=s.overall_best, env_steps=s.env_steps)
@@ -291,7 +292,8 @@ class Trainer:
         }
 
     def _plays_centre(self) -> bool:
-        """Whether the optimiser's mean plays each generation (to be confirmed when it reaches the target)."""
+        """Whether the optimiser's mean plays each generation and each confirmation (rwg's "mean"
+        is its best guess, not an estimate of its own)."""
         budget = self.config.budget
         return (budget.target is not None and budget.confirm_mean and budget.confirm_episodes > 0
                 and self.state.optimizer.kind != "rwg")
@@ -322,7 +324,7 @@ class Trainer:
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
         candidates = [s.best_weights]
-        if budget.confirm_mean and s.optimizer.kind != "rwg":  # rwg's "mean" is its best guess
+        if self._plays_centre():
             candidates.append(s.space.to_tree(self.tree, s.optimizer.mean[None, :])[0])
         played = self.evaluator.evaluate(np.stack(candidates), seeds)
         s.env_steps += played.steps
