@@ -10,9 +10,9 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     name = "lunar_lander"
     seed = 0
     [env]        id, max_steps, episodes, shaping
-    [tree]       leaf, split, box_leaves, init
+    [tree]       leaf, split, box_leaves, nodes, init
     [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range
-    [growth]     strategy, cma, stagnation_factor, max_nodes
+    [growth]     strategy, cma, sigma_floor, stagnation_factor, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
 
@@ -286,6 +286,10 @@ class TreeConfig(_Section):
     box_leaves: str = _choice("centred", BoxLeaves)
     """for box actions, where a linear or constant leaf's outputs land: "centred" (0 is the box's
     centre, [-1, 1] spans it) or "unit" ([0, 1] spans it, the thesis); perceptron leaves are unit"""
+    nodes: int = _int(1, 1, odd=True)
+    """nodes of the initial tree: 1 (a single leaf, the thesis) or more, grown at random
+    leaves before training, every weight drawn from optimizer.x0_range (a fixed tree of this
+    size with growth.strategy = "none")"""
     init: str = _str("", nonempty=False)
     """a policy file to start from (its tree and weights; CMA-ES starts at its weights):
     to continue from a trained policy. Empty: one leaf with weights drawn from optimizer.x0_range"""
@@ -401,6 +405,12 @@ class Config:
                     raise ConfigError(f"{f.name}: expected a {expected}, got {value!r}", key=f.name)
             else:
                 object.__setattr__(self, f.name, _check(f.metadata["rule"], value, f.name))
+        if self.tree.nodes > self.growth.max_nodes:
+            raise ConfigError(f"tree.nodes: expected at most growth.max_nodes = {self.growth.max_nodes}, "
+                              f"got {self.tree.nodes}", key="tree.nodes")
+        if self.tree.nodes > 1 and self.tree.init:
+            raise ConfigError("tree.nodes: a tree.init policy brings its own tree; expected 1, "
+                              f"got {self.tree.nodes}", key="tree.nodes")
 
     @classmethod
     def default(cls) -> Config:

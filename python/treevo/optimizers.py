@@ -361,9 +361,10 @@ class CMAOptimizer:
             low, high = self.x0_range
             self.es = self._new_es(rng.uniform(low, high, size=g.size), rng)
             return
-        # A tree grows because its search stagnated, so sigma has often collapsed by
-        # then: at least sigma_floor * sigma0 lets the grown search move again
-        # (C keeps its shape; fresh coordinates still get an absolute std of sigma0).
+        # A tree grows because its search stagnated: the grown search needs room to move
+        # (on the swing-up, 5-20 x sigma0 made every seed reach its target, results/README.md).
+        # At least sigma_floor * sigma0; C keeps its shape, and fresh coordinates still get
+        # an absolute std of sigma0.
         sigma = max(self.sigma, self.sigma_floor * self.sigma0)
         mapped = warm_start(*_phenotype_distribution(self.es), sigma, self.sigma0, g, w)
         es = self._new_es(mapped.mean, rng)

@@ -31,6 +31,7 @@ from .search_space import SearchSpace
 CHECKPOINT_EVERY = 10  # generations
 _GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed
 _CONFIRM_STREAM = 2
+_SHAPE_STREAM = 3  # the initial tree's shape (tree.nodes > 1)
 
 
 @dataclass
@@ -81,9 +82,13 @@ def _check_fits(tree: Tree, inputs: int, outputs: int, config: Config, problem: 
 
 
 def _initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
-    """The tree of `tree.init` (checked against the config and the env), or a new leaf."""
+    """The tree of `tree.init` (checked against the config and the env), or a new one of `tree.nodes`."""
     if not config.tree.init:
-        return Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
+        tree = Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
+        shape = np.random.default_rng([config.seed, _SHAPE_STREAM])
+        while tree.num_nodes < config.tree.nodes:  # random leaves; the weights are drawn afterwards
+            tree.add_node(int(shape.integers(2**63)), strategy="random")
+        return tree
     policy = Policy.load(config.tree.init)  # ValueError names the file and the field
     problem = f"tree.init: {config.tree.init} "
     if policy.env_id is not None and policy.env_id != config.env.id:

@@ -35,3 +35,35 @@ def test_cold_episode_prints_a_ratio_per_gap():
     assert result.returncode == 0, result.stderr
     for gap in ("none", "spin", "sleep", "evict"):
         assert re.search(rf"^  after {gap}\s+\d+\.\d\d$", result.stdout, re.M), result.stdout
+
+
+def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(tmp_path):
+    out = tmp_path / "cmp"
+    command = [sys.executable, str(BENCHMARKS / "compare.py"), "--question", "warm-vs-reset",
+               "--config", "configs/cartpole_swingup.toml", "--seeds", "0", "1", "--evaluations", "650",
+               "--set", "growth.stagnation_factor=0.2", "--set", "budget.target=30", "--out", str(out)]
+    root = BENCHMARKS.parent
+    first = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=root)
+    assert first.returncode == 0, first.stderr
+    for variant in ("reset", "warm"):
+        for seed in (0, 1):
+            assert (out / "runs" / f"{variant}-seed{seed}" / "checkpoint.pkl").exists()
+    assert re.search(r"^\| warm / reset \| [\d.]+ \[[\d.]+, [\d.]+\] \| 2 \| [\d.]+ \|$", first.stdout, re.M), first.stdout
+    assert re.search(r"^\| reset \| growth.cma=reset \| \d/2 \|", first.stdout, re.M)
+    checkpoints = sorted(out.glob("runs/*/checkpoint.pkl"))
+    written = [p.stat().st_mtime_ns for p in checkpoints]
+    summary = out.with_suffix(".md").read_text()
+    again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=root)
+    assert again.returncode == 0, again.stderr
+    assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
+    undated = lambda text: [line for line in text.splitlines() if "seeds 0-1;" not in line]  # the dated line
+    assert undated(out.with_suffix(".md").read_text()) == undated(summary)
+
+
+def test_compare_refuses_a_single_variant_and_duplicate_names(tmp_path):
+    base = [sys.executable, str(BENCHMARKS / "compare.py"), "--out", str(tmp_path / "x")]
+    one = subprocess.run([*base, "--variant", "a", "seed=1"], capture_output=True, text=True, timeout=60)
+    assert one.returncode == 2 and "at least two --variant" in one.stderr
+    twice = subprocess.run([*base, "--variant", "a", "--variant", "a", "seed=1"], capture_output=True, text=True,
+                           timeout=60)
+    assert twice.returncode == 2 and "variant names must differ" in twice.stderr

@@ -340,3 +340,35 @@ def test_every_step_counts_confirmation_and_profiles_included(tmp_path):
     rows = read_metrics(tmp_path)
     assert any(r["grew"] for r in rows) and any("confirmed" in r for r in rows)
     assert rows[-1]["env_steps"] == trainer.state.env_steps == sum(played)
+
+
+def test_an_initial_tree_of_several_nodes_has_random_weights_in_the_start_range(tmp_path):
+    trainer = Trainer(config("tree.nodes=5", "growth.strategy=none", "optimizer.x0_range=[-0.5, 0.5]"), tmp_path)
+    try:
+        tree = trainer.tree
+        assert tree.num_nodes == 5
+        weights = tree.get_weights()
+        assert np.all(np.abs(weights) <= 0.5) and np.unique(weights).size == weights.size  # no copied twin
+        assert np.array_equal(trainer.state.optimizer.mean, weights)
+    finally:
+        trainer.evaluator.close()
+    again = Trainer(config("tree.nodes=5", "growth.strategy=none", "optimizer.x0_range=[-0.5, 0.5]"),
+                    tmp_path / "again")
+    other = Trainer(config("tree.nodes=5", "growth.strategy=none", "seed=1"), tmp_path / "other")
+    try:
+        assert again.tree.to_dict() == tree.to_dict()
+        assert other.tree.to_dict() != tree.to_dict()
+    finally:
+        again.evaluator.close()
+        other.evaluator.close()
+
+
+@pytest.mark.parametrize("overrides, message", [
+    (["tree.nodes=9", "growth.max_nodes=7"], "tree.nodes: expected at most growth.max_nodes = 7, got 9"),
+    (["tree.nodes=4"], "tree.nodes"),
+    (["tree.nodes=3", "tree.init=policy.json"], "tree.nodes: a tree.init policy brings its own tree"),
+])
+def test_an_initial_tree_size_that_cannot_be_is_a_config_error(overrides, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        config(*overrides)
+

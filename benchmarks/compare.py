@@ -1,0 +1,202 @@
+"""Config variants side by side on the same seeds: how often and how fast each reaches the target.
+
+    python benchmarks/compare.py --question warm-vs-reset --config configs/cartpole_swingup.toml \
+        --seeds 0 1 2 ... --evaluations 60000 [--held-out 100] [--set KEY=VALUE ...] --out results/growth/NAME
+    python benchmarks/compare.py --variant reset growth.cma=reset --variant warm growth.cma=warm ...
+
+A question names a preset list of variants (`QUESTIONS`); `--variant NAME OVERRIDE...` gives
+them by hand. Every variant runs every seed, one run after the other so all see the same
+machine; `--set` overrides apply to all of them. The first variant is the baseline: each other
+one gets a paired comparison with it (per-seed ratio of evaluations to the target, a run that
+never reached it counted as infinitely slow; the median ratio and a bootstrap 95 % interval over
+seeds). A run that does not reach the target within --evaluations (the cap that does not depend
+on how busy the machine is; --seconds is only a safety net) is censored. With --held-out N the
+policy each run stopped with plays N held-out episodes. Writes runs under OUT/runs and a
+summary to OUT.md and OUT.json; a run folder that holds a finished run is read, not run again,
+so an interrupted comparison can be completed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import shutil
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from treevo.atomic import atomic_write_text
+from treevo.config import load_config
+from treevo.held_out import evaluate_policy
+from treevo.policy import Policy
+from treevo.rundir import RunDir, read_metrics
+from treevo.train import TrainState, train
+
+QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
+    # The thesis' reset against this project's warm start, on the same growth schedule.
+    "warm-vs-reset": [("reset", ["growth.cma=reset"]), ("warm", ["growth.cma=warm"])],
+    # Does growing pay, against a tree of a fixed size trained from the start?
+    "fixed-vs-growing": [("growing", []),
+                         *[(f"fixed-{n}", ["growth.strategy=none", f"tree.nodes={n}"]) for n in (1, 3, 7)]],
+    # Which leaf to split: a random walk from the root (the thesis) or the most-activated leaf.
+    "growth-strategy": [("random", ["growth.strategy=random"]),
+                        ("most-activated", ["growth.strategy=most-activated"])],
+}
+
+
+def spread(values: list[float]) -> str:
+    """Median [q1, q3] of `values`."""
+    if not values:
+        return "-"
+    if len(values) == 1:
+        return f"{values[0]:,.0f}"
+    q = statistics.quantiles(values, n=4, method="inclusive")
+    return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
+
+
+def cost(run: dict) -> float:
+    """Evaluations to the target; a run that never reached it costs infinitely much."""
+    return run["evaluations"] if run["reached"] else math.inf
+
+
+def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000) -> str:
+    """`variant` against `baseline` seed by seed: the median of the per-seed ratios of `cost`
+    with a bootstrap 95 % interval over seeds (both censored, inf/inf, is left out), and the
+    ratio of the two medians."""
+    by = {(r["seed"], r["variant"]): r for r in runs}
+    seeds = sorted({r["seed"] for r in runs})
+    ratios = [cost(by[s, variant]) / cost(by[s, baseline]) for s in seeds
+              if not (math.isinf(cost(by[s, variant])) and math.isinf(cost(by[s, baseline])))]
+    medians = {v: statistics.median(cost(by[s, v]) for s in seeds) for v in (variant, baseline)}
+    of_medians = medians[variant] / medians[baseline] if math.isfinite(medians[baseline]) else math.nan
+    if not ratios:
+        return f"| {variant} / {baseline} | - | - | {of_medians:.2f} |"
+    rng = np.random.default_rng(0)
+    boot = np.sort([np.median(rng.choice(ratios, len(ratios))) for _ in range(resamples)])
+    low, high = boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+    return (f"| {variant} / {baseline} | {statistics.median(ratios):.2f} [{low:.2f}, {high:.2f}] | "
+            f"{len(ratios)} | {of_medians:.2f} |")
+
+
+def finished_state(run_dir: Path) -> TrainState | None:
+    """The final state of a finished run in `run_dir`, or None."""
+    try:
+        state = RunDir(run_dir).load_checkpoint()
+    except ValueError:
+        return None
+    return state if state.stop_reason is not None else None
+
+
+def held_out(run_dir: Path, episodes: int) -> dict:
+    """The run's best policy on `episodes` held-out episodes (cached in the run folder)."""
+    cached = run_dir / f"held_out_{episodes}.json"
+    if cached.exists():
+        return json.loads(cached.read_text())
+    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), episodes=episodes, workers=0)
+    atomic_write_text(cached, json.dumps(report.as_dict(), indent=1) + "\n")
+    return report.as_dict()
+
+
+def run_variant(config_path: str, overrides: list[str], seed: int, args: argparse.Namespace,
+                run_dir: Path) -> dict:
+    config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
+                                       f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
+    state = finished_state(run_dir)
+    if state is None:
+        shutil.rmtree(run_dir, ignore_errors=True)  # an interrupted run: start it again
+        train(config, run_dir)
+        state = finished_state(run_dir)
+    rows = read_metrics(run_dir)
+    run = {"seed": seed, "reached": state.stop_reason == "target", "evaluations": state.evaluations,
+           "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
+           "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
+           "growths": sum(1 for r in rows if r.get("grew")), "best": state.overall_best}
+    if args.held_out:
+        run["held_out"] = held_out(run_dir, args.held_out)["mean"]
+    return run
+
+
+def parse_variants(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[tuple[str, list[str]]]:
+    variants = list(QUESTIONS[args.question]) if args.question else []
+    variants += [(v[0], v[1:]) for v in args.variant]
+    names = [name for name, _ in variants]
+    if len(variants) < 2:
+        parser.error("give a --question or at least two --variant NAME [OVERRIDE ...]")
+    if len(set(names)) != len(names):
+        parser.error(f"variant names must differ, got {names}")
+    return variants
+
+
+def report(args: argparse.Namespace, variants: list[tuple[str, list[str]]], runs: list[dict]) -> str:
+    names = [name for name, _ in variants]
+    lines = [f"# {args.question or ' vs '.join(names)}: `{args.config}`", "",
+             f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; {len(args.seeds)} seeds "
+             f"{args.seeds[0]}-{args.seeds[-1]}; cap {args.evaluations:,} evaluations per run; target and "
+             f"confirmation as in the config; overrides for all: {args.set or 'none'}.", "",
+             "| variant | overrides | reached target | evaluations to target: median [q1, q3] | env steps to target "
+             "| wall s to target |" + (" held-out mean: median [min] |" if args.held_out else ""),
+             "|---|---|---|---|---|---|" + ("---|" if args.held_out else "")]
+    for name, overrides in variants:
+        mine = [r for r in runs if r["variant"] == name]
+        done = [r for r in mine if r["reached"]]
+        line = (f"| {name} | {' '.join(overrides) or '-'} | {len(done)}/{len(mine)} | "
+                f"{spread([r['evaluations'] for r in done])} | {spread([r['env_steps'] for r in done])} | "
+                f"{spread([r['seconds'] for r in done])} |")
+        if args.held_out:
+            scores = [r["held_out"] for r in mine]
+            line += f" {statistics.median(scores):.1f} [{min(scores):.1f}] |"
+        lines.append(line)
+    lines += ["", f"Paired with the baseline ({names[0]}), a run that never reached the target counted as "
+                  "infinitely slow:", "",
+              "| ratio | median per-seed ratio [bootstrap 95 %] | seeds | ratio of median evaluations |",
+              "|---|---|---|---|"]
+    lines += [paired(runs, name, names[0]) for name in names[1:]]
+    lines += ["", "| seed | variant | reached | evaluations | env steps | seconds | nodes | growths |"
+              + (" held-out |" if args.held_out else ""),
+              "|---|---|---|---|---|---|---|---|" + ("---|" if args.held_out else "")]
+    lines += [f"| {r['seed']} | {r['variant']} | {'yes' if r['reached'] else 'no'} | {r['evaluations']:,} | "
+              f"{r['env_steps']:,} | {r['seconds']:.0f} | {r['nodes']} | {r['growths']} |"
+              + (f" {r['held_out']:.1f} |" if args.held_out else "") for r in runs]
+    lines += ["", "Same seed = same initial weights and episode seeds; medians of evaluations, steps and "
+                  "seconds are over the runs that reached the target."]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", default="configs/lunar_lander.toml")
+    parser.add_argument("--question", choices=sorted(QUESTIONS), help="a preset list of variants")
+    parser.add_argument("--variant", nargs="+", action="append", default=[], metavar=("NAME", "OVERRIDE"),
+                        help="a variant: its name, then its config overrides (the first variant is the baseline)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    parser.add_argument("--evaluations", type=int, default=10_000, help="evaluation cap per run")
+    parser.add_argument("--seconds", type=float, default=1800.0, help="wall-time safety cap per run")
+    parser.add_argument("--held-out", type=int, default=0, metavar="N",
+                        help="play each run's final policy on N held-out episodes")
+    parser.add_argument("--set", action="append", default=[], help="config overrides for every variant")
+    parser.add_argument("--out", required=True, help="OUT.md, OUT.json and OUT/runs/VARIANT-seedS")
+    args = parser.parse_args()
+    variants = parse_variants(args, parser)
+
+    out = Path(args.out)
+    runs: list[dict] = []
+    for seed in args.seeds:
+        for name, overrides in variants:
+            run = {"variant": name, **run_variant(args.config, overrides, seed, args, out / "runs" / f"{name}-seed{seed}")}
+            runs.append(run)
+            print(f"seed {seed} {name}: {'reached' if run['reached'] else 'NOT reached'} after "
+                  f"{run['evaluations']:,} evaluations, {run['env_steps']:,} steps, {run['seconds']:.0f} s, "
+                  f"{run['nodes']} nodes" + (f", held-out {run['held_out']:.1f}" if args.held_out else ""), flush=True)
+    text = report(args, variants, runs)
+    atomic_write_text(out.with_suffix(".md"), text)
+    atomic_write_text(out.with_suffix(".json"), json.dumps(
+        {"config": args.config, "variants": dict(variants), "overrides": args.set, "runs": runs}, indent=1) + "\n")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
