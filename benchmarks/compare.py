@@ -12,8 +12,8 @@ never reached it counted as infinitely slow; the median ratio and a bootstrap 95
 seeds). A run that does not reach the target within --evaluations (the cap that does not depend
 on how busy the machine is; --seconds is only a safety net) is censored. With --held-out N the
 policy each run stopped with plays N held-out episodes. Writes runs under OUT/runs and a
-summary to OUT.md and OUT.json; a run folder that holds a finished run is read, not run again,
-so an interrupted comparison can be completed.
+summary to OUT.md and OUT.json; a run folder that holds a finished run of the same config is read,
+not run again, so an interrupted comparison can be completed (one of another config is an error).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from treevo.atomic import atomic_write_text
-from treevo.config import load_config
+from treevo.config import dump_config, load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -106,6 +106,10 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
     state = finished_state(run_dir)
+    if state is not None and (run_dir / "config.toml").read_text() != dump_config(config):
+        # A finished run of other settings would pass for this variant's result.
+        raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
+                         f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
     if state is None:
         shutil.rmtree(run_dir, ignore_errors=True)  # an interrupted run: start it again
         train(config, run_dir)
@@ -133,9 +137,11 @@ def parse_variants(args: argparse.Namespace, parser: argparse.ArgumentParser) ->
 
 def report(args: argparse.Namespace, variants: list[tuple[str, list[str]]], runs: list[dict]) -> str:
     names = [name for name, _ in variants]
+    seeds = args.seeds
+    contiguous = seeds == list(range(seeds[0], seeds[0] + len(seeds)))
     lines = [f"# {args.question or ' vs '.join(names)}: `{args.config}`", "",
-             f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; {len(args.seeds)} seeds "
-             f"{args.seeds[0]}-{args.seeds[-1]}; cap {args.evaluations:,} evaluations per run; target and "
+             f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; {len(seeds)} seeds "
+             f"{f'{seeds[0]}-{seeds[-1]}' if contiguous else seeds}; cap {args.evaluations:,} evaluations per run; target and "
              f"confirmation as in the config; overrides for all: {args.set or 'none'}.", "",
              "| variant | overrides | reached target | evaluations to target: median [q1, q3] | env steps to target "
              "| wall s to target |" + (" held-out mean: median [min] |" if args.held_out else ""),

@@ -261,7 +261,7 @@ class Trainer:
         # With confirm_mean, the optimiser's mean plays the generation's episodes as one more
         # row: a mean that reaches the target is confirmed even if no sample did.
         centre = self._plays_centre()
-        rows = np.vstack([population, s.space.to_tree(self.tree, s.optimizer.mean[None, :])]) if centre else population
+        rows = np.vstack([population, self._centre_weights()]) if centre else population
         episodes = self.evaluator.evaluate(rows, seeds)
         f_all = fitness(episodes)
         f = f_all[:len(population)]
@@ -295,6 +295,10 @@ class Trainer:
             "grew": False,
             **({"centre": float(f_all[-1])} if centre else {}),
         }
+
+    def _centre_weights(self) -> np.ndarray:
+        """The optimiser's mean as the tree's weights, one row."""
+        return self.state.space.to_tree(self.tree, self.state.optimizer.mean[None, :])
 
     def _plays_centre(self) -> bool:
         """Whether the optimiser's mean plays each generation and each confirmation (rwg's "mean"
@@ -330,7 +334,7 @@ class Trainer:
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
         candidates = [s.best_weights]
         if self._plays_centre():
-            candidates.append(s.space.to_tree(self.tree, s.optimizer.mean[None, :])[0])
+            candidates.append(self._centre_weights()[0])
         played = self.evaluator.evaluate(np.stack(candidates), seeds)
         s.env_steps += played.steps
         scores = played.raw_returns.mean(axis=1)

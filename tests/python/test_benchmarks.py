@@ -58,6 +58,10 @@ def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(t
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
     undated = lambda text: [line for line in text.splitlines() if "seeds 0-1;" not in line]  # the dated line
     assert undated(out.with_suffix(".md").read_text()) == undated(summary)
+    other = subprocess.run([*command, "--set", "optimizer.sigma0=0.5"], capture_output=True, text=True, timeout=600,
+                           cwd=root)
+    assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
+    assert [p.stat().st_mtime_ns for p in checkpoints] == written
 
 
 def test_compare_refuses_a_single_variant_and_duplicate_names(tmp_path):

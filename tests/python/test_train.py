@@ -365,7 +365,7 @@ def test_an_initial_tree_of_several_nodes_has_random_weights_in_the_start_range(
 
 @pytest.mark.parametrize("overrides, message", [
     (["tree.nodes=9", "growth.max_nodes=7"], "tree.nodes: expected at most growth.max_nodes = 7, got 9"),
-    (["tree.nodes=4"], "tree.nodes"),
+    (["tree.nodes=4"], "tree.nodes: expected an odd integer >= 1, got 4"),
     (["tree.nodes=3", "tree.init=policy.json"], "tree.nodes: a tree.init policy brings its own tree"),
 ])
 def test_an_initial_tree_size_that_cannot_be_is_a_config_error(overrides, message):
