@@ -102,15 +102,26 @@ std::string escape(const std::string& s) {
 // `steps`: the root's activations, one per step acted on; 0 before any.
 int dot(const Node& node, std::uint64_t steps, int& next_id, const RenderOptions& options, std::ostringstream& out) {
   const int id = next_id++;
-  const std::string count =
+  const std::string share =
       steps == 0 ? std::string()
-                 : "\\n" + number(100.0 * static_cast<double>(node.fn.activations()) / static_cast<double>(steps), 3) +
+                 : number(100.0 * static_cast<double>(node.fn.activations()) / static_cast<double>(steps), 3) +
                        " % of steps (" + std::to_string(node.fn.activations()) + ")";
   if (node.is_leaf()) {
-    out << "  n" << id << " [shape=box, label=\"" << escape(leaf_expression(node.fn, options)) << count << "\"];\n";
+    // Several affine outputs one per line, as the rules print them, left-justified: in DOT "\l"
+    // ends a line flush left (and "\n" one centred), so the share after it needs no separator.
+    std::string label;
+    bool multiline = false;
+    for (char c : escape(leaf_expression(node.fn, options, "", true))) {
+      if (c == '\n') multiline = true;
+      label += c == '\n' ? std::string("\\l") : std::string(1, c);
+    }
+    if (multiline) label += "\\l" + share;
+    else if (!share.empty()) label += "\\n" + share;
+    out << "  n" << id << " [shape=box, label=\"" << label << "\"];\n";
     return id;
   }
-  out << "  n" << id << " [shape=ellipse, label=\"" << escape(split_condition(node.fn, options)) << count << "\"];\n";
+  out << "  n" << id << " [shape=ellipse, label=\"" << escape(split_condition(node.fn, options))
+      << (share.empty() ? "" : "\\n" + share) << "\"];\n";
   const int left = dot(*node.left, steps, next_id, options, out);
   const int right = dot(*node.right, steps, next_id, options, out);
   out << "  n" << id << " -> n" << left << " [label=\"yes\"];\n";

@@ -94,7 +94,7 @@ TEST(Dot, ThreeNodeTreeLabelsEachNodeWithItsShareOfTheSteps) {
             "digraph tree {\n"
             "  n0 [shape=ellipse, label=\"0.31*x0 - 1.2*x3 + 0.1 >= 0\\n100 % of steps (4)\"];\n"
             "  n1 [shape=box, label=\"[1, -0.5]\\n75 % of steps (3)\"];\n"
-            "  n2 [shape=box, label=\"[2*x1 + 0.5, -3]\\n25 % of steps (1)\"];\n"
+            "  n2 [shape=box, label=\"[\\l    2*x1 + 0.5,\\l    -3,\\l]\\l25 % of steps (1)\"];\n"
             "  n0 -> n1 [label=\"yes\"];\n"
             "  n0 -> n2 [label=\"no\"];\n"
             "}\n");
@@ -104,6 +104,7 @@ TEST(Dot, AnUnprofiledTreeHasNoShares) {
   const std::string text = to_dot(three_node_tree());
   EXPECT_EQ(text.find("% of steps"), std::string::npos) << text;
   EXPECT_NE(text.find("label=\"[1, -0.5]\"]"), std::string::npos) << text;
+  EXPECT_NE(text.find("label=\"[\\l    2*x1 + 0.5,\\l    -3,\\l]\\l\"]"), std::string::npos) << text;
 }
 
 TEST(Dot, OneLinePerNodeAndLabelledEdges) {
