@@ -198,8 +198,8 @@ def main() -> None:
                   f"{run['evaluations']:,} evaluations, {run['env_steps']:,} steps, {run['seconds']:.0f} s, "
                   f"{run['nodes']} nodes" + (f", held-out {run['held_out']:.1f}" if args.held_out else ""), flush=True)
     text = report(args, variants, runs)
-    atomic_write_text(out.with_suffix(".md"), text)
-    atomic_write_text(out.with_suffix(".json"), json.dumps(
+    atomic_write_text(out.parent / f"{out.name}.md", text)  # not with_suffix: "sf0.75" is a name
+    atomic_write_text(out.parent / f"{out.name}.json", json.dumps(
         {"config": args.config, "variants": dict(variants), "overrides": args.set, "runs": runs}, indent=1) + "\n")
     print(text)
 

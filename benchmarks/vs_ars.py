@@ -87,8 +87,8 @@ def main() -> None:
                      f"{statistics.median(r['env_steps'] for r in mine):,.0f} |")
     text = "\n".join(lines) + "\n"
     print(text)
-    atomic_write_text(out.with_suffix(".md"), text)
-    atomic_write_text(out.with_suffix(".json"), json.dumps(rows, indent=1) + "\n")
+    atomic_write_text(out.parent / f"{out.name}.md", text)  # not with_suffix: "sf0.75" is a name
+    atomic_write_text(out.parent / f"{out.name}.json", json.dumps(rows, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -38,7 +38,7 @@ def test_cold_episode_prints_a_ratio_per_gap():
 
 
 def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(tmp_path):
-    out = tmp_path / "cmp"
+    out = tmp_path / "cmp0.2"  # a dot in the name: OUT.md is cmp0.2.md, not cmp0.md
     command = [sys.executable, str(BENCHMARKS / "compare.py"), "--question", "warm-vs-reset",
                "--config", "configs/cartpole_swingup.toml", "--seeds", "0", "1", "--evaluations", "650",
                "--set", "growth.stagnation_factor=0.2", "--set", "budget.target=30", "--out", str(out)]
@@ -52,12 +52,12 @@ def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(t
     assert re.search(r"^\| reset \| growth.cma=reset \| \d/2 \|", first.stdout, re.M)
     checkpoints = sorted(out.glob("runs/*/checkpoint.pkl"))
     written = [p.stat().st_mtime_ns for p in checkpoints]
-    summary = out.with_suffix(".md").read_text()
+    summary = (tmp_path / "cmp0.2.md").read_text()
     again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=root)
     assert again.returncode == 0, again.stderr
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
     undated = lambda text: [line for line in text.splitlines() if "seeds 0-1;" not in line]  # the dated line
-    assert undated(out.with_suffix(".md").read_text()) == undated(summary)
+    assert undated((tmp_path / "cmp0.2.md").read_text()) == undated(summary)
     other = subprocess.run([*command, "--set", "optimizer.sigma0=0.5"], capture_output=True, text=True, timeout=600,
                            cwd=root)
     assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
