@@ -12,7 +12,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     [env]        id, max_steps, episodes, shaping
     [tree]       leaf, split, box_leaves, nodes, init
     [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range
-    [growth]     strategy, cma, sigma_floor, reset_failed, stagnation_factor, max_nodes
+    [growth]     strategy, cma, sigma_floor, stagnation_factor, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
 
@@ -333,9 +333,6 @@ class GrowthConfig(_Section):
     sigma_floor: float = _float(0.0, 0.0, strict=False)
     """with cma = "warm": after a growth CMA-ES's step size is at least this times optimizer.sigma0
     (a search that stagnated has often collapsed); 0 keeps it as it was"""
-    reset_failed: bool = _bool(False)
-    """with cma = "warm": a grown search that stagnates without beating the best it grew from
-    is given up, and the next growth starts a new CMA-ES from a random point (as cma = "reset")"""
     stagnation_factor: float = _float(2.0, 0.0, strict=True)
     """grow after this many generations without improvement per weight of the tree (the thesis: 2)"""
     max_nodes: int = _int(15, 1, odd=True)
@@ -411,10 +408,6 @@ class Config:
         if self.tree.nodes > self.growth.max_nodes:
             raise ConfigError(f"tree.nodes: expected at most growth.max_nodes = {self.growth.max_nodes}, "
                               f"got {self.tree.nodes}", key="tree.nodes")
-        if self.growth.reset_failed and (self.optimizer.kind != "cma" or self.growth.cma != "warm"):
-            raise ConfigError("growth.reset_failed: a reset replaces a warm-started CMA-ES; expected "
-                              f'optimizer.kind = "cma" and growth.cma = "warm", got "{self.optimizer.kind}" '
-                              f'and "{self.growth.cma}"', key="growth.reset_failed")
         if self.tree.nodes > 1 and self.tree.init:
             raise ConfigError("tree.nodes: a tree.init policy brings its own tree; expected 1, "
                               f"got {self.tree.nodes}", key="tree.nodes")

@@ -353,13 +353,11 @@ class CMAOptimizer:
         self.es.tell(list(X), (-f).tolist())  # pycma minimises
         self.generation += 1
 
-    def grow(self, growth_map: np.ndarray, new_weights: np.ndarray, reset: bool = False) -> None:
-        """Carry the search into the grown space (``growth_cma``); ``reset`` starts a new one
-        whatever ``growth_cma`` says (a warm search that failed is given up)."""
+    def grow(self, growth_map: np.ndarray, new_weights: np.ndarray) -> None:
         g, w = _check_growth(growth_map, new_weights, self.dim)
         self.growths += 1
         rng = _generator(self.seed, self.growths)
-        if self.growth_cma == "reset" or reset:  # the thesis: a new CMA-ES, nothing carried over
+        if self.growth_cma == "reset":  # the thesis: a new CMA-ES, nothing carried over
             low, high = self.x0_range
             self.es = self._new_es(rng.uniform(low, high, size=g.size), rng)
             return

@@ -50,7 +50,6 @@ class TrainState:
     overall_seeds: list[int] = field(default_factory=list)
     since_improvement: int = 0
     growths: int = 0
-    improved_since_growth: bool = False  # the current search beat the best it started from
     evaluations: int = 0
     env_steps: int = 0
     elapsed_s: float = 0.0
@@ -274,7 +273,6 @@ class Trainer:
         if f[top] > s.best:
             s.best, s.best_weights, s.best_seeds = float(f[top]), population[top].copy(), seeds
             s.since_improvement = 0
-            s.improved_since_growth = True
             self._save_best(s.best_weights, s.best, seeds)
         else:
             s.since_improvement += 1
@@ -366,24 +364,16 @@ class Trainer:
             s.env_steps += self.evaluator.profile(self.tree, s.best_seeds).steps
         seed = int(np.random.default_rng([self.config.seed, _GROWTH_STREAM, s.growths]).integers(2**63))
         growth_map = self.tree.add_node(seed, strategy=g.strategy)
-        # A warm search that grew and still did not beat its best is stuck where it stalled:
-        # reset_failed gives it up for a fresh one (results/README.md, "Growth that pays").
-        reset = g.cma == "reset" or (g.reset_failed and s.growths > 0 and not s.improved_since_growth)
         s.growths += 1
-        if reset and g.cma != "reset":
-            s.optimizer.grow(growth_map, self.tree.get_weights(), reset=True)
-        else:
-            s.optimizer.grow(growth_map, self.tree.get_weights())
-        s.improved_since_growth = False
-        if reset:  # the thesis: a new search and a new best
+        s.optimizer.grow(growth_map, self.tree.get_weights())
+        if g.cma == "reset":  # the thesis: a new search and a new best
             s.best, s.best_weights = -math.inf, None
         else:  # the grown tree computes the same policy: its best is the old best
             s.best_weights = self.tree.get_weights()
             self._save_size_best()
         s.since_improvement = 0
         self.evaluator.set_tree(self.tree)
-        fresh = ", a new search" if reset else ""
-        self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights){fresh}")
+        self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
 
     def _profile_best(self) -> None:
         """The best policy's activation counts, on the episodes it was selected on, into its files."""

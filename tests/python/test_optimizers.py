@@ -430,16 +430,6 @@ def test_reset_grow_starts_a_new_cma_es():
     assert opt.ask().shape == (20, len(g))
 
 
-def test_a_warm_optimizer_grown_with_reset_starts_as_a_reset_one_does():
-    warm, reset = trained_cma(growth_cma="warm"), trained_cma(growth_cma="reset")
-    g = np.array(GROWTH_MAPS["root"])
-    warm.grow(g, new_weights_for(warm, g), reset=True)
-    reset.grow(g, new_weights_for(reset, g))
-    np.testing.assert_array_equal(warm.mean, reset.mean)
-    assert warm.sigma == reset.sigma == 0.3 and warm.growth_cma == "warm"
-    np.testing.assert_array_equal(warm.ask(), reset.ask())
-
-
 # ----------------------------------------------------------------------------- invalid arguments
 
 

@@ -90,47 +90,6 @@ def test_reset_growth_forgets_the_best(tmp_path):
         trainer.evaluator.close()
 
 
-def test_reset_failed_gives_up_a_grown_search_that_never_beat_its_best(tmp_path):
-    trainer = Trainer(config("growth.reset_failed=true"), tmp_path)
-    try:
-        trainer._generation(0.0)
-        trainer._grow()  # the first growth carries the search over
-        warm_mean = trainer.state.optimizer.mean.copy()
-        assert trainer.state.best > -math.inf
-        trainer._grow()  # no improvement in between: given up, a new search from a random point
-        s = trainer.state
-        assert s.best == -math.inf and s.best_weights is None and s.growths == 2
-        grown = trainer.tree.get_weights()
-        assert not np.allclose(s.optimizer.mean[:warm_mean.size], warm_mean)
-        assert np.abs(s.optimizer.mean).max() <= 1.0 and not np.allclose(s.optimizer.mean, grown)
-        trainer._generation(0.0)  # a new search improves on -inf at once
-        assert s.improved_since_growth
-        trainer._grow()  # so this growth is warm again
-        assert s.best > -math.inf and np.array_equal(s.best_weights, trainer.tree.get_weights())
-    finally:
-        trainer.evaluator.close()
-
-
-def test_without_reset_failed_a_search_that_did_not_improve_grows_warm(tmp_path):
-    trainer = Trainer(config(), tmp_path)
-    try:
-        trainer._generation(0.0)
-        trainer._grow()
-        trainer._grow()
-        assert trainer.state.best > -math.inf and trainer.state.best_weights is not None
-    finally:
-        trainer.evaluator.close()
-
-
-@pytest.mark.parametrize("overrides,got", [(["growth.cma=reset"], '"cma" and "reset"'),
-                                           (["optimizer.kind=ars"], '"ars" and "warm"')])
-def test_reset_failed_needs_a_warm_cma_search(overrides, got):
-    with pytest.raises(ConfigError, match=re.escape(f'growth.reset_failed: a reset replaces a warm-started '
-                                                    f'CMA-ES; expected optimizer.kind = "cma" and growth.cma = '
-                                                    f'"warm", got {got}')):
-        config("growth.reset_failed=true", *overrides)
-
-
 def test_resume_continues_exactly_as_uninterrupted(tmp_path):
     whole, part = tmp_path / "whole", tmp_path / "part"
     train(config(generations=16), whole)
