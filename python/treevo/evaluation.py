@@ -8,9 +8,12 @@ profiles (``profile``), the episodes that decide where a tree grows.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import os
 import signal
+import threading
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
@@ -116,10 +119,40 @@ _worker_runner: EpisodeRunner | None = None
 _worker_version = -1
 
 
+@contextlib.contextmanager
+def _ctrl_c_ignored() -> Iterator[None]:
+    """SIGINT ignored in this process meanwhile, so that a worker spawned now ignores it from
+    birth: an ignored signal stays ignored across exec, and Python then installs no handler.
+    Ctrl-C reaches the whole process group, and a worker still importing when it came (slow
+    under load) printed a KeyboardInterrupt traceback before its initializer could ignore it.
+    Kept to the spawn itself (milliseconds), so that the parent does not miss a Ctrl-C."""
+    if threading.current_thread() is not threading.main_thread():  # only it may set handlers
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+class _WorkerProcess(mp.context.SpawnProcess):
+    """A spawned worker that ignores Ctrl-C from birth; the parent ignores it only while it spawns."""
+
+    def start(self) -> None:
+        with _ctrl_c_ignored():
+            super().start()
+
+
+class _WorkerContext(mp.context.SpawnContext):
+    Process = _WorkerProcess
+
+
 def _worker_init(settings: EpisodeSettings) -> None:
     # Ctrl-C reaches the whole process group: the parent alone handles it (it
     # finishes the generation and checkpoints, train.py), so a worker neither
-    # dies mid-episode nor prints a KeyboardInterrupt traceback.
+    # dies mid-episode nor prints a KeyboardInterrupt traceback. (Spawned under
+    # _ctrl_c_ignored it ignores SIGINT already; this holds for any other start.)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     global _worker_settings
     _worker_settings = settings
@@ -173,7 +206,7 @@ class ProcessEvaluator(LocalProfiles):
         self.restarts = 0
 
     def _start(self) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(self.workers, mp.get_context("spawn"), _worker_init, (self._settings,))
+        return ProcessPoolExecutor(self.workers, _WorkerContext(), _worker_init, (self._settings,))
 
     def set_tree(self, tree: Tree) -> None:
         self._spec = tree.to_dict()

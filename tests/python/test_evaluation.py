@@ -2,6 +2,7 @@
 
 import contextlib
 import multiprocessing
+import signal
 import weakref
 
 import failing_env
@@ -169,6 +170,27 @@ def test_a_dead_worker_is_replaced_and_its_work_redone():
         assert pool.restarts == 1
     finally:
         pool.close()
+
+
+def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(monkeypatch):
+    # A worker still importing when Ctrl-C reaches the process group must not print a
+    # traceback: it ignores SIGINT from birth because the parent ignores it while spawning.
+    spawn = multiprocessing.get_context("spawn").Process
+    original, seen = spawn.start, []
+    def start(self):
+        seen.append(signal.getsignal(signal.SIGINT))
+        return original(self)
+    monkeypatch.setattr(spawn, "start", start)
+    handler = signal.getsignal(signal.SIGINT)
+    tree = treevo.Tree(4, 2, seed=0)
+    pool = ProcessEvaluator(SETTINGS, workers=2)
+    try:
+        pool.set_tree(tree)
+        pool.evaluate(population(tree, 6), generation_seeds(0, 1, 2))
+    finally:
+        pool.close()
+    assert len(seen) == 2 and all(h is signal.SIG_IGN for h in seen), seen
+    assert signal.getsignal(signal.SIGINT) is handler
 
 
 def test_unknown_backend_and_env_are_clear_errors():
