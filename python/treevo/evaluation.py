@@ -151,8 +151,9 @@ class _WorkerContext(mp.context.SpawnContext):
 def _worker_init(settings: EpisodeSettings) -> None:
     # Ctrl-C reaches the whole process group: the parent alone handles it (it
     # finishes the generation and checkpoints, train.py), so a worker neither
-    # dies mid-episode nor prints a KeyboardInterrupt traceback. (Spawned under
-    # _ctrl_c_ignored it ignores SIGINT already; this holds for any other start.)
+    # dies mid-episode nor prints a KeyboardInterrupt traceback. (_WorkerProcess
+    # spawns it ignoring SIGINT already, except from a thread other than the main
+    # one, which may not touch signal handlers: this covers that case.)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     global _worker_settings
     _worker_settings = settings
