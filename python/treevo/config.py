@@ -358,6 +358,10 @@ class BudgetConfig(_Section):
     confirm_episodes: int = _int(10, 0)
     """fresh episodes a best that reached the target must reach it on too (a few lucky
     episodes are not a solution); 0 = stop on the first best that reaches the target"""
+    confirm_stage: int = _int(0, 0)
+    """episodes per stage of a confirmation: after each stage but the last, a candidate
+    whose mean so far is below the target drops out, so a clearly short policy costs one
+    stage and a pass needs the target at every stage; 0 = all confirm_episodes at once"""
     confirm_mean: bool = _bool(True)
     """the confirmation plays the optimiser's mean too (CMA-ES's mean, ARS's theta: its
     estimate of the optimum, where the best sample is partly luck) and keeps the better"""

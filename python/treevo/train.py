@@ -324,7 +324,8 @@ class Trainer:
         """The best's mean raw return (the env's own score: shaping only guides the
         search) on `confirm_episodes` fresh episodes, since its generation's few may
         have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
-        the better of the two is the best from here. Short of the target, that better
+        the better of the two is the best from here. With `confirm_stage`, they are
+        played in stages and a candidate below the target so far drops out. Short of the target, that better
         estimate becomes the best to beat; on target (or when `final`, as the run stops
         short of it), that policy is saved with it as the run's best."""
         s, budget = self.state, self.config.budget
@@ -335,13 +336,25 @@ class Trainer:
         candidates = [s.best_weights]
         if self._plays_centre():
             candidates.append(self._centre_weights()[0])
-        played = self.evaluator.evaluate(np.stack(candidates), seeds)
-        s.env_steps += played.steps
-        scores = played.raw_returns.mean(axis=1)
-        pick = int(np.argmax(scores))  # the best sample on a tie
-        score = float(scores[pick])
-        means = f", the optimiser's mean {scores[1]:.1f}," if len(scores) > 1 else ""
-        self.progress.note(f"best {s.best:.1f} scored {scores[0]:.1f}{means} on {len(seeds)} fresh episodes")
+        returns: list[list[float]] = [[] for _ in candidates]
+        playing = list(range(len(candidates)))
+        stage = budget.confirm_stage or len(seeds)
+        for start in range(0, len(seeds), stage):
+            if start:  # a candidate short of the target so far drops out
+                playing = [i for i in playing if np.mean(returns[i]) >= budget.target]
+                if not playing:
+                    break
+            played = self.evaluator.evaluate(np.stack([candidates[i] for i in playing]), seeds[start:start + stage])
+            s.env_steps += played.steps
+            for i, row in zip(playing, played.raw_returns):
+                returns[i].extend(row.tolist())
+        scores = [float(np.mean(r)) for r in returns]
+        # The candidate that stayed in longest, the better mean among those, the best sample on a tie.
+        pick = max(range(len(candidates)), key=lambda i: (len(returns[i]), scores[i], -i))
+        score = scores[pick]
+        played_by = [f"{scores[i]:.1f} on {len(returns[i])}" for i in range(len(candidates))]
+        means = f", the optimiser's mean {played_by[1]}" if len(candidates) > 1 else ""
+        self.progress.note(f"best {s.best:.1f} scored {played_by[0]}{means} fresh episodes")
         s.best_weights = candidates[pick]
         if score < budget.target and not final:
             s.best = score

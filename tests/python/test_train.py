@@ -182,6 +182,36 @@ def test_the_optimisers_mean_plays_each_generation_and_can_trigger_the_confirmat
     assert all("confirmed" in r for r in rows if r["centre"] >= 150.0)  # a mean on target is confirmed
 
 
+def test_a_staged_confirmation_drops_a_candidate_short_of_the_target_after_each_stage(tmp_path):
+    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.confirm_episodes=9",
+                                 "budget.confirm_stage=3", "optimizer.popsize=6", "budget.generations=40"])
+    trainer = Trainer(run, tmp_path)
+    calls = recording(trainer)
+    trainer.run_loop()
+    confirmations, current = [], None  # each: the candidates' weights and the returns each played
+    for population, seeds, episodes, _ in calls:
+        if len(seeds) != 3:  # a generation plays env.episodes = 2
+            current = None
+            continue
+        if current is None:
+            current = (population.copy(), [[] for _ in population])
+            confirmations.append(current)
+        candidates, returns = current
+        stage = max(len(r) for r in returns) // 3  # after the first, only those on target so far play
+        playing = [i for i, r in enumerate(returns) if len(r) == 3 * stage and (not r or np.mean(r) >= 150.0)]
+        np.testing.assert_array_equal(population, candidates[playing])
+        for i, row in zip(playing, episodes.raw_returns):
+            returns[i].extend(row)
+    confirmed = [r["confirmed"] for r in read_metrics(tmp_path) if "confirmed" in r]
+    assert len(confirmed) == len(confirmations) >= 1
+    for (candidates, returns), score in zip(confirmations, confirmed):
+        assert all(len(r) in (3, 6, 9) for r in returns)
+        longest = max(len(r) for r in returns)
+        assert score == max(np.mean(r) for r in returns if len(r) == longest)
+    assert any(len(r) < 9 for _, returns in confirmations for r in returns), "some candidate must drop out"
+    assert trainer.state.stop_reason == "target" and confirmed[-1] >= 150.0
+
+
 def test_a_run_stopped_short_of_its_target_ends_with_the_better_of_best_and_mean(tmp_path):
     run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=10000", "budget.generations=4",
                                  "optimizer.popsize=6", "budget.confirm_episodes=3"])
