@@ -12,7 +12,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     [env]        id, max_steps, episodes, shaping
     [tree]       leaf, split, box_leaves, nodes, init
     [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range
-    [growth]     strategy, cma, sigma_floor, stagnation_factor, max_nodes
+    [growth]     strategy, cma, sigma_floor, stagnation_factor, stagnation, stagnation_window, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
 
@@ -58,6 +58,7 @@ BoxLeaves = Literal["centred", "unit"]
 OptimizerKind = Literal["cma", "ars", "rwg"]
 GrowthStrategy = Literal["random", "most-activated", "none"]
 GrowthCma = Literal["warm", "reset"]
+Stagnation = Literal["best", "median"]
 Backend = Literal["serial", "process", "ray"]
 
 _INT64_MAX = 2**63 - 1  # TOML integers are 64-bit; a dumped config must stay valid TOML
@@ -335,6 +336,12 @@ class GrowthConfig(_Section):
     (a search that stagnated has often collapsed); 0 keeps it as it was"""
     stagnation_factor: float = _float(2.0, 0.0, strict=True)
     """grow after this many generations without improvement per weight of the tree (the thesis: 2)"""
+    stagnation: str = _choice("best", Stagnation)
+    """what must improve: the "best" fitness so far (the thesis; a noisy maximum that luck
+    keeps raising), or the population's "median" fitness averaged over the last
+    stagnation_window generations, which luck hardly moves"""
+    stagnation_window: int = _int(10, 1)
+    """with stagnation = "median": generations the median is averaged over"""
     max_nodes: int = _int(15, 1, odd=True)
     """no growth beyond this many nodes; odd because a full binary tree has 2k + 1 nodes"""
 

@@ -48,7 +48,9 @@ class TrainState:
     overall_best: float = -math.inf
     overall_policy: dict[str, Any] | None = None
     overall_seeds: list[int] = field(default_factory=list)
-    since_improvement: int = 0
+    since_improvement: int = 0  # generations since what growth.stagnation watches improved
+    recent_medians: tuple[float, ...] = ()  # growth.stagnation = "median": the last window's
+    median_record: float = -math.inf  # and the best of their averages since the last growth
     growths: int = 0
     evaluations: int = 0
     env_steps: int = 0
@@ -270,12 +272,13 @@ class Trainer:
         s.evaluations += len(rows)
         s.env_steps += episodes.steps
         top = int(np.argmax(f))
-        if f[top] > s.best:
+        improved = f[top] > s.best
+        if improved:
             s.best, s.best_weights, s.best_seeds = float(f[top]), population[top].copy(), seeds
-            s.since_improvement = 0
             self._save_best(s.best_weights, s.best, seeds)
-        else:
-            s.since_improvement += 1
+        if self.config.growth.stagnation == "median":
+            improved = self._median_improved(float(np.median(f)))
+        s.since_improvement = 0 if improved else s.since_improvement + 1
         s.generation += 1
         s.elapsed_s = time.monotonic() - started
         return {
@@ -295,6 +298,17 @@ class Trainer:
             "grew": False,
             **({"centre": float(f_all[-1])} if centre else {}),
         }
+
+    def _median_improved(self, median: float) -> bool:
+        """Whether the average of the last `stagnation_window` medians (fewer right after a
+        start or a growth) set a record for this search."""
+        s = self.state
+        s.recent_medians = (*s.recent_medians, median)[-self.config.growth.stagnation_window:]
+        average = float(np.mean(s.recent_medians))
+        if average > s.median_record:
+            s.median_record = average
+            return True
+        return False
 
     def _centre_weights(self) -> np.ndarray:
         """The optimiser's mean as the tree's weights, one row."""
@@ -384,7 +398,7 @@ class Trainer:
         else:  # the grown tree computes the same policy: its best is the old best
             s.best_weights = self.tree.get_weights()
             self._save_size_best()
-        s.since_improvement = 0
+        s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
 

@@ -80,6 +80,34 @@ def test_best_fitness_right_after_growth_equals_the_best_before(tmp_path):
         trainer.evaluator.close()
 
 
+def grown_at(rows, stagnation, cma, window=3, factor=0.1, max_nodes=7):
+    """The generations a run with these rules grows at, replayed from its rows."""
+    grown, since, best, medians, record = [], 0, -math.inf, [], -math.inf
+    for r in rows:
+        improved = r["generation_best"] > best
+        best = max(best, r["generation_best"])
+        if stagnation == "median":
+            medians = (medians + [r["median"]])[-window:]
+            improved = np.mean(medians) > record
+            record = max(record, np.mean(medians))
+        since = 0 if improved else since + 1
+        if since >= math.ceil(factor * r["weights"]) and r["nodes"] + 2 <= max_nodes:
+            grown.append(r["generation"])
+            since, medians, record = 0, [], -math.inf
+            best = -math.inf if cma == "reset" else best
+    return grown
+
+
+@pytest.mark.parametrize("cma", ["warm", "reset"])
+def test_median_stagnation_grows_when_the_windowed_median_stops_setting_records(tmp_path, cma):
+    train(config("growth.stagnation=median", "growth.stagnation_window=3", f"growth.cma={cma}",
+                 generations=40), tmp_path)
+    rows = read_metrics(tmp_path)
+    grown = [r["generation"] for r in rows if r["grew"]]
+    assert grown and grown == grown_at(rows, "median", cma)
+    assert grown != grown_at(rows, "best", cma)  # the best alone would have grown elsewhere
+
+
 def test_reset_growth_forgets_the_best(tmp_path):
     trainer = Trainer(config("growth.cma=reset"), tmp_path)
     try:
@@ -90,10 +118,11 @@ def test_reset_growth_forgets_the_best(tmp_path):
         trainer.evaluator.close()
 
 
-def test_resume_continues_exactly_as_uninterrupted(tmp_path):
+@pytest.mark.parametrize("stagnation", [[], ["growth.stagnation=median", "growth.stagnation_window=4"]])
+def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     whole, part = tmp_path / "whole", tmp_path / "part"
-    train(config(generations=16), whole)
-    train(config(generations=7), part)
+    train(config(*stagnation, generations=16), whole)
+    train(config(*stagnation, generations=7), part)
     stopped_at = read_metrics(part)[-1]["env_steps"]
     resumed = load_config(part / "config.toml", ["budget.generations=16"])
     train(resumed, part, resume=True)
