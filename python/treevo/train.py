@@ -339,8 +339,8 @@ class Trainer:
         search) on `confirm_episodes` fresh episodes, since its generation's few may
         have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
         the better of the two is the best from here. With `confirm_stage`, they are
-        played in stages and a candidate below the target so far drops out. Short of the target, that better
-        estimate becomes the best to beat; on target (or when `final`, as the run stops
+        played in stages and a candidate below the target so far drops out. Short of
+        the target, that better estimate becomes the best to beat; on target (or when `final`, as the run stops
         short of it), that policy is saved with it as the run's best."""
         s, budget = self.state, self.config.budget
         if budget.confirm_episodes == 0 or s.best_weights is None:  # None: just reset by a growth
