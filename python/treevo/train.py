@@ -271,13 +271,12 @@ class Trainer:
         s.space.observe(episodes)
         s.evaluations += len(rows)
         s.env_steps += episodes.steps
-        top = int(np.argmax(f))
-        improved = f[top] > s.best
-        if improved:
+        top, median = int(np.argmax(f)), float(np.median(f))
+        new_best = f[top] > s.best
+        if new_best:
             s.best, s.best_weights, s.best_seeds = float(f[top]), population[top].copy(), seeds
             self._save_best(s.best_weights, s.best, seeds)
-        if self.config.growth.stagnation == "median":
-            improved = self._median_improved(float(np.median(f)))
+        improved = self._median_improved(median) if self.config.growth.stagnation == "median" else new_best
         s.since_improvement = 0 if improved else s.since_improvement + 1
         s.generation += 1
         s.elapsed_s = time.monotonic() - started
@@ -292,7 +291,7 @@ class Trainer:
             "overall_best": s.overall_best,
             "generation_best": float(f.max()),
             "mean": float(f.mean()),
-            "median": float(np.median(f)),
+            "median": median,
             "worst": float(f.min()),
             "sigma": float(s.optimizer.sigma),
             "grew": False,
@@ -340,8 +339,9 @@ class Trainer:
         have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
         the better of the two is the best from here. With `confirm_stage`, they are
         played in stages and a candidate below the target so far drops out. Short of
-        the target, that better estimate becomes the best to beat; on target (or when `final`, as the run stops
-        short of it), that policy is saved with it as the run's best."""
+        the target, that better estimate becomes the best to beat; on target (or when
+        `final`, as the run stops short of it), that policy is saved with it as the
+        run's best."""
         s, budget = self.state, self.config.budget
         if budget.confirm_episodes == 0 or s.best_weights is None:  # None: just reset by a growth
             return s.best
@@ -375,7 +375,7 @@ class Trainer:
             self.tree.set_weights(s.best_weights)  # the tree holds the best's weights
         else:
             s.overall_best = -math.inf  # the confirmed policy is the one to keep
-            self._save_best(s.best_weights, score, seeds)
+            self._save_best(s.best_weights, score, seeds[:len(returns[pick])])  # the ones it played
         return score
 
     def _stagnated(self) -> bool:
