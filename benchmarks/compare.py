@@ -118,7 +118,8 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     run = {"seed": seed, "reached": state.stop_reason == "target", "evaluations": state.evaluations,
            "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
-           "growths": sum(1 for r in rows if r.get("grew")), "best": state.overall_best}
+           "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
+           "best": state.overall_best}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out)["mean"]
     return run
@@ -161,11 +162,11 @@ def report(args: argparse.Namespace, variants: list[tuple[str, list[str]]], runs
               "| ratio | median per-seed ratio [bootstrap 95 %] | seeds | ratio of median evaluations |",
               "|---|---|---|---|"]
     lines += [paired(runs, name, names[0]) for name in names[1:]]
-    lines += ["", "| seed | variant | reached | evaluations | env steps | seconds | nodes | growths |"
+    lines += ["", "| seed | variant | reached | evaluations | env steps | seconds | nodes | growths | restarts |"
               + (" held-out |" if args.held_out else ""),
-              "|---|---|---|---|---|---|---|---|" + ("---|" if args.held_out else "")]
+              "|---|---|---|---|---|---|---|---|---|" + ("---|" if args.held_out else "")]
     lines += [f"| {r['seed']} | {r['variant']} | {'yes' if r['reached'] else 'no'} | {r['evaluations']:,} | "
-              f"{r['env_steps']:,} | {r['seconds']:.0f} | {r['nodes']} | {r['growths']} |"
+              f"{r['env_steps']:,} | {r['seconds']:.0f} | {r['nodes']} | {r['growths']} | {r['restarts']} |"
               + (f" {r['held_out']:.1f} |" if args.held_out else "") for r in runs]
     lines += ["", "Same seed = same initial weights and episode seeds; medians of evaluations, steps and "
                   "seconds are over the runs that reached the target."]

@@ -11,7 +11,8 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     seed = 0
     [env]        id, max_steps, episodes, shaping
     [tree]       leaf, split, box_leaves, nodes, init
-    [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range
+    [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range,
+                 restarts, restart_popsize
     [growth]     strategy, cma, sigma_floor, stagnation_factor, stagnation, stagnation_window, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
@@ -318,6 +319,12 @@ class OptimizerConfig(_Section):
     generations, folded into the saved policy's weights)"""
     x0_range: tuple[float, float] = field(default=(-1.0, 1.0), metadata={"rule": _Interval()})
     """[low, high]: initial weights are drawn uniformly from this range (the thesis: [-1, 1])"""
+    restarts: int = _int(0, 0)
+    """times a search that stagnated (growth.stagnation_factor, growth.stagnation) and cannot
+    grow (growth.strategy = "none", or growth.max_nodes reached) starts over: the initial tree,
+    fresh weights from x0_range, a new optimiser; the run keeps its best policy (IPOP-CMA-ES)"""
+    restart_popsize: float = _float(2.0, 1.0, strict=False)
+    """each restart multiplies popsize by this (IPOP's 2; ARS: rounded up to an even number)"""
 
 
 @dataclass(frozen=True)
@@ -425,7 +432,7 @@ class Config:
 
     @classmethod
     def default(cls) -> Config:
-        """The config with every key at its default (the LunarLander experiment, docs/design.md "Configs")."""
+        """The config with every key at its default (the thesis' LunarLander experiment, docs/design.md "Configs")."""
         return cls()
 
 

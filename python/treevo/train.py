@@ -32,6 +32,7 @@ CHECKPOINT_EVERY = 10  # generations
 _GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed
 _CONFIRM_STREAM = 2
 _SHAPE_STREAM = 3  # the initial tree's shape (tree.nodes > 1)
+_RESTART_STREAM = 4  # each restart's start point and optimiser seed
 
 
 @dataclass
@@ -52,6 +53,8 @@ class TrainState:
     recent_medians: tuple[float, ...] = ()  # growth.stagnation = "median": the last window's
     median_record: float = -math.inf  # and the best of their averages since the last growth
     growths: int = 0
+    restarts: int = 0
+    restart_best: tuple[float, dict[str, Any], list[int]] | None = None  # the best confirmed search that restarted
     evaluations: int = 0
     env_steps: int = 0
     elapsed_s: float = 0.0
@@ -116,27 +119,41 @@ def _search_space(config: Config, inputs: int, action_space: Any) -> SearchSpace
 
 def _initial_state(config: Config, inputs: int, outputs: int, action_space: Any) -> TrainState:
     """A new run: its tree, the search space and the optimiser at the start point x0."""
+    tree, space, optimizer = _new_search(config, inputs, outputs, action_space, restart=0)
+    return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
+
+
+def _new_search(config: Config, inputs: int, outputs: int, action_space: Any,
+                restart: int) -> tuple[Tree, SearchSpace, Optimizer]:
+    """The initial tree, a fresh search space and an optimiser at x0, for the run's start
+    (restart 0) or its `restart`-th restart: fresh weights and seed, popsize times
+    restart_popsize ** restart; with tree.init, every start is at its policy."""
     tree = _initial_tree(config, inputs, outputs)
     space = _search_space(config, inputs, action_space)
-    low, high = config.optimizer.x0_range
+    opt = config.optimizer
+    low, high = opt.x0_range
+    rng = np.random.default_rng([config.seed, 0] if restart == 0 else [config.seed, _RESTART_STREAM, restart])
     if config.tree.init:  # the search starts at the policy's weights
         x0 = space.from_tree(tree, tree.get_weights())
     else:
-        x0 = np.random.default_rng([config.seed, 0]).uniform(low, high, tree.num_weights)
+        x0 = rng.uniform(low, high, tree.num_weights)
         tree.set_weights(space.to_tree(tree, x0))
+    popsize = math.ceil(opt.popsize * opt.restart_popsize**restart)
+    if opt.kind == "ars":
+        popsize += popsize % 2  # antithetic pairs
     optimizer = make_optimizer(
-        config.optimizer.kind,
+        opt.kind,
         x0,
-        popsize=config.optimizer.popsize,
-        sigma0=config.optimizer.sigma0,
+        popsize=popsize,
+        sigma0=opt.sigma0,
         x0_range=(low, high),
-        seed=config.seed,
+        seed=config.seed if restart == 0 else int(rng.integers(2**63)),
         growth_cma=config.growth.cma,
-        step_size=config.optimizer.step_size,
-        top_directions=config.optimizer.top_directions,
+        step_size=opt.step_size,
+        top_directions=opt.top_directions,
         sigma_floor=config.growth.sigma_floor,
     )
-    return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
+    return tree, space, optimizer
 
 
 class _HeldInterrupt:
@@ -191,6 +208,7 @@ class Trainer:
         observation_space, action_space = env_spaces(config.env.id)
         inputs = int(np.prod(observation_space.shape))
         outputs = int(action_space.n) if hasattr(action_space, "n") else int(np.prod(action_space.shape))
+        self._shape = (inputs, outputs, action_space)  # what a restart builds its search for
         if resume:
             self.state: TrainState = self.run.load_checkpoint()
             self.state.stop_reason = None  # the budget may have been raised; the loop checks it again
@@ -226,13 +244,24 @@ class Trainer:
                 # Growth before the stop check, so a run stopped here and resumed
                 # with a larger budget continues exactly as an uninterrupted one.
                 if self._stagnated():
-                    self._grow()
-                    row.update(grew=True, nodes_after=self.tree.num_nodes)
+                    if self._can_grow():
+                        self._grow()
+                        row.update(grew=True, nodes_after=self.tree.num_nodes)
+                    elif s.restarts < self.config.optimizer.restarts:
+                        ended = self._end_search()
+                        if ended is not None:
+                            row["confirmed"] = ended
+                        if ended is not None and ended >= target:
+                            s.stop_reason = "target"
+                        else:
+                            self._restart()
+                            row.update(restarted=True, nodes_after=self.tree.num_nodes)
                 # A run that stops short of its target ends with one last confirmation, so it
                 # keeps the better of its best sample and the optimiser's mean; one per row.
                 spent = self._budget_spent()
                 final = spent is not None and self._plays_centre()
-                if target is not None and (final or max(s.best, row.get("centre", -math.inf)) >= target):
+                centre = -math.inf if row.get("restarted") else row.get("centre", -math.inf)  # the ended search's
+                if target is not None and s.stop_reason is None and (final or max(s.best, centre) >= target):
                     row["confirmed"] = score = self._confirm(final=final)
                     if score >= target:
                         s.stop_reason = "target"
@@ -337,14 +366,36 @@ class Trainer:
         """The best's mean raw return (the env's own score: shaping only guides the
         search) on `confirm_episodes` fresh episodes, since its generation's few may
         have been lucky; with `confirm_mean`, the optimiser's mean plays them too and
-        the better of the two is the best from here. With `confirm_stage`, they are
-        played in stages and a candidate below the target so far drops out. Short of
-        the target, that better estimate becomes the best to beat; on target (or when
-        `final`, as the run stops short of it), that policy is saved with it as the
-        run's best."""
+        the better of the two is the best from here. Short of the target, that better
+        estimate becomes the best to beat; on target (or when `final`, as the run stops
+        short of it), that policy is saved with it as the run's best, unless `final`
+        and a search that ended at a restart scored more."""
         s, budget = self.state, self.config.budget
-        if budget.confirm_episodes == 0 or s.best_weights is None:  # None: just reset by a growth
+        if budget.confirm_episodes == 0:
             return s.best
+        weights, score, seeds = self._play_confirmation() if s.best_weights is not None else (None, s.best, [])
+        if weights is not None:  # None: just reset by a growth or a restart
+            s.best_weights = weights
+        if score < budget.target and not final:
+            s.best = score
+            if weights is not None:
+                self.tree.set_weights(weights)  # the tree holds the best's weights
+            return score
+        if final and s.restart_best is not None and s.restart_best[0] > score:
+            score, s.overall_policy, s.overall_seeds = s.restart_best
+            s.overall_best = score
+            Policy.from_dict(s.overall_policy).save(self.run.policies / "best.json")
+        elif weights is not None:
+            s.overall_best = -math.inf  # the confirmed policy is the one to keep
+            self._save_best(weights, score, seeds)
+        return score
+
+    def _play_confirmation(self) -> tuple[np.ndarray, float, list[int]]:
+        """The best sample (and with `confirm_mean` the optimiser's mean) on `confirm_episodes`
+        fresh episodes; with `confirm_stage` in stages, a candidate below the target so far
+        dropping out. The candidate that stayed in longest, the better mean among those, the
+        best sample on a tie: its weights, score and the seeds it played."""
+        s, budget = self.state, self.config.budget
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
         candidates = [s.best_weights]
@@ -354,7 +405,7 @@ class Trainer:
         playing = list(range(len(candidates)))
         stage = budget.confirm_stage or len(seeds)
         for start in range(0, len(seeds), stage):
-            if start:  # a candidate short of the target so far drops out
+            if start:
                 playing = [i for i in playing if np.mean(returns[i]) >= budget.target]
                 if not playing:
                     break
@@ -363,26 +414,49 @@ class Trainer:
             for i, row in zip(playing, played.raw_returns):
                 returns[i].extend(row.tolist())
         scores = [float(np.mean(r)) for r in returns]
-        # The candidate that stayed in longest, the better mean among those, the best sample on a tie.
         pick = max(range(len(candidates)), key=lambda i: (len(returns[i]), scores[i], -i))
-        score = scores[pick]
         played_by = [f"{scores[i]:.1f} on {len(returns[i])}" for i in range(len(candidates))]
         means = f", the optimiser's mean {played_by[1]}" if len(candidates) > 1 else ""
         self.progress.note(f"best {s.best:.1f} scored {played_by[0]}{means} fresh episodes")
-        s.best_weights = candidates[pick]
-        if score < budget.target and not final:
-            s.best = score
-            self.tree.set_weights(s.best_weights)  # the tree holds the best's weights
-        else:
-            s.overall_best = -math.inf  # the confirmed policy is the one to keep
-            self._save_best(s.best_weights, score, seeds[:len(returns[pick])])  # the ones it played
-        return score
+        return candidates[pick], scores[pick], seeds[:len(returns[pick])]
 
     def _stagnated(self) -> bool:
+        return self.state.since_improvement >= math.ceil(self.config.growth.stagnation_factor
+                                                         * self.tree.num_weights)
+
+    def _can_grow(self) -> bool:
         g = self.config.growth
-        if g.strategy == "none" or self.tree.num_nodes + 2 > g.max_nodes:
-            return False
-        return self.state.since_improvement >= math.ceil(g.stagnation_factor * self.tree.num_weights)
+        return g.strategy != "none" and self.tree.num_nodes + 2 <= g.max_nodes
+
+    def _end_search(self) -> float | None:
+        """With `confirm_mean`, the search that is about to restart plays a confirmation (as a
+        final one would): on target its policy is the run's best, and the run stops; short of
+        it, it is kept as `restart_best` if it beat the searches that ended before. None when
+        nothing was played."""
+        s = self.state
+        if not self._plays_centre() or s.best_weights is None:
+            return None
+        weights, score, seeds = self._play_confirmation()
+        if score >= self.config.budget.target:
+            s.overall_best = -math.inf  # the confirmed policy is the one to keep
+            self._save_best(weights, score, seeds)
+        elif s.restart_best is None or score > s.restart_best[0]:
+            self.tree.set_weights(weights)
+            s.restart_best = (score, self.policy.to_dict(), seeds)
+        return score
+
+    def _restart(self) -> None:
+        """A new search from the initial tree at fresh weights, popsize grown (IPOP); the run's
+        best policy (best.json, overall_best) stays the one to beat."""
+        s = self.state
+        s.restarts += 1
+        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts)
+        self.policy = Policy(self.tree, self.policy.action_space, env_id=self.config.env.id)
+        s.best, s.best_weights, s.best_seeds = -math.inf, None, []
+        s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
+        self.evaluator.set_tree(self.tree)
+        self.progress.note(f"restart {s.restarts}: a new search of popsize {s.optimizer.popsize} "
+                           f"on {self.tree.num_nodes} node(s)")
 
     def _grow(self) -> None:
         s, g = self.state, self.config.growth

@@ -53,7 +53,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none"},
         "tree": {"leaf": "perceptron", "split": "linear", "box_leaves": "centred", "nodes": 1, "init": ""},
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,
-                      "normalize_observations": False, "x0_range": [-1.0, 1.0]},
+                      "normalize_observations": False, "x0_range": [-1.0, 1.0], "restarts": 0,
+                      "restart_popsize": 2.0},
         "growth": {"strategy": "random", "cma": "warm", "sigma_floor": 0.0,
                    "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
@@ -119,9 +120,14 @@ def test_lunar_lander_axis_config_grows_readable_trees():
     assert config.optimizer.normalize_observations and config.growth.strategy == "most-activated"
 
 
-def test_lunar_lander_config_is_the_defaults_with_a_higher_target():
+def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_higher_target():
     config = load_config(CONFIGS / "lunar_lander.toml")
-    assert config == dataclasses.replace(Config(), budget=dataclasses.replace(BudgetConfig(), target=250.0))
+    replace = dataclasses.replace
+    assert config == replace(
+        Config(),
+        optimizer=replace(OptimizerConfig(), restarts=9),
+        growth=replace(GrowthConfig(), strategy="none", stagnation="median", stagnation_factor=1.0),
+        budget=replace(BudgetConfig(), target=250.0))
 
 
 def test_bipedal_walker_config():
@@ -178,6 +184,8 @@ BAD_VALUES = [
     ('[optimizer]\nx0_range = [0.0, "1"]', "optimizer.x0_range", "two finite numbers", '[0.0, "1"]'),
     ("[optimizer]\nx0_range = [false, true]", "optimizer.x0_range", "two finite numbers", "[false, true]"),
     ("[optimizer]\nx0_range = 1.0", "optimizer.x0_range", "two finite numbers", "1.0"),
+    ("[optimizer]\nrestarts = -1", "optimizer.restarts", "an integer >= 0", "-1"),
+    ("[optimizer]\nrestart_popsize = 0.5", "optimizer.restart_popsize", "a finite number >= 1", "0.5"),
     ('[growth]\nstrategy = "biggest"', "growth.strategy", 'one of "random", "most-activated", "none"', '"biggest"'),
     ('[growth]\ncma = "cold"', "growth.cma", 'one of "warm", "reset"', '"cold"'),
     ("[growth]\nstagnation_factor = 0.0", "growth.stagnation_factor", "a finite number > 0", "0.0"),

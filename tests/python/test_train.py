@@ -108,6 +108,119 @@ def test_median_stagnation_grows_when_the_windowed_median_stops_setting_records(
     assert grown != grown_at(rows, "best", cma)  # the best alone would have grown elsewhere
 
 
+def test_a_search_that_stagnates_and_cannot_grow_restarts_with_a_larger_population(tmp_path):
+    train(config("growth.max_nodes=3", "optimizer.restarts=2", "optimizer.restart_popsize=1.5",
+                 generations=40), tmp_path)
+    rows = read_metrics(tmp_path)
+    restarted = [r for r in rows if r.get("restarted")]
+    assert len(restarted) == 2  # no more than optimizer.restarts
+    assert all(r["nodes"] == 3 and r["nodes_after"] == 1 for r in restarted)  # grown to max_nodes first
+    # Each generation evaluates the population and nothing else (no confirmation): 6, then 9, then 14.
+    sizes = [b["evaluations"] - a["evaluations"] for a, b in zip([{"evaluations": 0}, *rows], rows)]
+    after = [rows.index(r) + 1 for r in restarted]
+    assert set(sizes[:after[0]]) == {6} and set(sizes[after[0]:after[1]]) == {9} and set(sizes[after[1]:]) == {14}
+    assert [r["nodes"] for r in rows[after[0]:after[0] + 1]] == [1]
+    # The rule, replayed from the rows: a stagnated search grows while it can, then restarts (forgetting its best).
+    since, best, grown, restarts = 0, -math.inf, [], []
+    for r in rows:
+        since = 0 if r["generation_best"] > best else since + 1
+        best = max(best, r["generation_best"])
+        if since >= math.ceil(0.1 * r["weights"]):
+            if r["nodes"] + 2 <= 3:
+                grown.append(r["generation"])
+            elif len(restarts) < 2:
+                restarts.append(r["generation"])
+                best = -math.inf
+            else:
+                continue
+            since = 0
+    assert grown == [r["generation"] for r in rows if r["grew"]] and len(grown) == 3
+    assert restarts == [r["generation"] for r in restarted]
+
+
+def test_a_restart_starts_afresh_from_its_own_seed(tmp_path):
+    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1"), tmp_path / "a")
+    other = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "seed=1"), tmp_path / "b")
+    try:
+        trainer._generation(0.0)
+        first = trainer.state.optimizer.mean.copy()
+        trainer._restart()
+        s = trainer.state
+        assert s.restarts == 1 and s.best == -math.inf and s.best_weights is None
+        assert s.optimizer.popsize == 12 and s.optimizer.dim == first.size
+        assert not np.allclose(s.optimizer.mean, first)  # not the start point of the first search either
+        other._restart()
+        assert not np.allclose(other.state.optimizer.mean, s.optimizer.mean)
+        assert np.array_equal(trainer.tree.get_weights(), s.space.to_tree(trainer.tree, s.optimizer.mean[None])[0])
+    finally:
+        trainer.evaluator.close()
+        other.evaluator.close()
+
+
+@pytest.mark.parametrize("kind, popsizes", [("cma", [6, 9, 14, 21]), ("ars", [6, 10, 14, 22])])
+def test_each_restart_multiplies_the_population_ars_keeping_it_even(tmp_path, kind, popsizes):
+    trainer = Trainer(config(f"optimizer.kind={kind}", "optimizer.restarts=3", "optimizer.restart_popsize=1.5",
+                             "growth.strategy=none"), tmp_path)
+    try:
+        sizes = [trainer.state.optimizer.popsize]
+        for _ in range(3):
+            trainer._restart()
+            sizes.append(trainer.state.optimizer.popsize)
+        assert sizes == popsizes
+    finally:
+        trainer.evaluator.close()
+
+
+def test_the_final_confirmation_keeps_the_better_of_this_search_and_one_that_restarted(tmp_path):
+    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "budget.target=475",
+                             "budget.confirm_episodes=3"), tmp_path)
+    try:
+        for _ in range(4):
+            trainer._generation(0.0)
+        assert trainer._end_search() == trainer.state.restart_best[0] < 475
+        trainer._restart()
+        ended, ended_policy, _ = trainer.state.restart_best
+        for _ in range(2):
+            trainer._generation(0.0)
+        calls = recording(trainer)
+        score = trainer._confirm(final=True)
+        (_, _, played, _), = calls
+        this_search = float(played.raw_returns.mean(axis=1).max())
+        assert score == max(ended, this_search)
+        saved = json.loads((tmp_path / "policies/best.json").read_text())
+        assert (saved["tree"] == ended_policy["tree"]) == (ended > this_search)
+    finally:
+        trainer.evaluator.close()
+
+
+def test_a_search_that_ends_on_target_is_the_run_s_best_and_not_kept_for_later(tmp_path):
+    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "budget.target=9",
+                             "budget.confirm_episodes=3"), tmp_path)
+    try:
+        trainer._generation(0.0)
+        calls = recording(trainer)
+        score = trainer._end_search()
+        (_, _, played, _), = calls
+        assert score >= 9 and score == float(played.raw_returns.mean(axis=1).max())
+        assert trainer.state.restart_best is None and trainer.state.overall_best == score
+    finally:
+        trainer.evaluator.close()
+
+
+def test_a_run_stops_on_target_when_the_search_that_would_restart_confirms_it(tmp_path):
+    # No generation's best reaches this target, so only the confirmation of the search that
+    # stagnated can: played for real, then scored as if it passed.
+    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=2", "budget.target=1e9",
+                             "budget.confirm_episodes=3", generations=40), tmp_path)
+    play = trainer._play_confirmation
+    trainer._play_confirmation = lambda: (lambda w, score, seeds: (w, 1e9, seeds))(*play())
+    summary = trainer.run_loop()
+    rows = read_metrics(tmp_path)
+    assert summary.stop_reason == "target" and rows[-1]["confirmed"] == 1e9
+    assert not any(r.get("restarted") for r in rows) and len(rows) < 40
+    assert json.loads((tmp_path / "policies/best.json").read_text())["tree"] is not None
+
+
 def test_reset_growth_forgets_the_best(tmp_path):
     trainer = Trainer(config("growth.cma=reset"), tmp_path)
     try:
@@ -118,7 +231,8 @@ def test_reset_growth_forgets_the_best(tmp_path):
         trainer.evaluator.close()
 
 
-@pytest.mark.parametrize("stagnation", [[], ["growth.stagnation=median", "growth.stagnation_window=4"]])
+@pytest.mark.parametrize("stagnation", [[], ["growth.stagnation=median", "growth.stagnation_window=4"],
+                                        ["growth.max_nodes=3", "optimizer.restarts=3"]])
 def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     whole, part = tmp_path / "whole", tmp_path / "part"
     train(config(*stagnation, generations=16), whole)
