@@ -1,5 +1,6 @@
-"""The training loop end to end on CartPole: growth, warm start, resume, backends, files."""
+"""The training loop end to end on CartPole: growth, warm start, restarts, resume, backends, files."""
 
+import contextlib
 import json
 import math
 import re
@@ -39,6 +40,16 @@ def recording(trainer, note=lambda: None):
         return episodes
     trainer.evaluator.evaluate = recorded
     return calls
+
+
+@contextlib.contextmanager
+def restarting_trainer(path, *overrides, **kwargs):
+    """A Trainer of the small config on one leaf with restarts, its evaluator closed after."""
+    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=3", *overrides, **kwargs), path)
+    try:
+        yield trainer
+    finally:
+        trainer.evaluator.close()
 
 
 def strip_time(rows):
@@ -139,42 +150,31 @@ def test_a_search_that_stagnates_and_cannot_grow_restarts_with_a_larger_populati
 
 
 def test_a_restart_starts_afresh_from_its_own_seed(tmp_path):
-    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1"), tmp_path / "a")
-    other = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "seed=1"), tmp_path / "b")
-    try:
+    with restarting_trainer(tmp_path / "a") as trainer, restarting_trainer(tmp_path / "b", "seed=1") as other:
         trainer._generation(0.0)
         first = trainer.state.optimizer.mean.copy()
         trainer._restart()
         s = trainer.state
         assert s.restarts == 1 and s.best == -math.inf and s.best_weights is None
         assert s.optimizer.popsize == 12 and s.optimizer.dim == first.size
-        assert not np.allclose(s.optimizer.mean, first)  # not the start point of the first search either
+        assert not np.allclose(s.optimizer.mean, first)  # a new start, not where the first search was
         other._restart()
         assert not np.allclose(other.state.optimizer.mean, s.optimizer.mean)
         assert np.array_equal(trainer.tree.get_weights(), s.space.to_tree(trainer.tree, s.optimizer.mean[None])[0])
-    finally:
-        trainer.evaluator.close()
-        other.evaluator.close()
 
 
 @pytest.mark.parametrize("kind, popsizes", [("cma", [6, 9, 14, 21]), ("ars", [6, 10, 14, 22])])
 def test_each_restart_multiplies_the_population_ars_keeping_it_even(tmp_path, kind, popsizes):
-    trainer = Trainer(config(f"optimizer.kind={kind}", "optimizer.restarts=3", "optimizer.restart_popsize=1.5",
-                             "growth.strategy=none"), tmp_path)
-    try:
+    with restarting_trainer(tmp_path, f"optimizer.kind={kind}", "optimizer.restart_popsize=1.5") as trainer:
         sizes = [trainer.state.optimizer.popsize]
         for _ in range(3):
             trainer._restart()
             sizes.append(trainer.state.optimizer.popsize)
         assert sizes == popsizes
-    finally:
-        trainer.evaluator.close()
 
 
 def test_the_final_confirmation_keeps_the_better_of_this_search_and_one_that_restarted(tmp_path):
-    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "budget.target=475",
-                             "budget.confirm_episodes=3"), tmp_path)
-    try:
+    with restarting_trainer(tmp_path, "budget.target=475", "budget.confirm_episodes=3") as trainer:
         for _ in range(4):
             trainer._generation(0.0)
         assert trainer._end_search() == trainer.state.restart_best[0] < 475
@@ -189,36 +189,28 @@ def test_the_final_confirmation_keeps_the_better_of_this_search_and_one_that_res
         assert score == max(ended, this_search)
         saved = json.loads((tmp_path / "policies/best.json").read_text())
         assert (saved["tree"] == ended_policy["tree"]) == (ended > this_search)
-    finally:
-        trainer.evaluator.close()
 
 
 def test_a_search_that_ends_on_target_is_the_run_s_best_and_not_kept_for_later(tmp_path):
-    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=1", "budget.target=9",
-                             "budget.confirm_episodes=3"), tmp_path)
-    try:
+    with restarting_trainer(tmp_path, "budget.target=9", "budget.confirm_episodes=3") as trainer:
         trainer._generation(0.0)
         calls = recording(trainer)
         score = trainer._end_search()
         (_, _, played, _), = calls
         assert score >= 9 and score == float(played.raw_returns.mean(axis=1).max())
         assert trainer.state.restart_best is None and trainer.state.overall_best == score
-    finally:
-        trainer.evaluator.close()
 
 
 def test_a_run_stops_on_target_when_the_search_that_would_restart_confirms_it(tmp_path):
     # No generation's best reaches this target, so only the confirmation of the search that
     # stagnated can: played for real, then scored as if it passed.
-    trainer = Trainer(config("growth.strategy=none", "optimizer.restarts=2", "budget.target=1e9",
-                             "budget.confirm_episodes=3", generations=40), tmp_path)
-    play = trainer._play_confirmation
-    trainer._play_confirmation = lambda: (lambda w, score, seeds: (w, 1e9, seeds))(*play())
-    summary = trainer.run_loop()
+    with restarting_trainer(tmp_path, "budget.target=1e9", "budget.confirm_episodes=3", generations=40) as trainer:
+        play = trainer._play_confirmation
+        trainer._play_confirmation = lambda: (lambda w, score, seeds: (w, 1e9, seeds))(*play())
+        summary = trainer.run_loop()
     rows = read_metrics(tmp_path)
-    assert summary.stop_reason == "target" and rows[-1]["confirmed"] == 1e9
+    assert summary.stop_reason == "target" and summary.best == 1e9 and rows[-1]["confirmed"] == 1e9
     assert not any(r.get("restarted") for r in rows) and len(rows) < 40
-    assert json.loads((tmp_path / "policies/best.json").read_text())["tree"] is not None
 
 
 def test_reset_growth_forgets_the_best(tmp_path):
