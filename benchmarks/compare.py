@@ -188,6 +188,9 @@ def main() -> None:
     parser.add_argument("--out", required=True, help="OUT.md, OUT.json and OUT/runs/VARIANT-seedS")
     args = parser.parse_args()
     variants = parse_variants(args, parser)
+    if args.question in ("warm-vs-reset", "fixed-vs-growing") and load_config(args.config, args.set).growth.strategy == "none":
+        parser.error(f'--question {args.question} compares growth, but {args.config} does not grow '
+                     '(growth.strategy = "none"): add --set growth.strategy=random')
 
     out = Path(args.out)
     runs: list[dict] = []

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
@@ -71,3 +73,11 @@ def test_compare_refuses_a_single_variant_and_duplicate_names(tmp_path):
     twice = subprocess.run([*base, "--variant", "a", "--variant", "a", "seed=1"], capture_output=True, text=True,
                            timeout=60)
     assert twice.returncode == 2 and "variant names must differ" in twice.stderr
+
+
+@pytest.mark.parametrize("question", ["warm-vs-reset", "fixed-vs-growing"])
+def test_compare_refuses_a_growth_question_on_a_config_that_does_not_grow(tmp_path, question):
+    base = [sys.executable, str(BENCHMARKS / "compare.py"), "--out", str(tmp_path / "x"), "--question", question,
+            "--config", "configs/lunar_lander.toml"]
+    refused = subprocess.run(base, capture_output=True, text=True, timeout=60, cwd=BENCHMARKS.parent)
+    assert refused.returncode == 2 and "does not grow" in refused.stderr and not (tmp_path / "x").exists()
