@@ -120,14 +120,14 @@ def test_lunar_lander_axis_config_grows_readable_trees():
     assert config.optimizer.normalize_observations and config.growth.strategy == "most-activated"
 
 
-def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_higher_target():
+def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_staged_confirmation():
     config = load_config(CONFIGS / "lunar_lander.toml")
     replace = dataclasses.replace
     assert config == replace(
         Config(),
         optimizer=replace(OptimizerConfig(), restarts=9),
         growth=replace(GrowthConfig(), strategy="none", stagnation="median", stagnation_factor=1.0),
-        budget=replace(BudgetConfig(), target=250.0))
+        budget=replace(BudgetConfig(), target=230.0, confirm_episodes=30, confirm_stage=10))
 
 
 def test_bipedal_walker_config():
