@@ -373,22 +373,26 @@ class Trainer:
         s, budget = self.state, self.config.budget
         if budget.confirm_episodes == 0:
             return s.best
-        weights, score, seeds = self._play_confirmation() if s.best_weights is not None else (None, s.best, [])
-        if weights is not None:  # None: just reset by a growth or a restart
+        if s.best_weights is None:  # just reset by a growth or a restart: nothing to play
+            weights, score, seeds = None, s.best, []
+        else:
+            weights, score, seeds = self._play_confirmation()
             s.best_weights = weights
+            self.tree.set_weights(weights)  # the tree holds the best's weights
         if score < budget.target and not final:
             s.best = score
-            if weights is not None:
-                self.tree.set_weights(weights)  # the tree holds the best's weights
-            return score
-        if final and s.restart_best is not None and s.restart_best[0] > score:
+        elif final and s.restart_best is not None and s.restart_best[0] > score:
             score, s.overall_policy, s.overall_seeds = s.restart_best
             s.overall_best = score
             Policy.from_dict(s.overall_policy).save(self.run.policies / "best.json")
         elif weights is not None:
-            s.overall_best = -math.inf  # the confirmed policy is the one to keep
-            self._save_best(weights, score, seeds)
+            self._keep_confirmed(weights, score, seeds)
         return score
+
+    def _keep_confirmed(self, weights: np.ndarray, score: float, seeds: list[int]) -> None:
+        """A confirmed policy is the run's best, whatever training fitness came before it."""
+        self.state.overall_best = -math.inf
+        self._save_best(weights, score, seeds)
 
     def _play_confirmation(self) -> tuple[np.ndarray, float, list[int]]:
         """The best sample (and with `confirm_mean` the optimiser's mean) on `confirm_episodes`
@@ -424,6 +428,11 @@ class Trainer:
         return self.state.since_improvement >= math.ceil(self.config.growth.stagnation_factor
                                                          * self.tree.num_weights)
 
+    def _count_stagnation_afresh(self) -> None:
+        """A grown or restarted search is a new one: its stagnation and median record start over."""
+        s = self.state
+        s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
+
     def _can_grow(self) -> bool:
         g = self.config.growth
         return g.strategy != "none" and self.tree.num_nodes + 2 <= g.max_nodes
@@ -438,8 +447,7 @@ class Trainer:
             return None
         weights, score, seeds = self._play_confirmation()
         if score >= self.config.budget.target:
-            s.overall_best = -math.inf  # the confirmed policy is the one to keep
-            self._save_best(weights, score, seeds)
+            self._keep_confirmed(weights, score, seeds)
         elif s.restart_best is None or score > s.restart_best[0]:
             self.tree.set_weights(weights)
             s.restart_best = (score, self.policy.to_dict(), seeds)
@@ -453,7 +461,7 @@ class Trainer:
         self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts)
         self.policy = Policy(self.tree, self.policy.action_space, env_id=self.config.env.id)
         s.best, s.best_weights, s.best_seeds = -math.inf, None, []
-        s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
+        self._count_stagnation_afresh()
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"restart {s.restarts}: a new search of popsize {s.optimizer.popsize} "
                            f"on {self.tree.num_nodes} node(s)")
@@ -472,7 +480,7 @@ class Trainer:
         else:  # the grown tree computes the same policy: its best is the old best
             s.best_weights = self.tree.get_weights()
             self._save_size_best()
-        s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
+        self._count_stagnation_afresh()
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
 
