@@ -139,8 +139,8 @@ def _new_search(config: Config, inputs: int, outputs: int, action_space: Any,
         x0 = rng.uniform(low, high, tree.num_weights)
         tree.set_weights(space.to_tree(tree, x0))
     popsize = math.ceil(opt.popsize * opt.restart_popsize**restart)
-    if opt.kind == "ars":
-        popsize += popsize % 2  # antithetic pairs
+    if opt.kind == "ars" and restart:
+        popsize += popsize % 2  # antithetic pairs; an odd popsize of the config's own stays an error
     optimizer = make_optimizer(
         opt.kind,
         x0,

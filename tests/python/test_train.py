@@ -173,6 +173,11 @@ def test_each_restart_multiplies_the_population_ars_keeping_it_even(tmp_path, ki
         assert sizes == popsizes
 
 
+def test_an_odd_ars_popsize_in_the_config_is_still_an_error_with_restarts(tmp_path):
+    with pytest.raises(ValueError, match="popsize must be even, got 7"):
+        Trainer(config("optimizer.kind=ars", "optimizer.popsize=7", "optimizer.restarts=2"), tmp_path)
+
+
 def test_the_final_confirmation_keeps_the_better_of_this_search_and_one_that_restarted(tmp_path):
     with restarting_trainer(tmp_path, "budget.target=475", "budget.confirm_episodes=3") as trainer:
         for _ in range(4):
