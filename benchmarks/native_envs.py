@@ -15,7 +15,8 @@ at the time limit (resets included in the time):
   of native rollouts.
 
 The ratio is native over gymnasium. The swing-up's reference is the pure-Python
-``treevo/CartPoleSwingUpPy-v1``. Prints medians over repeats; the machine is
+``treevo/CartPoleSwingUpPy-v1``. The walker (when built) is a Box2D port whose
+step is mostly Box2D's own solver, so its ratio is far smaller. Prints medians over repeats; the machine is
 noisy, so compare ratios measured in this one run rather than absolute numbers
 across runs. Goal (issue #4): >= 50x on every classic-control env.
 """
@@ -41,6 +42,7 @@ PAIRS = [
     ("MountainCarContinuous-v0", "MountainCarContinuous-v0"),
     ("Pendulum-v1", "Pendulum-v1"),
     ("CartPoleSwingUp-v1", "treevo/CartPoleSwingUpPy-v1"),
+    *([("BipedalWalker-v3", "BipedalWalker-v3")] if "BipedalWalker-v3" in _core.native_env_ids() else []),
 ]
 CLASSIC = {"CartPole-v1", "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0", "Pendulum-v1"}
 
@@ -97,7 +99,9 @@ def main() -> None:
             lambda n, s: python_seconds(f"treevo/{native_id}", n, s, seeded), args.python_steps, args.repeats
         )
         env = _core.NativeEnv(native_id)
-        native = median_rate(env.benchmark_random_steps, args.native_steps, args.repeats)
+        # The walker's steps cost about 100x a classic env's: fewer of them per timing.
+        steps = args.python_steps * 5 if native_id == "BipedalWalker-v3" else args.native_steps
+        native = median_rate(env.benchmark_random_steps, steps, args.repeats)
         ratio = native / reference
         if native_id in CLASSIC:
             worst = ratio if worst is None else min(worst, ratio)

@@ -9,7 +9,7 @@ leaf that never grows, observations normalised, rewards clipped while
 training, 16 antithetic directions, step 0.02, noise 0.03: Mania et al.'s
 V2-t as the reference run used it), one after the other on the same machine,
 each until its confirmed target or --seconds. Then each run's best policy is scored on --episodes
-held-out episodes. Prints and writes (OUT.md, OUT.json) per run: wall time and
+held-out episodes of Gymnasium's own BipedalWalker-v3 (the config trains on treevo's native port). Prints and writes (OUT.md, OUT.json) per run: wall time and
 env steps at the stop, held-out mean ± std, min, share of episodes >= 300;
 and per mode: the success rate (held-out mean >= 300) and the medians.
 A run folder that already holds a finished run is read, not run again.
@@ -37,6 +37,7 @@ ARS = ["optimizer.kind=ars", "tree.leaf=linear", "tree.box_leaves=centred", "gro
        "env.episodes=1"]
 MODES = {"default": [], "ars": ARS}
 SOLVED = 300.0
+HELD_OUT_ENV = "BipedalWalker-v3"  # Gymnasium's own walker, whichever env the runs trained on
 
 
 def run_once(mode: str, seed: int, seconds: float, episodes: int, out: Path) -> dict:
@@ -52,7 +53,8 @@ def run_once(mode: str, seed: int, seconds: float, episodes: int, out: Path) -> 
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
     last = read_metrics(run_dir)[-1]
-    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), episodes=episodes, workers=0)
+    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), HELD_OUT_ENV, episodes=episodes,
+                             workers=0)
     held_out = report.as_dict()
     return {"mode": mode, "seed": seed, "seconds": last["elapsed_s"], "env_steps": last["env_steps"],
             "nodes": last["nodes"], "weights": last["weights"], "held_out": held_out["mean"], "std": held_out["std"],

@@ -48,7 +48,8 @@ std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<s
 std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id,
                                      const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
                                      const std::vector<std::uint64_t>& seeds, std::optional<int> max_steps,
-                                     int threads, std::optional<py::array_t<double, py::array::c_style>> observations) {
+                                     int threads, std::optional<py::array_t<double, py::array::c_style>> observations,
+                                     double reward_clip, std::optional<py::array_t<double, py::array::c_style>> raw_returns) {
   if (weights.ndim() != 2)
     throw std::invalid_argument("the population must be a 2-D array (individuals, num_weights), got shape " +
                                 std::string(py::str(py::tuple(weights.attr("shape")))));
@@ -65,11 +66,15 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
                                   std::to_string(tree.inputs()) + ") values");
     sums = std::span<double>(observations->mutable_data(), static_cast<std::size_t>(expected));
   }
+  const auto episodes = static_cast<py::ssize_t>(weights.shape(0)) * static_cast<py::ssize_t>(seeds.size());
+  if (raw_returns && (!raw_returns->writeable() || raw_returns->size() != episodes))
+    throw std::invalid_argument("raw_returns must be a writable float64 array of (individuals, seeds) values");
   PopulationResult result;
   {
     py::gil_scoped_release release;
-    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads, sums);
+    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads, sums, reward_clip);
   }
+  if (raw_returns) std::copy_n(result.raw_returns.data(), result.raw_returns.size(), raw_returns->mutable_data());
   const std::vector<py::ssize_t> shape{result.returns.rows(), result.returns.cols()};
   Returns returns(shape);
   Steps lengths(shape);
@@ -81,6 +86,8 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
 }  // namespace
 
 void init_rollout(py::module_& m) {
+  m.def("clip_reward", &clip_reward, "reward"_a, "bound"_a,
+        "A step's reward clipped into [-bound, bound] (the \"clip\" shaping); bound 0 leaves it.");
   m.attr("HELD_OUT_SEED_BASE") = kHeldOutSeedBase;
   m.def("held_out_seeds", &held_out_seeds, "seed"_a, "episodes"_a, R"doc(
 The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
@@ -116,7 +123,8 @@ the env (observation width, action space) or max_steps < 1.
       "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(),
       "native_rollouts with a bare tree, acting in the env's own action space.");
   m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
-        "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), R"doc(
+        "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), "reward_clip"_a = 0.0,
+        "raw_returns"_a = py::none(), R"doc(
 Episodes of a population of weight vectors on the native environment `env_id`,
 in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
 treevo/ environment.
@@ -134,6 +142,9 @@ bit. `threads`:
 `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
 1 + 2 * inputs) values, gets each episode's observation sums added: count, the
 sum of each input and the sum of its squares, over the observations acted on.
+`reward_clip` > 0 sums each step's reward clipped into [-reward_clip,
+reward_clip] (clip_reward) into `returns`; `raw_returns`, if given, a
+C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
 ValueError for
 a wrong population shape, a non-finite weight (naming its row and column), no
 seeds, or a tree that does not fit the env.

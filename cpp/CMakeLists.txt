@@ -33,5 +33,11 @@ target_compile_features(treevo_core PUBLIC cxx_std_20)
 # Native population rollouts run on std::thread.
 find_package(Threads REQUIRED)
 target_link_libraries(treevo_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:treevo_warnings>)
+# The walker's physics is Box2D's, compiled with Box2D's own options.
+if(TREEVO_NATIVE_WALKER)
+  target_sources(treevo_core PRIVATE src/envs/bipedal_walker.cpp)
+  target_compile_definitions(treevo_core PRIVATE TREEVO_HAVE_BOX2D)
+  target_link_libraries(treevo_core PRIVATE treevo_box2d)
+endif()
 # Linked into the Python extension module.
 set_target_properties(treevo_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

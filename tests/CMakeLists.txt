@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(treevo_tests
   cpp/test_action_space.cpp
   cpp/test_axis.cpp
+  cpp/test_bipedal_walker.cpp
   cpp/test_envs.cpp
   cpp/test_function.cpp
   cpp/test_growth.cpp

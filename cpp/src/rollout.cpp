@@ -60,7 +60,7 @@ std::invalid_argument episode_failure(const Env& env, std::optional<Eigen::Index
 // The episode loop itself; the caller has checked the policy against the env
 // and capped `limit`.
 EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers,
-                   ObservationSums observed = {nullptr, 0}) {
+                   ObservationSums observed = {nullptr, 0}, double reward_clip = 0.0) {
   EpisodeResult result;
   double* obs = buffers.obs.data();
   double* action = buffers.action.data();
@@ -79,7 +79,8 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
       policy.act_box(seen, action);
     const StepResult step = env.step(action, obs);
     ++result.steps;
-    result.ret += step.reward;
+    result.ret += clip_reward(step.reward, reward_clip);
+    result.raw_ret += step.reward;
     if (step.terminated) break;
   }
   return result;
@@ -184,7 +185,7 @@ std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<cons
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
                                      std::span<const std::uint64_t> seeds, int max_steps, int threads,
-                                     std::span<double> observations) {
+                                     std::span<double> observations, double reward_clip) {
   // Every check happens here, before any thread starts, so a bad call fails
   // with one clear message and workers can only fail on the unexpected.
   if (seeds.empty()) throw std::invalid_argument("a population evaluation needs at least one episode seed");
@@ -193,6 +194,9 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                 " weights per individual, the tree has " + std::to_string(tree.num_weights()));
   check_finite(population);
   check_compatible(tree, env);
+  if (!(reward_clip >= 0.0 && std::isfinite(reward_clip)))
+    throw std::invalid_argument("reward_clip must be a finite bound >= 0 (0: no clip), got " +
+                                std::to_string(reward_clip));
   const std::size_t sums_size = 1 + 2 * static_cast<std::size_t>(tree.inputs());
   const std::size_t episodes = static_cast<std::size_t>(population.rows()) * seeds.size();
   if (!observations.empty() && observations.size() != episodes * sums_size)
@@ -205,7 +209,8 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
   const int workers = thread_count(threads, rows);
 
   const auto columns = static_cast<Eigen::Index>(seeds.size());
-  PopulationResult result{EpisodeMatrix<double>(rows, columns), EpisodeMatrix<std::int64_t>(rows, columns)};
+  PopulationResult result{EpisodeMatrix<double>(rows, columns), EpisodeMatrix<std::int64_t>(rows, columns),
+                          EpisodeMatrix<double>(rows, columns)};
   // Individuals go to whichever worker is free; each writes only its own
   // individuals' entries, so the order of work never changes a result.
   std::atomic<Eigen::Index> next{0};
@@ -228,12 +233,13 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
           const std::uint64_t seed = seeds[static_cast<std::size_t>(k)];
           EpisodeResult episode;
           try {
-            episode = play(policy, *own_env, seed, limit, buffers, observed);
+            episode = play(policy, *own_env, seed, limit, buffers, observed, reward_clip);
           } catch (const std::invalid_argument& e) {
             throw episode_failure(env, i, seed, e);
           }
           result.returns(i, k) = episode.ret;
           result.lengths(i, k) = episode.steps;
+          result.raw_returns(i, k) = episode.raw_ret;
         }
       }
     } catch (...) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'clip_reward', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class Tree:
     """
     A full binary tree policy: splits at internal nodes (linear: go left when
@@ -324,6 +324,10 @@ def check_json_text(data: bytes) -> None:
     UTF-8 byte order mark, valid UTF-8, objects and arrays nested at most
     MAX_NESTING deep. ValueError names the problem (and the top-level field).
     """
+def clip_reward(reward: typing.SupportsFloat | typing.SupportsIndex, bound: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    A step's reward clipped into [-bound, bound] (the "clip" shaping); bound 0 leaves it.
+    """
 def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
     """
     The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
@@ -334,7 +338,7 @@ def native_env_ids() -> list[str]:
     """
     The ids of the native environments (without the treevo/ namespace).
     """
-def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, reward_clip: typing.SupportsFloat | typing.SupportsIndex = 0.0, raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
     Episodes of a population of weight vectors on the native environment `env_id`,
     in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
@@ -353,6 +357,9 @@ def native_population(tree: Tree, env_id: str, population: typing.Annotated[nump
     `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
     1 + 2 * inputs) values, gets each episode's observation sums added: count, the
     sum of each input and the sum of its squares, over the observations acted on.
+    `reward_clip` > 0 sums each step's reward clipped into [-reward_clip,
+    reward_clip] (clip_reward) into `returns`; `raw_returns`, if given, a
+    C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
     ValueError for
     a wrong population shape, a non-finite weight (naming its row and column), no
     seeds, or a tree that does not fit the env.

@@ -48,10 +48,15 @@ def _bipedal_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
     return 0.0 if reward == -100.0 else reward
 
 
+# The shapings that clip each step's reward, by bound: C++ clips (_core.clip_reward),
+# so native rollouts run them too.
+REWARD_CLIPS: dict[str, float] = {"clip": 1.0}
+
+
 def _clip_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
     # Rewards clipped to [-1, 1] (as ARS trains on BipedalWalker): a fall's -100
     # costs one bad step, not a whole walk's worth of reward.
-    return min(1.0, max(-1.0, float(reward)))
+    return _core.clip_reward(float(reward), REWARD_CLIPS["clip"])
 
 
 SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping, "clip": _clip_shaping}

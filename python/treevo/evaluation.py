@@ -21,6 +21,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
+from .envs import REWARD_CLIPS
 from .native_envs import is_native
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
                      episode_error, episode_name)
@@ -67,8 +68,8 @@ class SerialEvaluator:
 
 def runs_natively(settings: EpisodeSettings) -> bool:
     """Whether the episodes can run entirely in C++: a native ``treevo/`` id, and
-    no shaping (a shaping hook is Python, called per step)."""
-    return settings.shaping == "none" and is_native(settings.env_id)
+    no shaping or one that clips rewards (other shaping hooks are Python, called per step)."""
+    return (settings.shaping == "none" or settings.shaping in REWARD_CLIPS) and is_native(settings.env_id)
 
 
 class NativeEvaluator:
@@ -82,7 +83,8 @@ class NativeEvaluator:
     def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
         if not runs_natively(settings):
             raise ValueError(f"{settings.env_id!r} with shaping {settings.shaping!r} cannot run natively: "
-                             f"expected treevo/ and one of {list(native_env_ids())}, and shaping 'none'")
+                             f"expected treevo/ and one of {list(native_env_ids())}, and shaping 'none' or one of "
+                             f"{sorted(REWARD_CLIPS)}")
         self._settings = settings
         self.threads = threads or os.cpu_count() or 1
         self._tree: Tree | None = None
@@ -95,14 +97,16 @@ class NativeEvaluator:
             raise RuntimeError("set_tree before evaluate")
         sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
                 if self._settings.observe else None)
+        clip = REWARD_CLIPS.get(self._settings.shaping, 0.0)
+        raw = np.zeros((len(population), len(seeds))) if clip else None
         try:
             returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                                 self._settings.max_steps, self.threads, sums)
+                                                 self._settings.max_steps, self.threads, sums, clip, raw)
         except ValueError as e:
             # The arguments are this class's own; what fails is an episode (a
             # non-finite observation), which the message names with env and seed.
             raise EvaluationError(str(e)) from e
-        return Episodes(returns, lengths, returns, sums)  # never shaped: raw returns are the returns
+        return Episodes(returns, lengths, returns if raw is None else raw, sums)
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps)

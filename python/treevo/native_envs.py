@@ -142,6 +142,22 @@ NativeCartPoleSwingUp.__doc__ = (
     + (CartPoleSwingUpEnv.__doc__ or "")
 )
 
+_BIPEDAL_HIGH = [math.pi, 5.0, 5.0, 5.0, math.pi, 5.0, math.pi, 5.0, 5.0, math.pi, 5.0, math.pi, 5.0, 5.0] + [1.0] * 10
+
+
+class NativeBipedalWalker(NativeGymEnv):
+    """BipedalWalker-v3 on Box2D in C++ (built when Box2D 2.4 was found): a port of
+    Gymnasium's walker, not a bit-exact mirror (cpp/include/treevo/envs/bipedal_walker.hpp);
+    no state vector (get_state/set_state raise)."""
+
+    native_id = "BipedalWalker-v3"
+    observation_space = spaces.Box(
+        np.array([-h if i not in (8, 13) else 0.0 for i, h in enumerate(_BIPEDAL_HIGH)], dtype=np.float32),
+        np.array(_BIPEDAL_HIGH, dtype=np.float32),
+        dtype=np.float32,
+    )
+
+
 NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeCartPole,
     NativeAcrobot,
@@ -149,6 +165,7 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeMountainCarContinuous,
     NativePendulum,
     NativeCartPoleSwingUp,
+    *((NativeBipedalWalker,) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
 )
 
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -59,14 +60,31 @@ void expect_same(const Trajectory& a, const Trajectory& b) {
   EXPECT_EQ(a.terminated, b.terminated);
 }
 
-class EveryEnv : public testing::TestWithParam<std::string> {};
+constexpr const char* kWalker = "BipedalWalker-v3";  // native only when built with Box2D
 
-INSTANTIATE_TEST_SUITE_P(NativeEnvs, EveryEnv, testing::ValuesIn(native_env_ids()),
-                         [](const testing::TestParamInfo<std::string>& param) {
-                           std::string name;
-                           for (char c : param.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           return name;
-                         });
+bool has_walker() {
+  const std::vector<std::string> ids = native_env_ids();
+  return std::find(ids.begin(), ids.end(), kWalker) != ids.end();
+}
+
+// The envs whose whole state is a vector (all but the Box2D walker).
+std::vector<std::string> state_env_ids() {
+  std::vector<std::string> ids = native_env_ids();
+  std::erase(ids, kWalker);
+  return ids;
+}
+
+std::string test_name(const testing::TestParamInfo<std::string>& param) {
+  std::string name;
+  for (char c : param.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
+}
+
+class EveryEnv : public testing::TestWithParam<std::string> {};
+class EveryStateEnv : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(NativeEnvs, EveryEnv, testing::ValuesIn(native_env_ids()), test_name);
+INSTANTIATE_TEST_SUITE_P(NativeEnvs, EveryStateEnv, testing::ValuesIn(state_env_ids()), test_name);
 
 TEST_P(EveryEnv, MakeEnvAcceptsTheIdWithAndWithoutTheNamespace) {
   EXPECT_EQ(make_env(GetParam())->id(), GetParam());
@@ -90,7 +108,7 @@ TEST_P(EveryEnv, SameSeedSameEpisode) {
   expect_same(roll(*a, 50), roll(*b, 50));
 }
 
-TEST_P(EveryEnv, StateRoundTrips) {
+TEST_P(EveryStateEnv, StateRoundTrips) {
   auto env = make_env(GetParam());
   reset(*env, 3);
   roll(*env, 5);
@@ -108,7 +126,7 @@ TEST_P(EveryEnv, StateRoundTrips) {
   expect_same(roll(*env, 30), roll(*other, 30));
 }
 
-TEST_P(EveryEnv, SetStateRejectsTheWrongSize) {
+TEST_P(EveryStateEnv, SetStateRejectsTheWrongSize) {
   auto env = make_env(GetParam());
   std::vector<double> obs(static_cast<std::size_t>(env->observation_dim()));
   std::vector<double> state = env->get_state();
@@ -118,7 +136,7 @@ TEST_P(EveryEnv, SetStateRejectsTheWrongSize) {
   EXPECT_THROW(env->set_state(state, obs.data()), std::invalid_argument);
 }
 
-TEST_P(EveryEnv, CloneIsIndependent) {
+TEST_P(EveryStateEnv, CloneIsIndependent) {
   auto env = make_env(GetParam());
   reset(*env, 11);
   roll(*env, 3);
@@ -154,10 +172,11 @@ TEST(MakeEnv, UnknownIdNamesItAndTheKnownIds) {
   }
 }
 
-TEST(NativeEnvIds, ListsTheSixEnvs) {
-  EXPECT_EQ(native_env_ids(), (std::vector<std::string>{"CartPole-v1", "Acrobot-v1", "MountainCar-v0",
-                                                        "MountainCarContinuous-v0", "Pendulum-v1",
-                                                        "CartPoleSwingUp-v1"}));
+TEST(NativeEnvIds, ListsTheSixEnvsAndTheWalkerWithBox2D) {
+  std::vector<std::string> expected{"CartPole-v1",    "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0",
+                                    "Pendulum-v1", "CartPoleSwingUp-v1"};
+  if (has_walker()) expected.emplace_back(kWalker);
+  EXPECT_EQ(native_env_ids(), expected);
 }
 
 TEST(Metadata, MatchesGymnasiumsRegistration) {

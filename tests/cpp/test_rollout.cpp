@@ -295,6 +295,25 @@ TEST(Rollout, PopulationCapsEpisodesAtMaxSteps) {
   }
 }
 
+TEST(Rollout, ARewardClipClipsEachStepAndKeepsTheRawReturns) {
+  const WalkEnv env(true, 200, /*endless=*/true);  // 1 - |x| falls far below -1 as the point drifts off
+  const Tree tree = grow_random_tree(2, 1, FunctionKind::linear, 3, 4);
+  const WeightMatrix population = random_population(6, tree.num_weights(), 7);
+  const auto seeds = some_seeds(3);
+  const PopulationResult plain = evaluate_population(tree, env, population, seeds, 1000, 2);
+  EXPECT_EQ(plain.raw_returns, plain.returns);
+  const PopulationResult clipped = evaluate_population(tree, env, population, seeds, 1000, 2, {}, 0.5);
+  EXPECT_EQ(clipped.raw_returns, plain.returns);
+  EXPECT_EQ(clipped.lengths, plain.lengths);
+  EXPECT_TRUE((clipped.returns.array().abs() <= 0.5 * clipped.lengths.cast<double>().array()).all());
+  EXPECT_TRUE((clipped.returns.array() != plain.returns.array()).any());
+  EXPECT_DOUBLE_EQ(clip_reward(-100.0, 1.0), -1.0);
+  EXPECT_DOUBLE_EQ(clip_reward(0.25, 1.0), 0.25);
+  EXPECT_DOUBLE_EQ(clip_reward(-100.0, 0.0), -100.0);
+  for (const double bad : {-1.0, std::numeric_limits<double>::infinity(), std::nan("")})
+    EXPECT_THROW(evaluate_population(tree, env, population, seeds, 1000, 2, {}, bad), std::invalid_argument) << bad;
+}
+
 TEST(Rollout, AnEmptyPopulationHasNoResults) {
   const WalkEnv env(false, 50);
   const Tree tree = grow_random_tree(2, 2, FunctionKind::perceptron, 3, 1);

@@ -133,10 +133,11 @@ def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_sta
 def test_bipedal_walker_config():
     config = load_config(CONFIGS / "bipedal_walker.toml")
     assert config.name == "bipedal_walker"
-    assert config.env == EnvConfig(id="BipedalWalker-v3", max_steps=1600, episodes=1, shaping="clip")
+    assert config.env == EnvConfig(id="treevo/BipedalWalker-v3", max_steps=1600, episodes=1, shaping="clip")
     assert (config.tree.leaf, config.tree.box_leaves) == ("linear", "centred")
     assert (config.optimizer.kind, config.optimizer.popsize, config.optimizer.normalize_observations) == ("ars", 16, True)
-    assert config.budget.target == 300.0 and config.budget.seconds == 900.0
+    budget = config.budget
+    assert (budget.target, budget.confirm_episodes, budget.confirm_stage, budget.seconds) == (310.0, 50, 10, 900.0)
 
 
 def test_cartpole_config_is_small_and_serial():

@@ -200,9 +200,10 @@ def test_unknown_backend_and_env_are_clear_errors():
         make_env("Nope-v0")
 
 
-@pytest.mark.parametrize("env_id", ["treevo/CartPole-v1", "treevo/Pendulum-v1", "treevo/MountainCarContinuous-v0"])
-def test_native_evaluator_equals_the_step_by_step_python_path(env_id):
-    settings = EpisodeSettings(env_id, 150)
+@pytest.mark.parametrize("env_id,shaping", [("treevo/CartPole-v1", "none"), ("treevo/Pendulum-v1", "none"),
+                                            ("treevo/MountainCarContinuous-v0", "none"), ("treevo/Pendulum-v1", "clip")])
+def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping):
+    settings = EpisodeSettings(env_id, 150, shaping)
     env = make_env(env_id)
     space = env.action_space
     tree = treevo.Tree(env.observation_space.shape[0], int(space.n) if hasattr(space, "n") else space.shape[0],
@@ -216,7 +217,10 @@ def test_native_evaluator_equals_the_step_by_step_python_path(env_id):
     expected, got = serial.evaluate(pop, seeds), native.evaluate(pop, seeds)
     np.testing.assert_array_equal(got.returns, expected.returns)
     np.testing.assert_array_equal(got.lengths, expected.lengths)
+    np.testing.assert_array_equal(got.raw_returns, expected.raw_returns)
     assert len(set(fitness(got))) > 1, "the individuals must differ for the comparison to mean anything"
+    if shaping == "clip":  # Pendulum's rewards reach -16 a step: clipping changes every return
+        assert (got.returns > got.raw_returns).all() and (got.returns >= -got.lengths).all()
 
 
 @pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
@@ -259,6 +263,7 @@ def test_make_evaluator_runs_treevo_ids_natively_unless_shaped():
     assert make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100)).threads == 1
     shaped = make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100, "bipedal"))
     assert isinstance(shaped, SerialEvaluator)  # a shaping hook is Python: the step-by-step path
+    assert runs_natively(EpisodeSettings("treevo/CartPole-v1", 100, "clip"))  # C++ clips rewards itself
     assert not runs_natively(EpisodeSettings("CartPole-v1", 100))  # Gymnasium's own env stays Gymnasium's
     with pytest.raises(ValueError, match="cannot run natively"):
         NativeEvaluator(SETTINGS)

@@ -10,6 +10,7 @@
 // same numbers for the same seeds. The policy acts on the observation rounded
 // to float32, the dtype Gymnasium's envs (and the treevo/ wrappers) give agents.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,9 +45,17 @@ class ObservationSums {
 };
 
 struct EpisodeResult {
-  double ret = 0.0;        // the summed reward
+  double ret = 0.0;        // the summed reward, each step's clipped when a clip is given
   std::int64_t steps = 0;  // steps taken
+  double raw_ret = 0.0;    // the env's own summed reward
 };
+
+// A step's reward clipped into [-bound, bound] (the "clip" shaping, as ARS
+// trains on BipedalWalker: a fall's -100 costs one bad step, not a walk).
+// bound = 0 leaves it as it is.
+inline double clip_reward(double reward, double bound) {
+  return bound > 0.0 ? std::clamp(reward, -bound, bound) : reward;
+}
 
 // Held-out evaluation seeds (treevo-eval and Python's `treevo eval`): episode
 // i of an evaluation with `seed` plays seed kHeldOutSeedBase + seed + i.
@@ -86,8 +95,9 @@ template <class T>
 using EpisodeMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct PopulationResult {
-  EpisodeMatrix<double> returns;        // each episode's summed reward
+  EpisodeMatrix<double> returns;        // each episode's summed (clipped) reward
   EpisodeMatrix<std::int64_t> lengths;  // each episode's env steps
+  EpisodeMatrix<double> raw_returns;    // each episode's summed reward as the env gave it
 };
 
 // Every row of `population` loaded into `tree`'s structure and run on every
@@ -101,10 +111,12 @@ struct PopulationResult {
 // negative thread count, or a tree that does not fit the env.
 // `observations`, if given, holds the ObservationSums of each episode
 // (individual-major, 1 + 2 * tree.inputs() values each), which get the sums of
-// every observation acted on added to them.
+// every observation acted on added to them. `reward_clip` > 0 sums each
+// step's clip_reward into `returns` (raw_returns keep the env's own); it must
+// be finite and >= 0.
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
                                      std::span<const std::uint64_t> seeds, int max_steps, int threads = 0,
-                                     std::span<double> observations = {});
+                                     std::span<double> observations = {}, double reward_clip = 0.0);
 
 }  // namespace treevo

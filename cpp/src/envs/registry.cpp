@@ -5,6 +5,9 @@
 
 #include "treevo/env.hpp"
 #include "treevo/envs/acrobot.hpp"
+#ifdef TREEVO_HAVE_BOX2D
+#include "treevo/envs/bipedal_walker.hpp"
+#endif
 #include "treevo/envs/cartpole.hpp"
 #include "treevo/envs/cartpole_swingup.hpp"
 #include "treevo/envs/mountain_car.hpp"
@@ -32,6 +35,9 @@ constexpr std::array kEntries = {
     Entry{MountainCarContinuous::kTraits.id, &make<MountainCarContinuous>},
     Entry{Pendulum::kTraits.id, &make<Pendulum>},
     Entry{CartPoleSwingUp::kTraits.id, &make<CartPoleSwingUp>},
+#ifdef TREEVO_HAVE_BOX2D
+    Entry{BipedalWalker::kId, &make<BipedalWalker>},
+#endif
 };
 
 // The Gymnasium namespace the Python package registers these under.

@@ -1,0 +1,59 @@
+#pragma once
+// BipedalWalker-v3 on Box2D in C++: Gymnasium 1.x's walker (gymnasium/envs/
+// box2d/bipedal_walker.py, the normal course, not hardcore) with the same
+// bodies, joints, motors, lidar, terrain generator, reward and termination,
+// run without Python (about 4x the steps per second of Gymnasium's on one core).
+//
+// Unlike the classic-control envs this is a port, not a bit-exact mirror:
+// it links Box2D 2.4 (Gymnasium's pybox2d wraps 2.3), and it draws the
+// terrain and the start push from treevo::Rng, not NumPy's generator, so a
+// seed plays another course than Gymnasium's. The physics is the same model
+// and the same solver settings, so a policy scores alike on both over many
+// episodes (tests/python/test_bipedal_walker.py measures it); a result is
+// still claimed on Gymnasium's own env (`treevo eval --env BipedalWalker-v3`).
+//
+// Action: Box(-1, 1, (4,)), hip and knee motors of both legs: sign = the
+//   direction, |a| (clipped to 1) = the share of the 80 N·m torque.
+// Observation (24): hull angle, angular speed, horizontal and vertical speed,
+//   per leg hip angle and speed, knee angle and speed, ground contact, then
+//   10 lidar fractions.
+// Reward: 130 per course unit of forward progress of the hull, minus 5 per
+//   radian of hull tilt change, minus 0.028 per unit of |a| per motor; -100
+//   and the end when the hull touches the ground or leaves the course on the
+//   left; the end at the course's far end. Time limit 1600, threshold 300.
+// State: a Box2D world, which no vector describes: get_state and set_state
+//   throw, and clone() is a fresh walker (reset before stepping).
+#include <memory>
+
+#include "treevo/env.hpp"
+
+namespace treevo {
+
+class BipedalWalker final : public Env {
+ public:
+  static constexpr std::string_view kId = "BipedalWalker-v3";
+
+  BipedalWalker();
+  ~BipedalWalker() override;
+  BipedalWalker(const BipedalWalker&) = delete;
+  BipedalWalker& operator=(const BipedalWalker&) = delete;
+
+  std::string_view id() const override { return kId; }
+  int observation_dim() const override { return 24; }
+  ActionSpace action_space() const override;
+  int max_episode_steps() const override { return 1600; }
+  std::optional<double> reward_threshold() const override { return 300.0; }
+
+  void reset(std::uint64_t seed, double* obs) override;
+  StepResult step(const double* action, double* obs) override;
+
+  std::vector<double> get_state() const override;
+  void set_state(std::span<const double> state, double* obs) override;
+  std::unique_ptr<Env> clone() const override;
+
+ private:
+  struct World;  // the Box2D world and its bodies, kept out of this header
+  std::unique_ptr<World> world_;
+};
+
+}  // namespace treevo

@@ -1,0 +1,274 @@
+#include "treevo/envs/bipedal_walker.hpp"
+
+#include <Box2D/Box2D.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "treevo/rng.hpp"
+
+namespace treevo {
+
+namespace {
+
+// Gymnasium's constants (bipedal_walker.py), in its units.
+constexpr double kFps = 50;
+constexpr double kScale = 30.0;
+constexpr double kMotorsTorque = 80;
+constexpr double kSpeedHip = 4;
+constexpr double kSpeedKnee = 6;
+constexpr double kLidarRange = 160 / kScale;
+constexpr double kInitialRandom = 5;
+constexpr double kLegDown = -8 / kScale;
+constexpr double kLegW = 8 / kScale;
+constexpr double kLegH = 34 / kScale;
+constexpr double kViewportW = 600;
+constexpr double kViewportH = 400;
+constexpr double kTerrainStep = 14 / kScale;
+constexpr int kTerrainLength = 200;
+constexpr double kTerrainHeight = kViewportH / kScale / 4;
+constexpr int kTerrainGrass = 10;
+constexpr int kTerrainStartpad = 20;
+constexpr double kFriction = 2.5;
+
+constexpr std::uint16_t kGroundCategory = 0x0001;
+constexpr std::uint16_t kWalkerCategory = 0x0020;
+
+b2Vec2 vec(double x, double y) { return {static_cast<float>(x), static_cast<float>(y)}; }
+
+// The hull touching anything ends the episode; the lower legs report ground contact.
+class ContactDetector final : public b2ContactListener {
+ public:
+  b2Body* hull = nullptr;
+  std::array<b2Body*, 2> lower_legs{};
+  bool game_over = false;
+  std::array<bool, 2> ground_contact{};
+
+  void BeginContact(b2Contact* contact) override { mark(contact, true); }
+  void EndContact(b2Contact* contact) override { mark(contact, false); }
+
+ private:
+  void mark(b2Contact* contact, bool begins) {
+    b2Body* a = contact->GetFixtureA()->GetBody();
+    b2Body* b = contact->GetFixtureB()->GetBody();
+    if (begins && (a == hull || b == hull)) game_over = true;
+    for (std::size_t i = 0; i < lower_legs.size(); ++i)
+      if (a == lower_legs[i] || b == lower_legs[i]) ground_contact[i] = begins;
+  }
+};
+
+// The nearest ground hit along a ray: the walker's own fixtures are skipped.
+class LidarCallback final : public b2RayCastCallback {
+ public:
+  float fraction = 1.0f;
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float hit) override {
+    if ((fixture->GetFilterData().categoryBits & kGroundCategory) == 0) return -1.0f;
+    fraction = hit;
+    return hit;
+  }
+};
+
+}  // namespace
+
+struct BipedalWalker::World {
+  ContactDetector contacts;  // declared first: it outlives the world that calls it
+  b2World world{b2Vec2(0.0f, -10.0f)};
+  b2Body* hull = nullptr;
+  std::array<b2Body*, 4> legs{};  // left upper, left lower, right upper, right lower
+  std::array<b2RevoluteJoint*, 4> joints{};
+  double prev_shaping = 0.0;
+
+  World() { world.SetContactListener(&contacts); }
+
+  void build(Rng& rng) {
+    build_terrain(rng);
+    build_walker(rng);
+  }
+
+  void build_terrain(Rng& rng) {
+    std::vector<double> terrain_y;
+    terrain_y.reserve(kTerrainLength);
+    double velocity = 0.0;
+    double y = kTerrainHeight;
+    int counter = kTerrainStartpad;
+    bool oneshot = false;
+    for (int i = 0; i < kTerrainLength; ++i) {
+      // Grass only: after each stretch of 5-9 steps one step keeps its height.
+      if (!oneshot) {
+        velocity = 0.8 * velocity + 0.01 * ((kTerrainHeight - y) > 0 ? 1.0 : (kTerrainHeight - y) < 0 ? -1.0 : 0.0);
+        if (i > kTerrainStartpad) velocity += rng.uniform(-1.0, 1.0) / kScale;
+        y += velocity;
+      }
+      oneshot = false;
+      terrain_y.push_back(y);
+      if (--counter == 0) {
+        counter = kTerrainGrass / 2 + static_cast<int>(rng.next() % (kTerrainGrass - kTerrainGrass / 2));
+        oneshot = true;
+      }
+    }
+    b2FixtureDef edge_fixture;
+    edge_fixture.friction = static_cast<float>(kFriction);
+    edge_fixture.filter.categoryBits = kGroundCategory;
+    for (int i = 0; i + 1 < kTerrainLength; ++i) {
+      b2EdgeShape edge;
+      edge.Set(vec(i * kTerrainStep, terrain_y[i]), vec((i + 1) * kTerrainStep, terrain_y[i + 1]));
+      edge_fixture.shape = &edge;
+      b2BodyDef body;  // static
+      world.CreateBody(&body)->CreateFixture(&edge_fixture);
+    }
+  }
+
+  void build_walker(Rng& rng) {
+    const double init_x = kTerrainStep * kTerrainStartpad / 2;
+    const double init_y = kTerrainHeight + 2 * kLegH;
+
+    b2PolygonShape hull_shape;
+    const std::array<b2Vec2, 5> hull_poly = {vec(-30 / kScale, 9 / kScale), vec(6 / kScale, 9 / kScale),
+                                             vec(34 / kScale, 1 / kScale), vec(34 / kScale, -8 / kScale),
+                                             vec(-30 / kScale, -8 / kScale)};
+    hull_shape.Set(hull_poly.data(), static_cast<int>(hull_poly.size()));
+    b2FixtureDef hull_fixture;
+    hull_fixture.shape = &hull_shape;
+    hull_fixture.density = 5.0f;
+    hull_fixture.friction = 0.1f;
+    hull_fixture.restitution = 0.0f;
+    hull_fixture.filter.categoryBits = kWalkerCategory;
+    hull_fixture.filter.maskBits = kGroundCategory;
+    hull = dynamic_body(init_x, init_y, 0.0, hull_fixture);
+    hull->ApplyForceToCenter(vec(rng.uniform(-kInitialRandom, kInitialRandom), 0.0), true);
+
+    b2PolygonShape upper_shape;
+    upper_shape.SetAsBox(static_cast<float>(kLegW / 2), static_cast<float>(kLegH / 2));
+    b2PolygonShape lower_shape;
+    lower_shape.SetAsBox(static_cast<float>(0.8 * kLegW / 2), static_cast<float>(kLegH / 2));
+    b2FixtureDef leg_fixture;
+    leg_fixture.density = 1.0f;
+    leg_fixture.restitution = 0.0f;
+    leg_fixture.filter.categoryBits = kWalkerCategory;
+    leg_fixture.filter.maskBits = kGroundCategory;
+
+    std::size_t k = 0;
+    for (const int side : {-1, +1}) {
+      leg_fixture.shape = &upper_shape;
+      b2Body* upper = dynamic_body(init_x, init_y - kLegH / 2 - kLegDown, side * 0.05, leg_fixture);
+      joints[k] = revolute(hull, upper, vec(0, kLegDown), vec(0, kLegH / 2), side, -0.8, 1.1);
+      legs[k++] = upper;
+      leg_fixture.shape = &lower_shape;
+      b2Body* lower = dynamic_body(init_x, init_y - kLegH * 3 / 2 - kLegDown, side * 0.05, leg_fixture);
+      joints[k] = revolute(upper, lower, vec(0, -kLegH / 2), vec(0, kLegH / 2), 1, -1.6, -0.1);
+      legs[k++] = lower;
+    }
+    contacts.hull = hull;
+    contacts.lower_legs = {legs[1], legs[3]};
+  }
+
+  b2Body* dynamic_body(double x, double y, double angle, const b2FixtureDef& fixture) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position = vec(x, y);
+    def.angle = static_cast<float>(angle);
+    b2Body* body = world.CreateBody(&def);
+    body->CreateFixture(&fixture);
+    return body;
+  }
+
+  b2RevoluteJoint* revolute(b2Body* a, b2Body* b, b2Vec2 anchor_a, b2Vec2 anchor_b, double speed, double lower,
+                            double upper) {
+    b2RevoluteJointDef def;
+    def.bodyA = a;
+    def.bodyB = b;
+    def.localAnchorA = anchor_a;
+    def.localAnchorB = anchor_b;
+    def.referenceAngle = b->GetAngle() - a->GetAngle();  // pybox2d's joint defs set it so
+    def.enableMotor = true;
+    def.enableLimit = true;
+    def.maxMotorTorque = static_cast<float>(kMotorsTorque);
+    def.motorSpeed = static_cast<float>(speed);
+    def.lowerAngle = static_cast<float>(lower);
+    def.upperAngle = static_cast<float>(upper);
+    return static_cast<b2RevoluteJoint*>(world.CreateJoint(&def));
+  }
+
+  // BipedalWalker.step: the motors, one physics step, the lidar, the observation and the reward.
+  // `first` is reset's zero-action step, whose reward Gymnasium drops.
+  StepResult advance(const std::array<float, 4>& action, double* obs, bool first) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double speed = (i % 2 == 0) ? kSpeedHip : kSpeedKnee;
+      const float a = action[i];
+      joints[i]->SetMotorSpeed(static_cast<float>(speed * (a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0)));
+      joints[i]->SetMaxMotorTorque(static_cast<float>(kMotorsTorque * std::clamp(std::fabs(double(a)), 0.0, 1.0)));
+    }
+    world.Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
+
+    const b2Vec2 pos = hull->GetPosition();
+    const b2Vec2 vel = hull->GetLinearVelocity();
+    obs[0] = hull->GetAngle();
+    obs[1] = 2.0 * hull->GetAngularVelocity() / kFps;
+    obs[2] = 0.3 * vel.x * (kViewportW / kScale) / kFps;
+    obs[3] = 0.3 * vel.y * (kViewportH / kScale) / kFps;
+    for (std::size_t leg = 0; leg < 2; ++leg) {
+      double* o = obs + 4 + 5 * leg;
+      o[0] = joints[2 * leg]->GetJointAngle();
+      o[1] = joints[2 * leg]->GetJointSpeed() / kSpeedHip;
+      o[2] = joints[2 * leg + 1]->GetJointAngle() + 1.0;
+      o[3] = joints[2 * leg + 1]->GetJointSpeed() / kSpeedKnee;
+      o[4] = contacts.ground_contact[leg] ? 1.0 : 0.0;
+    }
+    for (int i = 0; i < 10; ++i) {
+      LidarCallback lidar;
+      const b2Vec2 end = vec(pos.x + std::sin(1.5 * i / 10.0) * kLidarRange, pos.y - std::cos(1.5 * i / 10.0) * kLidarRange);
+      world.RayCast(&lidar, pos, end);
+      obs[14 + i] = lidar.fraction;
+    }
+
+    const double shaping = 130 * pos.x / kScale - 5.0 * std::fabs(obs[0]);
+    double reward = first ? 0.0 : shaping - prev_shaping;
+    prev_shaping = shaping;
+    for (const float a : action) reward -= 0.00035 * kMotorsTorque * std::clamp(std::fabs(double(a)), 0.0, 1.0);
+    bool terminated = false;
+    if (contacts.game_over || pos.x < 0) {
+      reward = -100;
+      terminated = true;
+    }
+    if (pos.x > (kTerrainLength - kTerrainGrass) * kTerrainStep) terminated = true;
+    // Gymnasium hands out the observation as float32.
+    for (int i = 0; i < 24; ++i) obs[i] = static_cast<float>(obs[i]);
+    return {reward, terminated};
+  }
+};
+
+BipedalWalker::BipedalWalker() = default;
+BipedalWalker::~BipedalWalker() = default;
+
+ActionSpace BipedalWalker::action_space() const { return ActionSpace::box({-1, -1, -1, -1}, {1, 1, 1, 1}); }
+
+void BipedalWalker::reset(std::uint64_t seed, double* obs) {
+  // A fresh world per episode, so an episode depends on its seed alone
+  // (as envs.reset_episode does for Gymnasium's walker).
+  world_ = std::make_unique<World>();
+  Rng rng(seed);
+  world_->build(rng);
+  world_->advance({0, 0, 0, 0}, obs, true);
+}
+
+StepResult BipedalWalker::step(const double* action, double* obs) {
+  if (!world_) throw std::logic_error("BipedalWalker-v3: step before reset");
+  std::array<float, 4> a{};
+  for (std::size_t i = 0; i < 4; ++i) a[i] = static_cast<float>(action[i]);  // Gymnasium's float32 action
+  return world_->advance(a, obs, false);
+}
+
+std::vector<double> BipedalWalker::get_state() const {
+  throw std::invalid_argument("BipedalWalker-v3: a Box2D world has no state vector to get");
+}
+
+void BipedalWalker::set_state(std::span<const double>, double*) {
+  throw std::invalid_argument("BipedalWalker-v3: a Box2D world has no state vector to set");
+}
+
+std::unique_ptr<Env> BipedalWalker::clone() const { return std::make_unique<BipedalWalker>(); }
+
+}  // namespace treevo

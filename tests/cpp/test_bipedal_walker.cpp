@@ -1,0 +1,106 @@
+// The Box2D walker port (built when Box2D 2.4 is found; skipped otherwise).
+// Reference numbers are Gymnasium 1.x's BipedalWalker-v3 (pybox2d 2.3).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "treevo/env.hpp"
+
+namespace treevo {
+namespace {
+
+class Walker : public testing::Test {
+ protected:
+  void SetUp() override {
+    const std::vector<std::string> ids = native_env_ids();
+    if (std::find(ids.begin(), ids.end(), "BipedalWalker-v3") == ids.end())
+      GTEST_SKIP() << "built without Box2D: no native BipedalWalker-v3";
+    env = make_env("BipedalWalker-v3");
+  }
+  std::unique_ptr<Env> env;
+  std::array<double, 24> obs{};
+};
+
+TEST_F(Walker, RegistersGymnasiumsSpacesAndLimits) {
+  EXPECT_EQ(env->observation_dim(), 24);
+  EXPECT_EQ(env->action_space(), ActionSpace::box({-1, -1, -1, -1}, {1, 1, 1, 1}));
+  EXPECT_EQ(env->max_episode_steps(), 1600);
+  EXPECT_EQ(env->reward_threshold(), 300.0);
+}
+
+// The start pad is flat and the walker starts at one place, so the lidar's
+// first readings are geometry alone: Gymnasium's to float32 precision.
+TEST_F(Walker, FirstLidarReadingsAreGymnasiums) {
+  const std::array<double, 8> gymnasium = {0.4408142, 0.4458203, 0.4614230, 0.4895504,
+                                           0.5341030, 0.6024613, 0.7091492, 0.8859322};
+  for (std::uint64_t seed : {0, 1, 7}) {
+    env->reset(seed, obs.data());
+    for (std::size_t i = 0; i < gymnasium.size(); ++i) EXPECT_NEAR(obs[14 + i], gymnasium[i], 1e-5) << seed;
+    EXPECT_EQ(obs[8], 1.0);  // both lower legs stand on the ground
+    EXPECT_EQ(obs[13], 1.0);
+  }
+}
+
+// Motors off, the walker folds and its hull hits the ground: in Gymnasium after
+// 114-121 steps with returns -91.85 to -92.07 (seeds 0-4).
+TEST_F(Walker, FallsAsGymnasiumsDoesWithTheMotorsOff) {
+  const std::array<double, 4> off{};
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    env->reset(seed, obs.data());
+    double total = 0.0;
+    StepResult step;
+    int steps = 0;
+    while (!step.terminated && steps < 1600) {
+      step = env->step(off.data(), obs.data());
+      total += step.reward;
+      ++steps;
+    }
+    EXPECT_TRUE(step.terminated) << seed;
+    EXPECT_EQ(step.reward, -100.0) << seed;
+    EXPECT_GE(steps, 105) << seed;
+    EXPECT_LE(steps, 130) << seed;
+    EXPECT_NEAR(total, -91.95, 0.5) << seed;
+  }
+}
+
+// A motor reads the sign of its action and |a| clipped to 1, as Gymnasium's does.
+TEST_F(Walker, ClipsActionsBeyondTheBox) {
+  const std::array<double, 4> wide = {2.0, -3.0, 0.5, 1.0};
+  const std::array<double, 4> clipped = {1.0, -1.0, 0.5, 1.0};
+  std::unique_ptr<Env> other = make_env("BipedalWalker-v3");
+  std::array<double, 24> other_obs{};
+  env->reset(3, obs.data());
+  other->reset(3, other_obs.data());
+  for (int i = 0; i < 40; ++i) {
+    const StepResult a = env->step(wide.data(), obs.data());
+    const StepResult b = other->step(clipped.data(), other_obs.data());
+    ASSERT_EQ(a.reward, b.reward) << i;
+    ASSERT_EQ(obs, other_obs) << i;
+  }
+}
+
+TEST_F(Walker, HasNoStateVectorAndClonesAFreshWalker) {
+  EXPECT_THROW(env->get_state(), std::invalid_argument);
+  EXPECT_THROW(env->set_state(std::vector<double>(24), obs.data()), std::invalid_argument);
+  const std::array<double, 4> action = {0.3, -0.2, 0.1, 0.4};
+  EXPECT_THROW(env->step(action.data(), obs.data()), std::logic_error);  // no episode yet
+
+  env->reset(5, obs.data());
+  std::unique_ptr<Env> copy = env->clone();
+  std::array<double, 24> copy_obs{};
+  copy->reset(5, copy_obs.data());
+  EXPECT_EQ(copy_obs, obs);
+  for (int i = 0; i < 20; ++i) {
+    env->step(action.data(), obs.data());
+    copy->step(action.data(), copy_obs.data());
+  }
+  EXPECT_EQ(copy_obs, obs);
+}
+
+}  // namespace
+}  // namespace treevo
