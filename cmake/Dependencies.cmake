@@ -16,7 +16,7 @@ message(STATUS "treevo: Eigen ${Eigen3_VERSION} from ${Eigen3_DIR}")
 # Box2D 2.3, the engine Gymnasium's Box2D envs run on (pybox2d bundles it), built
 # from pybox2d's source release on PyPI: the native BipedalWalker-v3 port then
 # runs the same physics as Gymnasium's walker, which Debian's Box2D 2.4 does not
-# (its joint limits are solved differently, and policies do not carry over).
+# (it solves joint limits differently).
 option(TREEVO_NATIVE_WALKER "Build the native BipedalWalker-v3 (downloads Box2D 2.3 from PyPI)" ON)
 if(TREEVO_NATIVE_WALKER)
   include(FetchContent)

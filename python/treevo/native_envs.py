@@ -146,7 +146,7 @@ _BIPEDAL_HIGH = [math.pi, 5.0, 5.0, 5.0, math.pi, 5.0, math.pi, 5.0, 5.0, math.p
 
 
 class NativeBipedalWalker(NativeGymEnv):
-    """BipedalWalker-v3 on Box2D in C++ (built when Box2D 2.4 was found): a port of
+    """BipedalWalker-v3 on Box2D 2.3 in C++ (unless built with TREEVO_NATIVE_WALKER=OFF): a port of
     Gymnasium's walker, not a bit-exact mirror (cpp/include/treevo/envs/bipedal_walker.hpp);
     no state vector (get_state/set_state raise)."""
 

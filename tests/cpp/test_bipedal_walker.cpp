@@ -1,4 +1,4 @@
-// The Box2D walker port (built when Box2D 2.4 is found; skipped otherwise).
+// The Box2D walker port (built unless TREEVO_NATIVE_WALKER=OFF; skipped otherwise).
 // Reference numbers are Gymnasium 1.x's BipedalWalker-v3 (pybox2d 2.3).
 #include <gtest/gtest.h>
 

@@ -38,7 +38,7 @@ def test_an_open_loop_walk_follows_gymnasiums_trajectory():
 
 def test_a_policy_trained_on_gymnasium_scores_alike_on_the_port():
     # A 7-node tree trained on Gymnasium's walker only (265 there over 30 held-out episodes;
-    # 255 and 268 over these 20). On Debian's Box2D 2.4 it scored 134: it fell.
+    # 255 and 268 over these 20).
     policy = treevo.Policy.load(Path(__file__).parent / "data" / "bipedal_walker_gymnasium_tree.json")
     scores = {env_id: evaluate_policy(policy, env_id, episodes=20, workers=2).returns.mean()
               for env_id in ("BipedalWalker-v3", "treevo/BipedalWalker-v3")}

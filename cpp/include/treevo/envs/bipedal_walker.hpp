@@ -4,13 +4,14 @@
 // bodies, joints, motors, lidar, terrain generator, reward and termination,
 // run without Python (about 4x the steps per second of Gymnasium's on one core).
 //
-// Unlike the classic-control envs this is a port, not a bit-exact mirror:
-// it links Box2D 2.4 (Gymnasium's pybox2d wraps 2.3), and it draws the
-// terrain and the start push from treevo::Rng, not NumPy's generator, so a
-// seed plays another course than Gymnasium's. The physics is the same model
-// and the same solver settings, so a policy scores alike on both over many
-// episodes (tests/python/test_bipedal_walker.py measures it); a result is
-// still claimed on Gymnasium's own env (`treevo eval --env BipedalWalker-v3`).
+// Unlike the classic-control envs this is a port, not a bit-exact mirror. It
+// runs on Box2D 2.3.2, the engine Gymnasium's pybox2d bundles (built from
+// pybox2d's source, cmake/Dependencies.cmake), so the physics is Gymnasium's;
+// but it draws the terrain and the start push from treevo::Rng, not NumPy's
+// generator, so a seed plays another course than Gymnasium's, and float32
+// roundings in Gymnasium's Python reward are not mirrored. A policy scores
+// alike on both over many episodes (tests/python/test_bipedal_walker.py); a
+// result is still claimed on Gymnasium's env (`treevo eval --env BipedalWalker-v3`).
 //
 // Action: Box(-1, 1, (4,)), hip and knee motors of both legs: sign = the
 //   direction, |a| (clipped to 1) = the share of the 80 N·m torque.
