@@ -16,9 +16,9 @@ at the time limit (resets included in the time):
 
 The ratio is native over gymnasium. The swing-up's reference is the pure-Python
 ``treevo/CartPoleSwingUpPy-v1``. The walker (when built) is a Box2D port whose
-step is mostly Box2D's own solver, so its ratio is far smaller. Prints medians over repeats; the machine is
-noisy, so compare ratios measured in this one run rather than absolute numbers
-across runs. Goal (issue #4): >= 50x on every classic-control env.
+step is mostly Box2D's own solver, so its ratio is far smaller (3.9x measured).
+Prints medians over repeats; the machine is noisy, so compare ratios measured in
+this one run rather than absolute numbers across runs. Goal (issue #4): >= 50x on every classic-control env.
 """
 
 from __future__ import annotations

@@ -9,9 +9,9 @@ leaf that never grows, observations normalised, rewards clipped while
 training, 16 antithetic directions, step 0.02, noise 0.03: Mania et al.'s
 V2-t as the reference run used it), one after the other on the same machine,
 each until its confirmed target or --seconds. Then each run's best policy is scored on --episodes
-held-out episodes of Gymnasium's own BipedalWalker-v3 (the config trains on treevo's native port). Prints and writes (OUT.md, OUT.json) per run: wall time and
-env steps at the stop, held-out mean ± std, min, share of episodes >= 300;
-and per mode: the success rate (held-out mean >= 300) and the medians.
+held-out episodes of Gymnasium's own BipedalWalker-v3 (the config trains on treevo's native port).
+Prints and writes (OUT.md, OUT.json) per run: wall time and env steps at the stop,
+held-out mean ± std, min, share of episodes >= 300; and per mode: the success rate (held-out mean >= 300) and the medians.
 A run folder that already holds a finished run is read, not run again.
 """
 

@@ -29,18 +29,29 @@ using Steps = py::array_t<std::int64_t>;
 // None: the env's own time limit (episode_limit caps anything larger).
 int step_limit(std::optional<int> max_steps) { return max_steps.value_or(std::numeric_limits<int>::max()); }
 
+using OptionalOut = std::optional<py::array_t<double, py::array::c_style>>;
+
+// raw_returns: a writable float64 array of `episodes` values for the env's own returns, or none.
+void check_raw_returns(const OptionalOut& raw_returns, py::ssize_t episodes, const char* shape) {
+  if (raw_returns && (!raw_returns->writeable() || raw_returns->size() != episodes))
+    throw std::invalid_argument(std::string("raw_returns must be a writable float64 array of ") + shape + " values");
+}
+
 std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<std::uint64_t>& seeds,
-                                   std::optional<int> max_steps) {
+                                   std::optional<int> max_steps, double reward_clip = 0.0,
+                                   OptionalOut raw_returns = std::nullopt) {
+  check_raw_returns(raw_returns, static_cast<py::ssize_t>(seeds.size()), "(seeds,)");
   std::vector<EpisodeResult> episodes;
   {
     py::gil_scoped_release release;
-    episodes = run_episodes(policy, env, seeds, step_limit(max_steps));
+    episodes = run_episodes(policy, env, seeds, step_limit(max_steps), reward_clip);
   }
   Returns returns(static_cast<py::ssize_t>(episodes.size()));
   Steps steps(static_cast<py::ssize_t>(episodes.size()));
   for (std::size_t i = 0; i < episodes.size(); ++i) {
     returns.mutable_data()[i] = episodes[i].ret;
     steps.mutable_data()[i] = episodes[i].steps;
+    if (raw_returns) raw_returns->mutable_data()[i] = episodes[i].raw_ret;
   }
   return {returns, steps};
 }
@@ -48,8 +59,8 @@ std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<s
 std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id,
                                      const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
                                      const std::vector<std::uint64_t>& seeds, std::optional<int> max_steps,
-                                     int threads, std::optional<py::array_t<double, py::array::c_style>> observations,
-                                     double reward_clip, std::optional<py::array_t<double, py::array::c_style>> raw_returns) {
+                                     int threads, OptionalOut observations, double reward_clip,
+                                     OptionalOut raw_returns) {
   if (weights.ndim() != 2)
     throw std::invalid_argument("the population must be a 2-D array (individuals, num_weights), got shape " +
                                 std::string(py::str(py::tuple(weights.attr("shape")))));
@@ -66,9 +77,8 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
                                   std::to_string(tree.inputs()) + ") values");
     sums = std::span<double>(observations->mutable_data(), static_cast<std::size_t>(expected));
   }
-  const auto episodes = static_cast<py::ssize_t>(weights.shape(0)) * static_cast<py::ssize_t>(seeds.size());
-  if (raw_returns && (!raw_returns->writeable() || raw_returns->size() != episodes))
-    throw std::invalid_argument("raw_returns must be a writable float64 array of (individuals, seeds) values");
+  check_raw_returns(raw_returns, static_cast<py::ssize_t>(weights.shape(0)) * static_cast<py::ssize_t>(seeds.size()),
+                    "(individuals, seeds)");
   PopulationResult result;
   {
     py::gil_scoped_release release;
@@ -114,14 +124,16 @@ the env (observation width, action space) or max_steps < 1.
   m.def(
       "native_rollouts",
       [](const std::shared_ptr<Tree>& tree, const std::string& env_id, const std::vector<std::uint64_t>& seeds,
-         std::optional<int> max_steps) {
+         std::optional<int> max_steps, double reward_clip, OptionalOut raw_returns) {
         const std::unique_ptr<Env> env = make_env(env_id);
         check_compatible(*tree, *env);
         Policy policy(tree, env->action_space());
-        return rollouts(policy, *env, seeds, max_steps);
+        return rollouts(policy, *env, seeds, max_steps, reward_clip, raw_returns);
       },
-      "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(),
-      "native_rollouts with a bare tree, acting in the env's own action space.");
+      "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(), "reward_clip"_a = 0.0,
+      "raw_returns"_a = py::none(),
+      "native_rollouts with a bare tree, acting in the env's own action space; `reward_clip` and\n"
+      "`raw_returns` (one value per seed) as for native_population.");
   m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
         "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), "reward_clip"_a = 0.0,
         "raw_returns"_a = py::none(), R"doc(

@@ -36,7 +36,7 @@ target_link_libraries(treevo_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE 
 # The walker's physics is Box2D's, compiled with Box2D's own options.
 if(TREEVO_NATIVE_WALKER)
   target_sources(treevo_core PRIVATE src/envs/bipedal_walker.cpp)
-  target_compile_definitions(treevo_core PRIVATE TREEVO_HAVE_BOX2D)
+  target_compile_definitions(treevo_core PRIVATE TREEVO_NATIVE_WALKER)
   target_link_libraries(treevo_core PRIVATE treevo_box2d)
 endif()
 # Linked into the Python extension module.

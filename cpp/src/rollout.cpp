@@ -86,6 +86,12 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
   return result;
 }
 
+void check_reward_clip(double reward_clip) {
+  if (!(reward_clip >= 0.0 && std::isfinite(reward_clip)))
+    throw std::invalid_argument("reward_clip must be a finite bound >= 0 (0: no clip), got " +
+                                std::to_string(reward_clip));
+}
+
 void check_finite(const Eigen::Ref<const WeightMatrix>& population) {
   for (Eigen::Index r = 0; r < population.rows(); ++r)
     for (Eigen::Index c = 0; c < population.cols(); ++c)
@@ -166,15 +172,16 @@ EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_
 }
 
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
-                                        int max_steps) {
+                                        int max_steps, double reward_clip) {
   check_compatible(policy, env);
+  check_reward_clip(reward_clip);
   const int limit = episode_limit(env, max_steps);
   Buffers buffers(policy);
   std::vector<EpisodeResult> out;
   out.reserve(seeds.size());
   for (const std::uint64_t seed : seeds) {
     try {
-      out.push_back(play(policy, env, seed, limit, buffers));
+      out.push_back(play(policy, env, seed, limit, buffers, {nullptr, 0}, reward_clip));
     } catch (const std::invalid_argument& e) {
       throw episode_failure(env, std::nullopt, seed, e);
     }
@@ -194,9 +201,7 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                 " weights per individual, the tree has " + std::to_string(tree.num_weights()));
   check_finite(population);
   check_compatible(tree, env);
-  if (!(reward_clip >= 0.0 && std::isfinite(reward_clip)))
-    throw std::invalid_argument("reward_clip must be a finite bound >= 0 (0: no clip), got " +
-                                std::to_string(reward_clip));
+  check_reward_clip(reward_clip);
   const std::size_t sums_size = 1 + 2 * static_cast<std::size_t>(tree.inputs());
   const std::size_t episodes = static_cast<std::size_t>(population.rows()) * seeds.size();
   if (!observations.empty() && observations.size() != episodes * sums_size)

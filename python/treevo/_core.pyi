@@ -380,9 +380,10 @@ def native_rollouts(policy: Policy, env_id: str, seeds: collections.abc.Sequence
     the env (observation width, action space) or max_steps < 1.
     """
 @typing.overload
-def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, reward_clip: typing.SupportsFloat | typing.SupportsIndex = 0.0, raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
-    native_rollouts with a bare tree, acting in the env's own action space.
+    native_rollouts with a bare tree, acting in the env's own action space; `reward_clip` and
+    `raw_returns` (one value per seed) as for native_population.
     """
 def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typing.SupportsInt | typing.SupportsIndex, shaping: typing.Any = None, on_step: typing.Any = None, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[float, int, float]:
     """

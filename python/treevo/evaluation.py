@@ -86,6 +86,7 @@ class NativeEvaluator:
                              f"expected treevo/ and one of {list(native_env_ids())}, and shaping 'none' or one of "
                              f"{sorted(REWARD_CLIPS)}")
         self._settings = settings
+        self._clip = REWARD_CLIPS.get(settings.shaping, 0.0)  # 0: the env's own rewards
         self.threads = threads or os.cpu_count() or 1
         self._tree: Tree | None = None
 
@@ -97,11 +98,10 @@ class NativeEvaluator:
             raise RuntimeError("set_tree before evaluate")
         sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
                 if self._settings.observe else None)
-        clip = REWARD_CLIPS.get(self._settings.shaping, 0.0)
-        raw = np.zeros((len(population), len(seeds))) if clip else None
+        raw = np.zeros((len(population), len(seeds))) if self._clip else None
         try:
             returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                                 self._settings.max_steps, self.threads, sums, clip, raw)
+                                                 self._settings.max_steps, self.threads, sums, self._clip, raw)
         except ValueError as e:
             # The arguments are this class's own; what fails is an episode (a
             # non-finite observation), which the message names with env and seed.
@@ -109,8 +109,10 @@ class NativeEvaluator:
         return Episodes(returns, lengths, returns if raw is None else raw, sums)
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
-        returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps)
-        return Episodes(returns[None, :], lengths[None, :], returns[None, :])
+        raw = np.zeros(len(seeds)) if self._clip else None
+        returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps, self._clip,
+                                           raw)
+        return Episodes(returns[None, :], lengths[None, :], (returns if raw is None else raw)[None, :])
 
     def close(self) -> None:
         self._tree = None

@@ -307,6 +307,15 @@ TEST(Rollout, ARewardClipClipsEachStepAndKeepsTheRawReturns) {
   EXPECT_EQ(clipped.lengths, plain.lengths);
   EXPECT_TRUE((clipped.returns.array().abs() <= 0.5 * clipped.lengths.cast<double>().array()).all());
   EXPECT_TRUE((clipped.returns.array() != plain.returns.array()).any());
+  Policy policy(std::make_shared<Tree>(tree), env.action_space());  // one individual, the episode by episode path
+  policy.tree().set_weights(std::span<const double>(population.row(2).data(), population.cols()));
+  WalkEnv fresh(true, 200, /*endless=*/true);
+  const std::vector<EpisodeResult> episodes = run_episodes(policy, fresh, seeds, 1000, 0.5);
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    EXPECT_EQ(episodes[k].ret, clipped.returns(2, static_cast<Eigen::Index>(k)));
+    EXPECT_EQ(episodes[k].raw_ret, clipped.raw_returns(2, static_cast<Eigen::Index>(k)));
+  }
+  EXPECT_THROW(run_episodes(policy, fresh, seeds, 1000, -1.0), std::invalid_argument);
   EXPECT_DOUBLE_EQ(clip_reward(-100.0, 1.0), -1.0);
   EXPECT_DOUBLE_EQ(clip_reward(0.25, 1.0), 0.25);
   EXPECT_DOUBLE_EQ(clip_reward(-100.0, 0.0), -100.0);

@@ -221,6 +221,10 @@ def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping):
     assert len(set(fitness(got))) > 1, "the individuals must differ for the comparison to mean anything"
     if shaping == "clip":  # Pendulum's rewards reach -16 a step: clipping changes every return
         assert (got.returns > got.raw_returns).all() and (got.returns >= -got.lengths).all()
+    # A profile plays the tree's own weights: the same episodes on both paths.
+    expected, got = serial.profile(tree, seeds), native.profile(tree, seeds)
+    for field in ("returns", "lengths", "raw_returns"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(expected, field), err_msg=field)
 
 
 @pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])

@@ -83,9 +83,9 @@ void check_compatible(const Tree& tree, const Env& env);
 // they do through Policy.act.
 EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_steps);
 
-// run_episode for each seed in turn.
+// run_episode for each seed in turn; `reward_clip` as for evaluate_population.
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
-                                        int max_steps);
+                                        int max_steps, double reward_clip = 0.0);
 
 // One individual per row, one weight per column (the tree's flat layout).
 using WeightMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

@@ -39,6 +39,23 @@ constexpr std::uint16_t kWalkerCategory = 0x0020;
 
 b2Vec2 vec(double x, double y) { return {static_cast<float>(x), static_cast<float>(y)}; }
 
+// np.sign: -1, 0 or 1.
+double sign(double x) { return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0; }
+
+// The 10 lidar rays, from straight down (i = 0) forward in steps of 0.15 rad:
+// (sin, -cos) of each angle times the range, the same every step.
+struct Ray {
+  double dx, dy;
+};
+const std::array<Ray, 10> kLidarRays = [] {
+  std::array<Ray, 10> rays{};
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const double angle = 1.5 * static_cast<double>(i) / 10.0;
+    rays[i] = {std::sin(angle) * kLidarRange, -std::cos(angle) * kLidarRange};
+  }
+  return rays;
+}();
+
 // The hull touching anything ends the episode; the lower legs report ground contact.
 class ContactDetector final : public b2ContactListener {
  public:
@@ -98,7 +115,7 @@ struct BipedalWalker::World {
     for (int i = 0; i < kTerrainLength; ++i) {
       // Grass only: after each stretch of 5-9 steps one step keeps its height.
       if (!oneshot) {
-        velocity = 0.8 * velocity + 0.01 * ((kTerrainHeight - y) > 0 ? 1.0 : (kTerrainHeight - y) < 0 ? -1.0 : 0.0);
+        velocity = 0.8 * velocity + 0.01 * sign(kTerrainHeight - y);
         if (i > kTerrainStartpad) velocity += rng.uniform(-1.0, 1.0) / kScale;
         y += velocity;
       }
@@ -195,11 +212,12 @@ struct BipedalWalker::World {
   // BipedalWalker.step: the motors, one physics step, the lidar, the observation and the reward.
   // `first` is reset's zero-action step, whose reward Gymnasium drops.
   StepResult advance(const std::array<float, 4>& action, double* obs, bool first) {
+    std::array<double, 4> share{};  // each motor's share of its torque: |a| clipped to 1
     for (std::size_t i = 0; i < 4; ++i) {
       const double speed = (i % 2 == 0) ? kSpeedHip : kSpeedKnee;
-      const float a = action[i];
-      joints[i]->SetMotorSpeed(static_cast<float>(speed * (a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0)));
-      joints[i]->SetMaxMotorTorque(static_cast<float>(kMotorsTorque * std::clamp(std::fabs(double(a)), 0.0, 1.0)));
+      share[i] = std::min(std::fabs(static_cast<double>(action[i])), 1.0);
+      joints[i]->SetMotorSpeed(static_cast<float>(speed * sign(action[i])));
+      joints[i]->SetMaxMotorTorque(static_cast<float>(kMotorsTorque * share[i]));
     }
     world.Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
 
@@ -217,17 +235,16 @@ struct BipedalWalker::World {
       o[3] = joints[2 * leg + 1]->GetJointSpeed() / kSpeedKnee;
       o[4] = contacts.ground_contact[leg] ? 1.0 : 0.0;
     }
-    for (int i = 0; i < 10; ++i) {
+    for (std::size_t i = 0; i < kLidarRays.size(); ++i) {
       LidarCallback lidar;
-      const b2Vec2 end = vec(pos.x + std::sin(1.5 * i / 10.0) * kLidarRange, pos.y - std::cos(1.5 * i / 10.0) * kLidarRange);
-      world.RayCast(&lidar, pos, end);
+      world.RayCast(&lidar, pos, vec(pos.x + kLidarRays[i].dx, pos.y + kLidarRays[i].dy));
       obs[14 + i] = lidar.fraction;
     }
 
     const double shaping = 130 * pos.x / kScale - 5.0 * std::fabs(obs[0]);
     double reward = first ? 0.0 : shaping - prev_shaping;
     prev_shaping = shaping;
-    for (const float a : action) reward -= 0.00035 * kMotorsTorque * std::clamp(std::fabs(double(a)), 0.0, 1.0);
+    for (const double used : share) reward -= 0.00035 * kMotorsTorque * used;
     bool terminated = false;
     if (contacts.game_over || pos.x < 0) {
       reward = -100;

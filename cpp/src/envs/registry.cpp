@@ -5,7 +5,7 @@
 
 #include "treevo/env.hpp"
 #include "treevo/envs/acrobot.hpp"
-#ifdef TREEVO_HAVE_BOX2D
+#ifdef TREEVO_NATIVE_WALKER
 #include "treevo/envs/bipedal_walker.hpp"
 #endif
 #include "treevo/envs/cartpole.hpp"
@@ -35,7 +35,7 @@ constexpr std::array kEntries = {
     Entry{MountainCarContinuous::kTraits.id, &make<MountainCarContinuous>},
     Entry{Pendulum::kTraits.id, &make<Pendulum>},
     Entry{CartPoleSwingUp::kTraits.id, &make<CartPoleSwingUp>},
-#ifdef TREEVO_HAVE_BOX2D
+#ifdef TREEVO_NATIVE_WALKER
     Entry{BipedalWalker::kId, &make<BipedalWalker>},
 #endif
 };

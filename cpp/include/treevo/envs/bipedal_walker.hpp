@@ -2,7 +2,7 @@
 // BipedalWalker-v3 on Box2D in C++: Gymnasium 1.x's walker (gymnasium/envs/
 // box2d/bipedal_walker.py, the normal course, not hardcore) with the same
 // bodies, joints, motors, lidar, terrain generator, reward and termination,
-// run without Python (training runs take 30-40k steps/s on 2 cores, Gymnasium's 7-9.5k).
+// run without Python: 3.9x the steps per second of Gymnasium's (benchmarks/native_envs.py).
 //
 // Unlike the classic-control envs this is a port, not a bit-exact mirror. It
 // runs on Box2D 2.3.2, the engine Gymnasium's pybox2d bundles (built from
