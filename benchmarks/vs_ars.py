@@ -34,7 +34,7 @@ CONFIG = Path(__file__).resolve().parent.parent / "configs" / "bipedal_walker.to
 ARS = ["optimizer.kind=ars", "tree.leaf=linear", "tree.box_leaves=centred", "growth.strategy=none",
        "optimizer.popsize=32", "optimizer.sigma0=0.03", "optimizer.step_size=0.02", "optimizer.top_directions=0",
        "optimizer.normalize_observations=true", "optimizer.x0_range=[-1e-6, 1e-6]", "env.shaping=clip",
-       "env.episodes=1"]
+       "env.episodes=1", "budget.mean_average=0", "budget.confirm_best=true"]  # theta itself, and the best sample
 MODES = {"default": [], "ars": ARS}
 SOLVED = 300.0
 HELD_OUT_ENV = "BipedalWalker-v3"  # Gymnasium's own walker, whichever env the runs trained on

@@ -172,7 +172,8 @@ def _simplify(args: argparse.Namespace) -> int:
         raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
-                      refit_generations=args.refit, keep_biases=args.keep_biases, workers=args.workers,
+                      refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
+                      workers=args.workers,
                       note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
@@ -230,6 +231,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--refit", type=int, default=0, metavar="GENERATIONS",
                    help="CMA-ES generations re-fitting the weights left (0: none)")
     p.add_argument("--keep-biases", action="store_true", help="remove only weights that multiply an input")
+    p.add_argument("--substitute", choices=["mean", "zero"], default="mean",
+                   help="a removed input term becomes its input's mean over the policy's episodes, in the bias "
+                        "(mean), or nothing (zero)")
     p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     p.add_argument("--out", help="the simplified policy (default POLICY-simplified.json)")

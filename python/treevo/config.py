@@ -149,11 +149,14 @@ class _Int:
 class _Float:
     low: float
     strict: bool  # low itself excluded
+    below: float | None = None  # an upper bound, itself excluded
 
     def __call__(self, value: Any) -> float:
         x = _finite_float(value)
-        if x is None or x < self.low or (self.strict and x == self.low):
-            raise _Invalid(f"a finite number {'>' if self.strict else '>='} {self.low:g}")
+        if (x is None or x < self.low or (self.strict and x == self.low)
+                or (self.below is not None and x >= self.below)):
+            limit = "" if self.below is None else f" and < {self.below:g}"
+            raise _Invalid(f"a finite number {'>' if self.strict else '>='} {self.low:g}{limit}")
         return x
 
 
@@ -227,8 +230,8 @@ def _int(default: int, low: int, high: int = _INT64_MAX, odd: bool = False) -> A
     return field(default=default, metadata={"rule": _Int(low, high, odd)})
 
 
-def _float(default: float, low: float, strict: bool) -> Any:
-    return field(default=default, metadata={"rule": _Float(low, strict)})
+def _float(default: float, low: float, strict: bool, below: float | None = None) -> Any:
+    return field(default=default, metadata={"rule": _Float(low, strict, below)})
 
 
 def _str(default: str, nonempty: bool = True) -> Any:
@@ -379,6 +382,14 @@ class BudgetConfig(_Section):
     confirm_mean: bool = _bool(True)
     """the confirmation plays the optimiser's mean too (CMA-ES's mean, ARS's theta: its
     estimate of the optimum, where the best sample is partly luck) and keeps the better"""
+    confirm_best: bool = _bool(True)
+    """the confirmation plays the best sample; false = only the optimiser's mean (needs
+    confirm_mean), which alone can trigger one: a best of many noisy samples, tested again
+    every generation, passes now and then by luck"""
+    mean_average: float = _float(0.0, 0.0, strict=False, below=1.0)
+    """with confirm_mean, the mean that plays is an exponential moving average of the
+    optimiser's mean (as tree weights) over generations, with this decay per generation
+    (Polyak averaging: an iterate's step-to-step noise averages out); 0 = the latest mean"""
 
 
 @dataclass(frozen=True)
@@ -426,6 +437,11 @@ class Config:
         if self.tree.nodes > self.growth.max_nodes:
             raise ConfigError(f"tree.nodes: expected at most growth.max_nodes = {self.growth.max_nodes}, "
                               f"got {self.tree.nodes}", key="tree.nodes")
+        if not self.budget.confirm_best and (not self.budget.confirm_mean or self.optimizer.kind == "rwg"):
+            why = "rwg has no mean" if self.budget.confirm_mean else "got budget.confirm_mean = false"
+            raise ConfigError(f"budget.confirm_best: false leaves the confirmation only the optimiser's mean; "
+                              f"expected budget.confirm_mean = true and an optimizer with a mean, {why}",
+                              key="budget.confirm_best")
         if self.tree.nodes > 1 and self.tree.init:
             raise ConfigError("tree.nodes: a tree.init policy brings its own tree; expected 1, "
                               f"got {self.tree.nodes}", key="tree.nodes")

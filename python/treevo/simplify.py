@@ -3,7 +3,11 @@
 A term is a weight that multiplies an input or, unless ``keep_biases``, the bias
 of a split or of a linear or perceptron leaf (``Tree.weight_roles``; a constant
 leaf's outputs are never removed); a term set to 0 is gone from the rules
-`treevo show` prints. Removal is greedy, the cheapest
+`treevo show` prints. With ``substitute = "mean"`` (the default) a removed input term
+is replaced by its input's mean over the original policy's episodes, folded into
+its function's bias (the function keeps its average output and loses only the
+input's variation: a lidar reading that hardly changes goes for free); with
+``"zero"`` the term is simply dropped. Removal is greedy, the cheapest
 first: each round plays the policy with each remaining term removed (one
 population, all in parallel), then removes the cheapest 1, 2, 4, ... at once,
 as many as keep the score at or above ``original - tolerance``. It stops when
@@ -20,9 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._core import Tree
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy
-from .runner import EpisodeSettings
+from .runner import Episodes, EpisodeSettings
 
 _SEED_STREAM = 3  # default_rng([seed, 3, 0]): apart from a run's generations ([seed, g]) and confirmations ([seed, 2, n])
 
@@ -57,6 +62,9 @@ class _Scorer:
         return self.evaluator.evaluate(np.atleast_2d(rows), self.seeds).raw_returns.mean(axis=1)
 
 
+Remover = Callable[[np.ndarray, list[np.ndarray]], np.ndarray]
+
+
 def _without(weights: np.ndarray, drops: list[np.ndarray]) -> np.ndarray:
     """One row per index set: `weights` with those entries zeroed."""
     rows = np.repeat(weights[None, :], len(drops), axis=0)
@@ -65,8 +73,29 @@ def _without(weights: np.ndarray, drops: list[np.ndarray]) -> np.ndarray:
     return rows
 
 
+def substituting(tree: Tree, means: np.ndarray) -> Remover:
+    """A remover that replaces each dropped input term w * x_i by w * means[i], in its function's
+    bias. The tree folds it (one implementation of the weight layout): reading x - means moves
+    w * means[i] out of a term's bias, so the change a set of terms makes is the fold of those
+    terms alone minus the fold of nothing (which cancels what the fold does to an axis threshold)."""
+    shift, ones = means.tolist(), [1.0] * means.size
+
+    def without(weights: np.ndarray, drops: list[np.ndarray]) -> np.ndarray:
+        dropped = np.zeros((len(drops), weights.size))
+        for row, drop in zip(dropped, drops):
+            row[drop] = weights[drop]
+        rows = weights[None, :] - (tree.fold_input_scaling(dropped, shift, ones)
+                                   - tree.fold_input_scaling(np.zeros_like(dropped), shift, ones))
+        for row, drop in zip(rows, drops):
+            row[drop] = 0.0  # exactly, whatever rounding left
+        return rows
+
+    return without
+
+
 def remove_terms(weights: np.ndarray, terms: np.ndarray, floor: float, score: Callable[[np.ndarray], np.ndarray],
-                 note: Callable[[str], None] = lambda _: None) -> tuple[np.ndarray, float]:
+                 note: Callable[[str], None] = lambda _: None, without: Remover = _without
+                 ) -> tuple[np.ndarray, float]:
     """Greedy removal (see the module docstring); the weights left and their score."""
     w = weights.copy()
     current = float(score(w)[0])
@@ -74,15 +103,15 @@ def remove_terms(weights: np.ndarray, terms: np.ndarray, floor: float, score: Ca
         live = np.flatnonzero(terms & (w != 0.0))
         if live.size == 0:
             return w, current
-        single = score(_without(w, [np.array([i]) for i in live]))
+        single = score(without(w, [np.array([i]) for i in live]))
         order = live[np.argsort(-single, kind="stable")]  # cheapest removal first
         if single.max() < floor:
             return w, current
         sizes = [k for k in (2 ** j for j in range(1, 32)) if k <= order.size]
-        batch = score(_without(w, [order[:k] for k in sizes])) if sizes else np.empty(0)
+        batch = score(without(w, [order[:k] for k in sizes])) if sizes else np.empty(0)
         passing = [k for k, s in zip(sizes, batch) if s >= floor]
         k = max(passing, default=1)
-        w[order[:k]] = 0.0
+        w = without(w, [order[:k]])[0]
         current = float(single.max()) if k == 1 else float(batch[sizes.index(k)])
         note(f"removed {k} term{'s' * (k > 1)}: {live.size - k} left, score {current:.2f} (floor {floor:.2f})")
 
@@ -112,8 +141,18 @@ def refit(weights: np.ndarray, current: float, generations: int, seed: int,
     return best_w, best
 
 
+SUBSTITUTES = ("mean", "zero")
+
+
+def _observation_means(played: Episodes) -> np.ndarray:
+    """Each input's mean over every step of the episodes played (sums: count, sums, squares)."""
+    sums = played.observations.reshape(-1, played.observations.shape[-1]).sum(axis=0)
+    n = (sums.size - 1) // 2
+    return sums[1:1 + n] / max(sums[0], 1.0)
+
+
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
-             refit_generations: int = 0, keep_biases: bool = False, workers: int = 0,
+             refit_generations: int = 0, keep_biases: bool = False, substitute: str = "mean", workers: int = 0,
              note: Callable[[str], None] = lambda _: None) -> Simplified:
     env_id = env_id or policy.env_id
     if not env_id:
@@ -124,16 +163,22 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
         raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
     if refit_generations < 0:
         raise ValueError(f"--refit: expected generations >= 0, got {refit_generations}")
+    if substitute not in SUBSTITUTES:
+        raise ValueError(f"--substitute: expected one of {', '.join(SUBSTITUTES)}, got {substitute!r}")
     tree = policy.tree
-    evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9), workers)
+    # Observation sums ride along (observe=True) for the means a removed term is replaced by.
+    evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
     try:
         evaluator.set_tree(tree)
-        score = _Scorer(evaluator, simplify_seeds(seed, episodes))
+        seeds = simplify_seeds(seed, episodes)
         weights, roles = tree.get_weights(), tree.weight_roles()
-        original = float(score(weights)[0])
+        played = evaluator.evaluate(weights[None, :], seeds)
+        original = float(played.raw_returns.mean())
         floor = original - tolerance
-        w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor, score, note)
-        w, current = refit(w, current, refit_generations, seed, score, note)
+        without = substituting(tree, _observation_means(played)) if substitute == "mean" else _without
+        w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor,
+                                  _Scorer(evaluator, seeds), note, without)
+        w, current = refit(w, current, refit_generations, seed, _Scorer(evaluator, seeds), note)
     finally:
         evaluator.close()
     simplified = Policy.from_dict(policy.to_dict())

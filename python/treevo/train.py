@@ -55,6 +55,7 @@ class TrainState:
     growths: int = 0
     restarts: int = 0
     restart_best: tuple[float, dict[str, Any], list[int]] | None = None  # the best confirmed search that restarted
+    mean_average: np.ndarray | None = None  # budget.mean_average: the averaged mean, as tree weights
     evaluations: int = 0
     env_steps: int = 0
     elapsed_s: float = 0.0
@@ -261,7 +262,8 @@ class Trainer:
                 spent = self._budget_spent()
                 final = spent is not None and self._plays_centre()
                 centre = -math.inf if row.get("restarted") else row.get("centre", -math.inf)  # the ended search's
-                if target is not None and s.stop_reason is None and (final or max(s.best, centre) >= target):
+                candidate = max(s.best if self.config.budget.confirm_best else -math.inf, centre)
+                if target is not None and s.stop_reason is None and (final or candidate >= target):
                     row["confirmed"] = score = self._confirm(final=final)
                     if score >= target:
                         s.stop_reason = "target"
@@ -292,6 +294,8 @@ class Trainer:
         # With confirm_mean, the optimiser's mean plays the generation's episodes as one more
         # row: a mean that reaches the target is confirmed even if no sample did.
         centre = self._plays_centre()
+        if centre:
+            self._average_mean()
         rows = np.vstack([population, self._centre_weights()]) if centre else population
         episodes = self.evaluator.evaluate(rows, seeds)
         f_all = fitness(episodes)
@@ -339,8 +343,21 @@ class Trainer:
         return False
 
     def _centre_weights(self) -> np.ndarray:
-        """The optimiser's mean as the tree's weights, one row."""
-        return self.state.space.to_tree(self.tree, self.state.optimizer.mean[None, :])
+        """The optimiser's mean as the tree's weights, one row; with `mean_average`, its
+        moving average (as of this generation)."""
+        s = self.state
+        if s.mean_average is not None:
+            return s.mean_average[None, :]
+        return s.space.to_tree(self.tree, s.optimizer.mean[None, :])
+
+    def _average_mean(self) -> None:
+        """One generation's step of the mean's moving average, in tree weights (a normaliser
+        update changes the optimiser's coordinates, not the policies they stand for)."""
+        s, decay = self.state, self.config.budget.mean_average
+        if decay == 0:
+            return
+        latest = s.space.to_tree(self.tree, s.optimizer.mean[None, :])[0]
+        s.mean_average = latest if s.mean_average is None else decay * s.mean_average + (1 - decay) * latest
 
     def _plays_centre(self) -> bool:
         """Whether the optimiser's mean plays each generation and each confirmation (rwg's "mean"
@@ -402,7 +419,7 @@ class Trainer:
         s, budget = self.state, self.config.budget
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
-        candidates = [s.best_weights]
+        candidates = [s.best_weights] if budget.confirm_best else []
         if self._plays_centre():
             candidates.append(self._centre_weights()[0])
         returns: list[list[float]] = [[] for _ in candidates]
@@ -420,8 +437,8 @@ class Trainer:
         scores = [float(np.mean(r)) for r in returns]
         pick = max(range(len(candidates)), key=lambda i: (len(returns[i]), scores[i], -i))
         played_by = [f"{scores[i]:.1f} on {len(returns[i])}" for i in range(len(candidates))]
-        means = f", the optimiser's mean {played_by[1]}" if len(candidates) > 1 else ""
-        self.progress.note(f"best {s.best:.1f} scored {played_by[0]}{means} fresh episodes")
+        names = ([f"best {s.best:.1f}"] if budget.confirm_best else []) + ["the optimiser's mean"] * self._plays_centre()
+        self.progress.note(", ".join(f"{n} scored {p}" for n, p in zip(names, played_by)) + " fresh episodes")
         return candidates[pick], scores[pick], seeds[:len(returns[pick])]
 
     def _stagnated(self) -> bool:
@@ -429,9 +446,11 @@ class Trainer:
                                                          * self.tree.num_weights)
 
     def _count_stagnation_afresh(self) -> None:
-        """A grown or restarted search is a new one: its stagnation and median record start over."""
+        """A grown or restarted search is a new one: its stagnation, median record and
+        averaged mean start over."""
         s = self.state
         s.since_improvement, s.recent_medians, s.median_record = 0, (), -math.inf
+        s.mean_average = None
 
     def _can_grow(self) -> bool:
         g = self.config.growth

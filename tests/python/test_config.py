@@ -58,7 +58,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "growth": {"strategy": "random", "cma": "warm", "sigma_floor": 0.0,
                    "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
-                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True},
+                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
+                   "mean_average": 0.0},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
     }
     assert type(config.budget.seconds) is float and type(config.optimizer.popsize) is int
@@ -138,6 +139,7 @@ def test_bipedal_walker_config():
     assert (config.optimizer.kind, config.optimizer.popsize, config.optimizer.normalize_observations) == ("ars", 16, True)
     budget = config.budget
     assert (budget.target, budget.confirm_episodes, budget.confirm_stage, budget.seconds) == (310.0, 50, 10, 900.0)
+    assert (budget.mean_average, budget.confirm_best) == (0.97, False)
 
 
 def test_cartpole_config_is_small_and_serial():
@@ -200,6 +202,8 @@ BAD_VALUES = [
     ("[budget]\nenv_steps = 1e6", "budget.env_steps", "an integer >= 0", "1000000.0"),
     ("[budget]\nseconds = -1.0", "budget.seconds", "a finite number >= 0", "-1.0"),
     ('[budget]\nseconds = "1h"', "budget.seconds", "a finite number >= 0", '"1h"'),
+    ("[budget]\nmean_average = 1.0", "budget.mean_average", "a finite number >= 0 and < 1", "1.0"),
+    ("[budget]\nmean_average = -0.1", "budget.mean_average", "a finite number >= 0 and < 1", "-0.1"),
     ('[evaluation]\nbackend = "threads"', "evaluation.backend", 'one of "serial", "process", "ray"', '"threads"'),
     ("[evaluation]\nworkers = -1", "evaluation.workers", "an integer from 0 to 1024", "-1"),
     ("[evaluation]\nworkers = 100000", "evaluation.workers", "an integer from 0 to 1024", "100000"),

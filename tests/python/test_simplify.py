@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 import treevo
 from treevo.cli import main
-from treevo.simplify import simplify, simplify_seeds
+from treevo.simplify import simplify, simplify_seeds, substituting
 
 ENV = "treevo/CartPole-v1"  # native: a simplification's many episodes take milliseconds
 
@@ -42,6 +42,36 @@ def test_input_terms_are_exactly_the_weights_that_multiply_an_input(inputs, outp
     assert np.array_equal(changed.activate(zero), tree.activate(zero))
 
 
+@settings(max_examples=40, deadline=None)
+@given(inputs=st.integers(1, 5), outputs=st.integers(1, 3), leaf=st.sampled_from(["linear", "perceptron"]),
+       split=st.sampled_from(["linear", "axis"]), growths=st.integers(0, 3), seed=st.integers(0, 2**32 - 1))
+def test_a_substituted_term_reads_its_inputs_mean(inputs, outputs, leaf, split, growths, seed):
+    tree = treevo.Tree(inputs, outputs, leaf=leaf, split=split, seed=seed)
+    for g in range(growths):
+        tree.add_node(seed + g)
+    rng = np.random.default_rng(seed)
+    weights = rng.normal(size=tree.num_weights)
+    tree.set_weights(weights)
+    means = rng.normal(size=inputs)
+    terms = np.flatnonzero(tree.input_terms())
+    drop = rng.choice(terms, size=rng.integers(0, terms.size + 1), replace=False)
+    row = substituting(tree, means)(weights, [drop])[0]
+    assert np.all(row[drop] == 0.0)
+    kept = np.setdiff1d(np.arange(tree.num_weights), drop)
+    biases = tree.weight_roles() == 1
+    np.testing.assert_array_equal(row[kept][~biases[kept]], weights[kept][~biases[kept]])  # terms, thresholds
+    substituted = tree.copy()
+    substituted.set_weights(row)
+    # At x = means every removed term contributed what its bias now holds: the same outputs there.
+    np.testing.assert_allclose(substituted.activate(means), tree.activate(means), rtol=1e-9, atol=1e-9)
+    if leaf == "linear" and growths == 0:  # one leaf, W (outputs x inputs) row-major then b
+        x = rng.normal(size=inputs)
+        expected = tree.activate(x).copy()
+        for j in drop:
+            expected[j // inputs] += weights[j] * (means[j % inputs] - x[j % inputs])
+        np.testing.assert_allclose(substituted.activate(x), expected, rtol=1e-9, atol=1e-9)
+
+
 def balancing_policy(noise_terms: float) -> treevo.Policy:
     """Push toward the pole's fall (angle and angular velocity), plus small terms that do little."""
     tree = treevo.Tree(4, 2, leaf="linear", seed=0)
@@ -56,23 +86,35 @@ def score(policy: treevo.Policy, episodes: int, seed: int = 0) -> float:
     return float(ev.evaluate(policy.tree.get_weights()[None, :], simplify_seeds(seed, episodes)).raw_returns.mean())
 
 
+@pytest.mark.parametrize("substitute", ["mean", "zero"])
 @pytest.mark.parametrize("tolerance", [0.0, 50.0])
-def test_simplify_removes_terms_and_never_scores_below_the_tolerance(tolerance):
+def test_simplify_removes_terms_and_never_scores_below_the_tolerance(tolerance, substitute):
     policy = balancing_policy(0.01)
-    result = simplify(policy, None, episodes=5, tolerance=tolerance)
+    result = simplify(policy, None, episodes=5, tolerance=tolerance, substitute=substitute)
     assert result.original == pytest.approx(score(policy, 5))
     assert result.terms_after < result.terms_before == 8
-    assert result.nonzero_after < result.nonzero_before
+    assert result.nonzero_after <= result.nonzero_before  # a substituted term may make a zero bias nonzero
     # What is written scores what simplify says, on its seeds, within the tolerance.
     assert score(result.policy, 5) == result.score >= result.original - tolerance
+    w, before = result.policy.tree.get_weights(), policy.tree.get_weights()
+    terms = policy.tree.input_terms()
+    assert set(np.flatnonzero(w[terms])) <= set(np.flatnonzero(before[terms]))  # terms only removed
+    if substitute == "zero":
+        assert set(np.flatnonzero(w)) <= set(np.flatnonzero(before))  # only removals
+
+
+def test_with_substitute_mean_a_removed_terms_average_lands_in_its_bias():
+    policy = balancing_policy(0.01)  # biases 0
+    result = simplify(policy, None, episodes=3, tolerance=50.0, keep_biases=True, substitute="mean")
     w = result.policy.tree.get_weights()
-    assert set(np.flatnonzero(w)) <= set(np.flatnonzero(policy.tree.get_weights()))  # only removals
+    assert result.terms_after < 8 and np.count_nonzero(w[8:]) == 2  # both outputs lost terms
+    assert score(result.policy, 3) == result.score
 
 
 def test_keep_biases_removes_only_input_terms():
     policy = balancing_policy(0.01)
     policy.tree.set_weights(np.concatenate([policy.tree.get_weights()[:8], [0.3, -0.2]]))
-    result = simplify(policy, None, episodes=3, tolerance=500.0, keep_biases=True)
+    result = simplify(policy, None, episodes=3, tolerance=500.0, keep_biases=True, substitute="zero")
     np.testing.assert_array_equal(result.policy.tree.get_weights()[8:], [0.3, -0.2])
     assert result.terms_after == 0  # a tolerance of 500 lets every input term go
 

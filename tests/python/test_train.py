@@ -287,20 +287,28 @@ def test_target_stops_the_run_after_confirmation(tmp_path):
     assert read_metrics(tmp_path)[-1]["best"] >= 150.0
 
 
-@pytest.mark.parametrize("confirm_mean", [True, False])
-def test_confirmation_keeps_the_better_of_the_best_sample_and_the_optimisers_mean(tmp_path, confirm_mean):
+@pytest.mark.parametrize(("confirm_mean", "confirm_best"), [(True, True), (False, True), (True, False)])
+def test_confirmation_keeps_the_better_of_the_best_sample_and_the_optimisers_mean(tmp_path, confirm_mean,
+                                                                                 confirm_best):
     run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.confirm_episodes=4",
-                                 f"budget.confirm_mean={str(confirm_mean).lower()}"])
+                                 f"budget.confirm_mean={str(confirm_mean).lower()}",
+                                 f"budget.confirm_best={str(confirm_best).lower()}"])
     trainer = Trainer(run, tmp_path)
-    calls = recording(trainer)
+    latest = lambda: trainer.state.space.to_tree(trainer.tree, trainer.state.optimizer.mean[None, :])[0]
+    calls = recording(trainer, latest)
     trainer.run_loop()
-    confirmations = [(population, episodes.raw_returns.mean(axis=1)) for population, seeds, episodes, _ in calls
-                     if len(seeds) == 4]  # a generation plays env.episodes = 2
-    confirmed = [r["confirmed"] for r in read_metrics(tmp_path) if "confirmed" in r]
+    confirmations = [(population, episodes.raw_returns.mean(axis=1), mean) for population, seeds, episodes, mean
+                     in calls if len(seeds) == 4]  # a generation plays env.episodes = 2
+    rows = read_metrics(tmp_path)
+    confirmed = [r["confirmed"] for r in rows if "confirmed" in r]
     assert confirmations and len(confirmed) == len(confirmations)
-    for (population, scores), score in zip(confirmations, confirmed):
-        assert len(population) == (2 if confirm_mean else 1) and score == scores.max()
-    population, scores = confirmations[-1]
+    for (population, scores, mean), score in zip(confirmations, confirmed):
+        assert len(population) == confirm_mean + confirm_best and score == scores.max()
+        if not confirm_best:  # only the mean plays, and only the mean reaching the target triggers
+            np.testing.assert_array_equal(population[0], mean)
+    if not confirm_best:
+        assert all(r["centre"] >= 150.0 for r in rows if "confirmed" in r)
+    population, scores, _ = confirmations[-1]
     saved = treevo.Policy.load(tmp_path / "policies" / "best.json").tree.get_weights()
     np.testing.assert_array_equal(saved, population[int(np.argmax(scores))])  # the winner is the policy kept
 
@@ -320,6 +328,42 @@ def test_the_optimisers_mean_plays_each_generation_and_can_trigger_the_confirmat
         np.testing.assert_array_equal(population[-1], mean)  # the last row is the optimiser's mean
         assert row["centre"] == f[-1] and row["generation_best"] == f[:-1].max()
     assert all("confirmed" in r for r in rows if r["centre"] >= 150.0)  # a mean on target is confirmed
+
+
+def test_with_mean_average_the_mean_that_plays_is_a_moving_average_of_the_optimisers_mean(tmp_path):
+    decay = 0.75
+    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=1000", "budget.generations=6",
+                                 "optimizer.popsize=6", f"budget.mean_average={decay}", "budget.confirm_episodes=2"])
+    trainer = Trainer(run, tmp_path)
+    latest = lambda: trainer.state.space.to_tree(trainer.tree, trainer.state.optimizer.mean[None, :])[0]
+    calls = recording(trainer, latest)
+    trainer.run_loop()
+    generations = [(population, mean) for population, _, _, mean in calls if len(population) == 7]
+    assert len(generations) == 6
+    average = None
+    for population, mean in generations:
+        average = mean if average is None else decay * average + (1 - decay) * mean
+        np.testing.assert_allclose(population[-1], average, rtol=0, atol=1e-12)
+    assert not np.array_equal(generations[-1][0][-1], generations[-1][1])  # the average lags the latest mean
+    # The final confirmation (the target is out of reach) plays the average too, and a resume carries it.
+    final = calls[-1][0]
+    assert len(final) == 2 and np.array_equal(final[1], generations[-1][0][-1])
+    resumed = Trainer(load_config(tmp_path / "config.toml"), tmp_path, resume=True)
+    resumed.evaluator.close()
+    np.testing.assert_array_equal(resumed.state.mean_average, generations[-1][0][-1])
+
+
+def test_a_growth_starts_the_mean_average_afresh(tmp_path):
+    trainer = Trainer(config("budget.target=1000", "budget.confirm_episodes=2", "budget.mean_average=0.9"), tmp_path)
+    try:
+        trainer._generation(0.0)
+        assert trainer.state.mean_average.shape == (trainer.tree.num_weights,)
+        trainer._grow()
+        assert trainer.state.mean_average is None
+        trainer._generation(0.0)
+        assert trainer.state.mean_average.shape == (trainer.tree.num_weights,)
+    finally:
+        trainer.evaluator.close()
 
 
 def test_a_staged_confirmation_drops_a_candidate_short_of_the_target_after_each_stage(tmp_path):
@@ -541,4 +585,15 @@ def test_an_initial_tree_of_several_nodes_has_random_weights_in_the_start_range(
 def test_an_initial_tree_size_that_cannot_be_is_a_config_error(overrides, message):
     with pytest.raises(ConfigError, match=re.escape(message)):
         config(*overrides)
+
+
+@pytest.mark.parametrize("overrides, why", [
+    (["budget.confirm_mean=false"], "got budget.confirm_mean = false"),
+    (["optimizer.kind=rwg"], "rwg has no mean"),
+])
+def test_a_confirmation_without_the_best_sample_needs_the_optimisers_mean(overrides, why):
+    with pytest.raises(ConfigError, match=re.escape(f"budget.confirm_best: false leaves the confirmation only the "
+                                                    f"optimiser's mean; expected budget.confirm_mean = true and an "
+                                                    f"optimizer with a mean, {why}")):
+        config("budget.confirm_best=false", *overrides)
 
