@@ -173,7 +173,7 @@ def _simplify(args: argparse.Namespace) -> int:
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
                       refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
-                      workers=args.workers,
+                      order=args.order, workers=args.workers,
                       note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
@@ -234,6 +234,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--substitute", choices=["mean", "zero"], default="mean",
                    help="a removed input term becomes its input's mean over the policy's episodes, in the bias "
                         "(mean), or nothing (zero)")
+    p.add_argument("--order", choices=["score", "effect"], default="score",
+                   help="which terms go first: the cheapest single removal, scored (score), or the smallest "
+                        "|weight| x std of its input, in batches (effect; for noisy episodes)")
     p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     p.add_argument("--out", help="the simplified policy (default POLICY-simplified.json)")

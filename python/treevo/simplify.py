@@ -93,6 +93,32 @@ def substituting(tree: Tree, means: np.ndarray) -> Remover:
     return without
 
 
+def remove_by_effect(weights: np.ndarray, effects: np.ndarray, floor: float,
+                     score: Callable[[np.ndarray], np.ndarray], note: Callable[[str], None] = lambda _: None,
+                     without: Remover = _without) -> tuple[np.ndarray, float]:
+    """Removal in a fixed order, the smallest effect first (``order = "effect"``): each round
+    plays the smallest 1, 2, 4, ... remaining at once, in one population, and removes as many as
+    keep the score at or above `floor`; it stops when even the smallest alone would not. Where
+    episodes are noisy (a walker's rare fall), single-removal scores are mostly noise and the
+    cheapest-first order picks lucky ones; an effect size is not noisy, and a round costs a
+    handful of candidates instead of one per term."""
+    w = weights.copy()
+    current = float(score(w)[0])
+    while True:
+        live = np.flatnonzero(np.isfinite(effects) & (w != 0.0))
+        order = live[np.argsort(effects[live], kind="stable")]
+        sizes = [k for k in (2 ** j for j in range(32)) if k <= order.size]
+        if not sizes:
+            return w, current
+        batch = score(without(w, [order[:k] for k in sizes]))
+        passing = [k for k, s in zip(sizes, batch) if s >= floor]
+        if not passing:
+            return w, current
+        k = max(passing)
+        w, current = without(w, [order[:k]])[0], float(batch[sizes.index(k)])
+        note(f"removed {k} term{'s' * (k > 1)}: {live.size - k} left, score {current:.2f} (floor {floor:.2f})")
+
+
 def remove_terms(weights: np.ndarray, terms: np.ndarray, floor: float, score: Callable[[np.ndarray], np.ndarray],
                  note: Callable[[str], None] = lambda _: None, without: Remover = _without
                  ) -> tuple[np.ndarray, float]:
@@ -142,18 +168,35 @@ def refit(weights: np.ndarray, current: float, generations: int, seed: int,
 
 
 SUBSTITUTES = ("mean", "zero")
+ORDERS = ("score", "effect")
 
 
-def _observation_means(played: Episodes) -> np.ndarray:
-    """Each input's mean over every step of the episodes played (sums: count, sums, squares)."""
+def _observation_moments(played: Episodes) -> tuple[np.ndarray, np.ndarray]:
+    """Each input's mean and std over every step of the episodes played (sums: count, sums, squares)."""
     sums = played.observations.reshape(-1, played.observations.shape[-1]).sum(axis=0)
     n = (sums.size - 1) // 2
-    return sums[1:1 + n] / max(sums[0], 1.0)
+    count = max(sums[0], 1.0)
+    mean = sums[1:1 + n] / count
+    return mean, np.sqrt(np.maximum(sums[1 + n:] / count - mean**2, 0.0))
+
+
+def _effects(tree: Tree, weights: np.ndarray, stds: np.ndarray) -> np.ndarray:
+    """|w| x std of its input for each input term (what it moves its function's value by, typically);
+    inf for every other weight, which this order never removes. The tree's fold says which input a
+    term reads: scaling input i by 0 zeroes exactly the terms that read it."""
+    effects = np.full(weights.size, np.inf)
+    terms = tree.input_terms()
+    for i, std in enumerate(stds):
+        scale = np.ones(stds.size)
+        scale[i] = 0.0
+        reads_i = terms & (tree.fold_input_scaling(weights, [0.0] * stds.size, scale.tolist()) != weights)
+        effects[reads_i] = np.abs(weights[reads_i]) * std
+    return effects
 
 
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
-             refit_generations: int = 0, keep_biases: bool = False, substitute: str = "mean", workers: int = 0,
-             note: Callable[[str], None] = lambda _: None) -> Simplified:
+             refit_generations: int = 0, keep_biases: bool = False, substitute: str = "mean",
+             order: str = "score", workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Simplified:
     env_id = env_id or policy.env_id
     if not env_id:
         raise ValueError("the policy names no environment; pass --env")
@@ -165,6 +208,8 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
         raise ValueError(f"--refit: expected generations >= 0, got {refit_generations}")
     if substitute not in SUBSTITUTES:
         raise ValueError(f"--substitute: expected one of {', '.join(SUBSTITUTES)}, got {substitute!r}")
+    if order not in ORDERS:
+        raise ValueError(f"--order: expected one of {', '.join(ORDERS)}, got {order!r}")
     tree = policy.tree
     # Observation sums ride along (observe=True) for the means a removed term is replaced by.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
@@ -175,9 +220,14 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
         played = evaluator.evaluate(weights[None, :], seeds)
         original = float(played.raw_returns.mean())
         floor = original - tolerance
-        without = substituting(tree, _observation_means(played)) if substitute == "mean" else _without
-        w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor,
-                                  _Scorer(evaluator, seeds), note, without)
+        means, stds = _observation_moments(played)
+        without = substituting(tree, means) if substitute == "mean" else _without
+        if order == "effect":
+            w, current = remove_by_effect(weights, _effects(tree, weights, stds), floor, _Scorer(evaluator, seeds),
+                                          note, without)
+        else:
+            w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor,
+                                      _Scorer(evaluator, seeds), note, without)
         w, current = refit(w, current, refit_generations, seed, _Scorer(evaluator, seeds), note)
     finally:
         evaluator.close()

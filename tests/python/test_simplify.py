@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 import treevo
 from treevo.cli import main
-from treevo.simplify import simplify, simplify_seeds, substituting
+from treevo.simplify import _effects, _observation_moments, simplify, simplify_seeds, substituting
 
 ENV = "treevo/CartPole-v1"  # native: a simplification's many episodes take milliseconds
 
@@ -72,12 +72,53 @@ def test_a_substituted_term_reads_its_inputs_mean(inputs, outputs, leaf, split, 
         np.testing.assert_allclose(substituted.activate(x), expected, rtol=1e-9, atol=1e-9)
 
 
+@settings(max_examples=30, deadline=None)
+@given(inputs=st.integers(1, 5), outputs=st.integers(1, 3), split=st.sampled_from(["linear", "axis"]),
+       growths=st.integers(0, 2), seed=st.integers(0, 2**32 - 1))
+def test_a_terms_effect_is_its_weight_times_its_inputs_std(inputs, outputs, split, growths, seed):
+    tree = treevo.Tree(inputs, outputs, leaf="linear", split=split, seed=seed)
+    for g in range(growths):
+        tree.add_node(seed + g)
+    rng = np.random.default_rng(seed)
+    weights = rng.normal(size=tree.num_weights)
+    tree.set_weights(weights)
+    stds = rng.uniform(0.1, 2.0, size=inputs)
+    effects = _effects(tree, weights, stds)
+    terms = tree.input_terms()
+    assert np.all(np.isinf(effects[~terms])) and np.all(np.isfinite(effects[terms]))
+    # Each term's input, read off the tree: the one input whose change moves that term's product.
+    for j in np.flatnonzero(terms):
+        assert np.isclose(effects[j] / abs(weights[j]), stds, rtol=1e-12).any()
+    if growths == 0:  # one leaf: W (outputs x inputs) row-major
+        np.testing.assert_array_equal(effects[terms], np.abs(weights[terms]) * np.tile(stds, outputs))
+
+
+def test_order_effect_removes_the_small_terms_in_few_rounds():
+    policy = balancing_policy(0.01)
+    lines = []
+    result = simplify(policy, None, episodes=3, tolerance=0.0, order="effect", note=lines.append)
+    w = result.policy.tree.get_weights()
+    assert np.all(w[[0, 1, 4, 5]] == 0) and result.terms_after < 8  # the four 0.01 terms went first
+    removed = set(np.flatnonzero(w[:8] == 0))
+    _, stds = _observation_moments(_played(policy, 3))
+    effects = _effects(policy.tree, policy.tree.get_weights(), stds)[:8]
+    assert removed == set(np.argsort(effects, kind="stable")[:len(removed)].tolist())  # smallest effects first
+    assert len(lines) <= 3  # in batches, not one round per term
+    assert score(result.policy, 3) == result.score >= result.original
+
+
 def balancing_policy(noise_terms: float) -> treevo.Policy:
     """Push toward the pole's fall (angle and angular velocity), plus small terms that do little."""
     tree = treevo.Tree(4, 2, leaf="linear", seed=0)
     z = np.array([noise_terms, noise_terms, 10.0, 2.0])
     tree.set_weights(np.concatenate([-z, z, [0.0, 0.0]]))  # W (2 x 4) row-major, then b
     return treevo.Policy(tree, gym.spaces.Discrete(2), env_id=ENV)
+
+
+def _played(policy: treevo.Policy, episodes: int):
+    ev = treevo.evaluation.make_evaluator("serial", treevo.runner.EpisodeSettings(ENV, 10**9, observe=True))
+    ev.set_tree(policy.tree)
+    return ev.evaluate(policy.tree.get_weights()[None, :], simplify_seeds(0, episodes))
 
 
 def score(policy: treevo.Policy, episodes: int, seed: int = 0) -> float:
