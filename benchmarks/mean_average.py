@@ -2,8 +2,10 @@
 
 A confirmation plays the optimiser's mean (ARS's theta); this measures what averaging it
 over generations changes in the policy that plays. Step 1 trains a config with no reachable
-target (so nothing stops it and no confirmation runs; the trajectory is the config's own) and
-records the mean, as tree weights, after every generation. Step 2 plays, at points spread over
+target (so nothing stops it and no confirmation runs) and the latest mean playing each
+generation (`mean_average = 0`: the averaged mean's episodes would feed the observation
+normaliser and change the trajectory), and records the mean, as tree weights, after every
+generation. Step 2 plays, at points spread over
 the last 40 % of the run, the latest mean and its moving averages at several decays on the same
 fresh episodes (seeds from 2^31 + OFFSET: never a training seed), and prints each one's mean
 return and its falls (returns below --fall).
