@@ -25,6 +25,14 @@ from .runner import Episodes
 MIN_STD = 1e-7  # inputs that hardly vary are read as 0 rather than blown up
 
 
+def observation_moments(sums: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each input's mean and std from observation sums laid out as (count, sums, squares)."""
+    n = (sums.size - 1) // 2
+    count = max(float(sums[0]), 1.0)
+    mean = sums[1:1 + n] / count
+    return mean, np.sqrt(np.maximum(sums[1 + n:] / count - mean**2, 0.0))
+
+
 class SearchSpace:
     def __init__(self, inputs: int, centre_leaves: bool, normalize: bool) -> None:
         self.centre_leaves = centre_leaves
@@ -34,11 +42,9 @@ class SearchSpace:
     def shift_and_scale(self) -> tuple[np.ndarray, np.ndarray]:
         """(mean, 1 / std) of the observations so far; (0, 1) before any."""
         n = (self.sums.size - 1) // 2
-        count = self.sums[0]
-        if count < 2:
+        if self.sums[0] < 2:
             return np.zeros(n), np.ones(n)
-        mean = self.sums[1:1 + n] / count
-        std = np.sqrt(np.maximum(self.sums[1 + n:] / count - mean**2, 0.0))
+        mean, std = observation_moments(self.sums)
         scale = np.divide(1.0, std, out=np.zeros(n), where=std >= MIN_STD)
         return mean, scale
 

@@ -27,7 +27,8 @@ import numpy as np
 from ._core import Tree
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy
-from .runner import Episodes, EpisodeSettings
+from .runner import EpisodeSettings
+from .search_space import observation_moments
 
 _SEED_STREAM = 3  # default_rng([seed, 3, 0]): apart from a run's generations ([seed, g]) and confirmations ([seed, 2, n])
 
@@ -93,53 +94,57 @@ def substituting(tree: Tree, means: np.ndarray) -> Remover:
     return without
 
 
-def remove_by_effect(weights: np.ndarray, effects: np.ndarray, floor: float,
-                     score: Callable[[np.ndarray], np.ndarray], note: Callable[[str], None] = lambda _: None,
-                     without: Remover = _without) -> tuple[np.ndarray, float]:
-    """Removal in a fixed order, the smallest effect first (``order = "effect"``): each round
-    plays the smallest 1, 2, 4, ... remaining at once, in one population, and removes as many as
-    keep the score at or above `floor`; it stops when even the smallest alone would not. Where
-    episodes are noisy (a walker's rare fall), single-removal scores are mostly noise and the
-    cheapest-first order picks lucky ones; an effect size is not noisy, and a round costs a
-    handful of candidates instead of one per term."""
+Ranking = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict[int, float]]]
+
+
+def _remove_in_batches(weights: np.ndarray, removable: np.ndarray, rank: Ranking, floor: float,
+                       score: Callable[[np.ndarray], np.ndarray], note: Callable[[str], None],
+                       without: Remover) -> tuple[np.ndarray, float]:
+    """Rounds of removal: `rank` orders the live terms (and may report sizes it already scored),
+    then the first 1, 2, 4, ... of that order are played at once, in one population, and as many
+    go as keep the score at or above `floor`. Stops when no size does."""
     w = weights.copy()
     current = float(score(w)[0])
     while True:
-        live = np.flatnonzero(np.isfinite(effects) & (w != 0.0))
-        order = live[np.argsort(effects[live], kind="stable")]
-        sizes = [k for k in (2 ** j for j in range(32)) if k <= order.size]
-        if not sizes:
+        live = np.flatnonzero(removable & (w != 0.0))
+        if live.size == 0:
             return w, current
-        batch = score(without(w, [order[:k] for k in sizes]))
-        passing = [k for k, s in zip(sizes, batch) if s >= floor]
+        order, scored = rank(w, live)
+        if scored and max(scored.values()) < floor:
+            return w, current
+        sizes = [k for k in (2 ** j for j in range(32)) if k <= order.size and k not in scored]
+        batch = score(without(w, [order[:k] for k in sizes])) if sizes else np.empty(0)
+        scored.update(zip(sizes, batch.tolist()))
+        passing = [k for k, s in scored.items() if s >= floor]
         if not passing:
             return w, current
         k = max(passing)
-        w, current = without(w, [order[:k]])[0], float(batch[sizes.index(k)])
+        w, current = without(w, [order[:k]])[0], float(scored[k])
         note(f"removed {k} term{'s' * (k > 1)}: {live.size - k} left, score {current:.2f} (floor {floor:.2f})")
+
+
+def remove_by_effect(weights: np.ndarray, effects: np.ndarray, floor: float,
+                     score: Callable[[np.ndarray], np.ndarray], note: Callable[[str], None] = lambda _: None,
+                     without: Remover = _without) -> tuple[np.ndarray, float]:
+    """Removal in a fixed order, the smallest effect first (``order = "effect"``; weights whose
+    effect is inf are never removed). Where episodes are noisy (a walker's rare fall),
+    single-removal scores are mostly noise and the cheapest-first order picks lucky ones; an
+    effect size is not noisy, and a round costs a handful of candidates instead of one per term."""
+    def rank(_w: np.ndarray, live: np.ndarray) -> tuple[np.ndarray, dict[int, float]]:
+        return live[np.argsort(effects[live], kind="stable")], {}
+
+    return _remove_in_batches(weights, np.isfinite(effects), rank, floor, score, note, without)
 
 
 def remove_terms(weights: np.ndarray, terms: np.ndarray, floor: float, score: Callable[[np.ndarray], np.ndarray],
                  note: Callable[[str], None] = lambda _: None, without: Remover = _without
                  ) -> tuple[np.ndarray, float]:
     """Greedy removal (see the module docstring); the weights left and their score."""
-    w = weights.copy()
-    current = float(score(w)[0])
-    while True:
-        live = np.flatnonzero(terms & (w != 0.0))
-        if live.size == 0:
-            return w, current
+    def rank(w: np.ndarray, live: np.ndarray) -> tuple[np.ndarray, dict[int, float]]:
         single = score(without(w, [np.array([i]) for i in live]))
-        order = live[np.argsort(-single, kind="stable")]  # cheapest removal first
-        if single.max() < floor:
-            return w, current
-        sizes = [k for k in (2 ** j for j in range(1, 32)) if k <= order.size]
-        batch = score(without(w, [order[:k] for k in sizes])) if sizes else np.empty(0)
-        passing = [k for k, s in zip(sizes, batch) if s >= floor]
-        k = max(passing, default=1)
-        w = without(w, [order[:k]])[0]
-        current = float(single.max()) if k == 1 else float(batch[sizes.index(k)])
-        note(f"removed {k} term{'s' * (k > 1)}: {live.size - k} left, score {current:.2f} (floor {floor:.2f})")
+        return live[np.argsort(-single, kind="stable")], {1: float(single.max())}  # cheapest removal first
+
+    return _remove_in_batches(weights, terms, rank, floor, score, note, without)
 
 
 def refit(weights: np.ndarray, current: float, generations: int, seed: int,
@@ -171,27 +176,12 @@ SUBSTITUTES = ("mean", "zero")
 ORDERS = ("score", "effect")
 
 
-def _observation_moments(played: Episodes) -> tuple[np.ndarray, np.ndarray]:
-    """Each input's mean and std over every step of the episodes played (sums: count, sums, squares)."""
-    sums = played.observations.reshape(-1, played.observations.shape[-1]).sum(axis=0)
-    n = (sums.size - 1) // 2
-    count = max(sums[0], 1.0)
-    mean = sums[1:1 + n] / count
-    return mean, np.sqrt(np.maximum(sums[1 + n:] / count - mean**2, 0.0))
-
-
 def _effects(tree: Tree, weights: np.ndarray, stds: np.ndarray) -> np.ndarray:
-    """|w| x std of its input for each input term (what it moves its function's value by, typically);
-    inf for every other weight, which this order never removes. The tree's fold says which input a
-    term reads: scaling input i by 0 zeroes exactly the terms that read it."""
-    effects = np.full(weights.size, np.inf)
-    terms = tree.input_terms()
-    for i, std in enumerate(stds):
-        scale = np.ones(stds.size)
-        scale[i] = 0.0
-        reads_i = terms & (tree.fold_input_scaling(weights, [0.0] * stds.size, scale.tolist()) != weights)
-        effects[reads_i] = np.abs(weights[reads_i]) * std
-    return effects
+    """|w| x std of its input for each input term (what it moves its function's value by,
+    typically); inf for every other weight, which this order never removes. The tree's fold
+    scales each term by its own input's std (the weight layout stays in C++)."""
+    scaled = tree.fold_input_scaling(weights, [0.0] * stds.size, stds.tolist())
+    return np.where(tree.input_terms(), np.abs(scaled), np.inf)
 
 
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
@@ -220,15 +210,15 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
         played = evaluator.evaluate(weights[None, :], seeds)
         original = float(played.raw_returns.mean())
         floor = original - tolerance
-        means, stds = _observation_moments(played)
+        means, stds = observation_moments(played.observations.reshape(-1, played.observations.shape[-1]).sum(axis=0))
         without = substituting(tree, means) if substitute == "mean" else _without
+        score = _Scorer(evaluator, seeds)
         if order == "effect":
-            w, current = remove_by_effect(weights, _effects(tree, weights, stds), floor, _Scorer(evaluator, seeds),
-                                          note, without)
+            w, current = remove_by_effect(weights, _effects(tree, weights, stds), floor, score, note, without)
         else:
-            w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor,
-                                      _Scorer(evaluator, seeds), note, without)
-        w, current = refit(w, current, refit_generations, seed, _Scorer(evaluator, seeds), note)
+            w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor, score, note,
+                                      without)
+        w, current = refit(w, current, refit_generations, seed, score, note)
     finally:
         evaluator.close()
     simplified = Policy.from_dict(policy.to_dict())

@@ -346,9 +346,10 @@ class Trainer:
         """The optimiser's mean as the tree's weights, one row; with `mean_average`, its
         moving average (as of this generation)."""
         s = self.state
-        if s.mean_average is not None:
-            return s.mean_average[None, :]
-        return s.space.to_tree(self.tree, s.optimizer.mean[None, :])
+        return self._latest_mean() if s.mean_average is None else s.mean_average[None, :]
+
+    def _latest_mean(self) -> np.ndarray:
+        return self.state.space.to_tree(self.tree, self.state.optimizer.mean[None, :])
 
     def _average_mean(self) -> None:
         """One generation's step of the mean's moving average, in tree weights (a normaliser
@@ -356,7 +357,7 @@ class Trainer:
         s, decay = self.state, self.config.budget.mean_average
         if decay == 0:
             return
-        latest = s.space.to_tree(self.tree, s.optimizer.mean[None, :])[0]
+        latest = self._latest_mean()[0]
         s.mean_average = latest if s.mean_average is None else decay * s.mean_average + (1 - decay) * latest
 
     def _plays_centre(self) -> bool:
@@ -419,9 +420,10 @@ class Trainer:
         s, budget = self.state, self.config.budget
         rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
         seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
-        candidates = [s.best_weights] if budget.confirm_best else []
+        named = [(f"best {s.best:.1f}", s.best_weights)] if budget.confirm_best else []
         if self._plays_centre():
-            candidates.append(self._centre_weights()[0])
+            named.append(("the optimiser's mean", self._centre_weights()[0]))
+        names, candidates = [n for n, _ in named], [c for _, c in named]
         returns: list[list[float]] = [[] for _ in candidates]
         playing = list(range(len(candidates)))
         stage = budget.confirm_stage or len(seeds)
@@ -437,7 +439,6 @@ class Trainer:
         scores = [float(np.mean(r)) for r in returns]
         pick = max(range(len(candidates)), key=lambda i: (len(returns[i]), scores[i], -i))
         played_by = [f"{scores[i]:.1f} on {len(returns[i])}" for i in range(len(candidates))]
-        names = ([f"best {s.best:.1f}"] if budget.confirm_best else []) + ["the optimiser's mean"] * self._plays_centre()
         self.progress.note(", ".join(f"{n} scored {p}" for n, p in zip(names, played_by)) + " fresh episodes")
         return candidates[pick], scores[pick], seeds[:len(returns[pick])]
 

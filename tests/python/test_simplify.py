@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 import treevo
 from treevo.cli import main
-from treevo.simplify import _effects, _observation_moments, simplify, simplify_seeds, substituting
+from treevo.search_space import observation_moments
+from treevo.simplify import _effects, simplify, simplify_seeds, substituting
 
 ENV = "treevo/CartPole-v1"  # native: a simplification's many episodes take milliseconds
 
@@ -100,7 +101,8 @@ def test_order_effect_removes_the_small_terms_in_few_rounds():
     w = result.policy.tree.get_weights()
     assert np.all(w[[0, 1, 4, 5]] == 0) and result.terms_after < 8  # the four 0.01 terms went first
     removed = set(np.flatnonzero(w[:8] == 0))
-    _, stds = _observation_moments(_played(policy, 3))
+    played = _played(policy, 3).observations
+    _, stds = observation_moments(played.reshape(-1, played.shape[-1]).sum(axis=0))
     effects = _effects(policy.tree, policy.tree.get_weights(), stds)[:8]
     assert removed == set(np.argsort(effects, kind="stable")[:len(removed)].tolist())  # smallest effects first
     assert len(lines) <= 3  # in batches, not one round per term
