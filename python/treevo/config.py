@@ -10,7 +10,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     name = "lunar_lander"
     seed = 0
     [env]        id, max_steps, episodes, shaping
-    [tree]       leaf, split, box_leaves, nodes, init
+    [tree]       leaf, split, box_leaves, nodes, init, keep_zeros
     [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range,
                  restarts, restart_popsize
     [growth]     strategy, cma, sigma_floor, stagnation_factor, stagnation, stagnation_window, max_nodes
@@ -297,7 +297,13 @@ class TreeConfig(_Section):
     size with growth.strategy = "none")"""
     init: str = _str("", nonempty=False)
     """a policy file to start from (its tree and weights; CMA-ES starts at its weights):
-    to continue from a trained policy. Empty: one leaf with weights drawn from optimizer.x0_range"""
+    to continue from a trained policy. Empty: one leaf with weights drawn from optimizer.x0_range.
+    With optimizer.normalize_observations the policy first plays one generation's episodes
+    (popsize x env.episodes), whose observations start the normaliser, so the search starts at
+    the policy itself"""
+    keep_zeros: bool = _bool(False)
+    """with tree.init: the input terms that are 0 in its policy stay 0, so a simplified policy
+    (treevo simplify) is re-trained on the terms it kept; needs growth.strategy = \"none\"."""
 
 
 @dataclass(frozen=True)
@@ -442,6 +448,10 @@ class Config:
             raise ConfigError(f"budget.confirm_best: false leaves the confirmation only the optimiser's mean; "
                               f"expected budget.confirm_mean = true and an optimizer with a mean, {why}",
                               key="budget.confirm_best")
+        if self.tree.keep_zeros and (not self.tree.init or self.growth.strategy != "none"):
+            why = "tree.init is empty" if not self.tree.init else f"growth.strategy = {self.growth.strategy!r}"
+            raise ConfigError("tree.keep_zeros: keeps the zeros of a tree.init policy that does not grow; "
+                              f"expected tree.init and growth.strategy = \"none\", got {why}", key="tree.keep_zeros")
         if self.tree.nodes > 1 and self.tree.init:
             raise ConfigError("tree.nodes: a tree.init policy brings its own tree; expected 1, "
                               f"got {self.tree.nodes}", key="tree.nodes")

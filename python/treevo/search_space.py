@@ -12,7 +12,9 @@ a plain tree that every reader runs, and what is saved is what was evaluated):
   far, updated between generations (ARS's "V2"); an input whose std is below
   1e-7 reads 0.
 
-Without either, a point is the tree's weights themselves.
+Without either, a point is the tree's weights themselves. With ``zero_terms`` (``tree.keep_zeros``)
+the marked input terms of every point read 0, so those terms stay out of every tree the search
+makes (a term that is 0 in the point is 0 in the tree: both folds only scale input terms).
 """
 
 from __future__ import annotations
@@ -34,10 +36,15 @@ def observation_moments(sums: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class SearchSpace:
-    def __init__(self, inputs: int, centre_leaves: bool, normalize: bool) -> None:
+    zero_terms: np.ndarray | None = None  # a class default, so checkpoints from before it still load
+
+    def __init__(self, inputs: int, centre_leaves: bool, normalize: bool,
+                 zero_terms: np.ndarray | None = None) -> None:
         self.centre_leaves = centre_leaves
         self.normalize = normalize
         self.sums = np.zeros(1 + 2 * inputs)  # count, sum and sum of squares of each input
+        if zero_terms is not None:
+            self.zero_terms = np.asarray(zero_terms, dtype=bool)
 
     def shift_and_scale(self) -> tuple[np.ndarray, np.ndarray]:
         """(mean, 1 / std) of the observations so far; (0, 1) before any."""
@@ -51,6 +58,8 @@ class SearchSpace:
     def to_tree(self, tree: Tree, points: np.ndarray) -> np.ndarray:
         """The tree weights (one row per point) for points of this space, in `tree`'s structure."""
         weights = np.asarray(points, dtype=np.float64)
+        if self.zero_terms is not None:
+            weights = np.where(self.zero_terms, 0.0, weights)
         if self.centre_leaves:
             weights = tree.fold_leaf_outputs(weights, 0.5, 0.5)
         if self.normalize:
@@ -58,9 +67,15 @@ class SearchSpace:
         return weights
 
     def from_tree(self, tree: Tree, weights: np.ndarray) -> np.ndarray:
-        """The point for a tree's weights, before any observation was seen (to start from a policy)."""
-        assert self.sums[0] == 0, "only the identity normaliser has an inverse here"
-        return tree.fold_leaf_outputs(weights, 2.0, -1.0) if self.centre_leaves else np.array(weights, dtype=float)
+        """The point for a tree's weights (to start from a policy): the inverse of `to_tree`, except
+        that a term on an input read as 0 (std below MIN_STD) is lost, with its part of the bias."""
+        points = np.array(weights, dtype=np.float64)
+        if self.normalize:
+            # x = (z + mean * scale) * std, z the normalised input: the same functions of z.
+            mean, scale = self.shift_and_scale()
+            std = np.divide(1.0, scale, out=np.zeros_like(scale), where=scale > 0)
+            points = tree.fold_input_scaling(points, (-mean * scale).tolist(), std.tolist())
+        return tree.fold_leaf_outputs(points, 2.0, -1.0) if self.centre_leaves else points
 
     def observe(self, episodes: Episodes) -> None:
         """Adds a generation's observation sums (in a fixed order, so every backend gives the same)."""

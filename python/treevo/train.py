@@ -19,7 +19,7 @@ from threadpoolctl import threadpool_limits
 
 from ._core import Tree
 from .config import Config, ConfigError, dump_config
-from .envs import env_spaces, generation_seeds
+from .envs import TRAIN_SEED_LIMIT, env_spaces, generation_seeds
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
@@ -33,6 +33,7 @@ _GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed
 _CONFIRM_STREAM = 2
 _SHAPE_STREAM = 3  # the initial tree's shape (tree.nodes > 1)
 _RESTART_STREAM = 4  # each restart's start point and optimiser seed
+_INIT_STREAM = 5  # the episodes a tree.init policy plays to start the normaliser ([seed, 5, restart + 1])
 
 
 @dataclass
@@ -118,24 +119,23 @@ def _search_space(config: Config, inputs: int, action_space: Any) -> SearchSpace
     return SearchSpace(inputs, centre_leaves=centre, normalize=config.optimizer.normalize_observations)
 
 
-def _initial_state(config: Config, inputs: int, outputs: int, action_space: Any) -> TrainState:
-    """A new run: its tree, the search space and the optimiser at the start point x0."""
-    tree, space, optimizer = _new_search(config, inputs, outputs, action_space, restart=0)
-    return TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space)
-
-
-def _new_search(config: Config, inputs: int, outputs: int, action_space: Any,
-                restart: int) -> tuple[Tree, SearchSpace, Optimizer]:
+def _new_search(config: Config, inputs: int, outputs: int, action_space: Any, restart: int,
+                init_sums: np.ndarray | None = None) -> tuple[Tree, SearchSpace, Optimizer]:
     """The initial tree, a fresh search space and an optimiser at x0, for the run's start
     (restart 0) or its `restart`-th restart: fresh weights and seed, popsize times
-    restart_popsize ** restart; with tree.init, every start is at its policy."""
+    restart_popsize ** restart; with tree.init, every start is at its policy, under a normaliser
+    started from `init_sums` (the policy's own observations)."""
     tree = _initial_tree(config, inputs, outputs)
     space = _search_space(config, inputs, action_space)
     opt = config.optimizer
     low, high = opt.x0_range
     rng = np.random.default_rng([config.seed, 0] if restart == 0 else [config.seed, _RESTART_STREAM, restart])
     if config.tree.init:  # the search starts at the policy's weights
+        if init_sums is not None:
+            space.sums = np.array(init_sums, dtype=np.float64)
         x0 = space.from_tree(tree, tree.get_weights())
+        if config.tree.keep_zeros:
+            space.zero_terms = tree.input_terms() & (tree.get_weights() == 0.0)
     else:
         x0 = rng.uniform(low, high, tree.num_weights)
         tree.set_weights(space.to_tree(tree, x0))
@@ -215,15 +215,19 @@ class Trainer:
             self.state.stop_reason = None  # the budget may have been raised; the loop checks it again
             _check_fits(Tree.from_dict(self.state.tree), inputs, outputs, config, f"{self.run.path}: the run ")
         else:
-            self.state = _initial_state(config, inputs, outputs, action_space)
-        self.tree = Tree.from_dict(self.state.tree)
-        self.tree.split = config.tree.split  # a single leaf's dict cannot say which splits it grows
-        self.policy = Policy(self.tree, action_space, env_id=config.env.id)
+            _initial_tree(config, inputs, outputs)  # a bad tree.init fails before any worker starts
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping,
                                    observe=config.optimizer.normalize_observations)
         self.evaluator: Evaluator = make_evaluator(
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
+        if not resume:
+            tree, space, optimizer = _new_search(config, *self._shape, restart=0, init_sums=self._init_sums(0))
+            self.state = TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space,
+                                    env_steps=self._init_steps)
+        self.tree = Tree.from_dict(self.state.tree)
+        self.tree.split = config.tree.split  # a single leaf's dict cannot say which splits it grows
+        self.policy = Policy(self.tree, action_space, env_id=config.env.id)
         self.evaluator.set_tree(self.tree)
         if resume:
             self.run.truncate_metrics(self.state.generation)
@@ -478,13 +482,33 @@ class Trainer:
         best policy (best.json, overall_best) stays the one to beat."""
         s = self.state
         s.restarts += 1
-        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts)
+        init_sums = self._init_sums(s.restarts)
+        s.env_steps += self._init_steps
+        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts,
+                                                      init_sums=init_sums)
         self.policy = Policy(self.tree, self.policy.action_space, env_id=self.config.env.id)
         s.best, s.best_weights, s.best_seeds = -math.inf, None, []
         self._count_stagnation_afresh()
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"restart {s.restarts}: a new search of popsize {s.optimizer.popsize} "
                            f"on {self.tree.num_nodes} node(s)")
+
+    def _init_sums(self, restart: int) -> np.ndarray | None:
+        """With tree.init and a normaliser: the observation sums of the policy playing one
+        generation's episodes (popsize x env.episodes, its own seed stream), so the search starts
+        at the policy under moments near those it will see; otherwise the first generation's
+        moments would rescale every weight. Its env steps are left in self._init_steps."""
+        self._init_steps = 0
+        c = self.config
+        if not (c.tree.init and c.optimizer.normalize_observations):
+            return None
+        tree = _initial_tree(c, *self._shape[:2])
+        rng = np.random.default_rng([c.seed, _INIT_STREAM, restart + 1])
+        seeds = [int(x) for x in rng.integers(0, TRAIN_SEED_LIMIT, size=c.optimizer.popsize * c.env.episodes)]
+        self.evaluator.set_tree(tree)
+        played = self.evaluator.evaluate(tree.get_weights()[None, :], seeds)
+        self._init_steps = played.steps
+        return played.observations.reshape(-1, 1 + 2 * tree.inputs).sum(axis=0)
 
     def _grow(self) -> None:
         s, g = self.state, self.config.growth

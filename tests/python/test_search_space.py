@@ -106,3 +106,75 @@ def test_a_normalised_run_is_the_same_on_every_backend_and_saves_a_plain_policy(
               for g in range(10)]
     assert trainer_best in scores
     assert evaluate_policy(best, episodes=3).returns.shape == (3,)
+
+
+def _observed(space, rng, inputs=3):
+    xs = rng.normal(rng.uniform(-2, 2, inputs), rng.uniform(0.2, 3, inputs), (50, inputs))
+    space.sums = np.concatenate([[len(xs)], xs.sum(axis=0), (xs**2).sum(axis=0)])
+
+
+@settings(max_examples=30, deadline=None)
+@given(leaf=st.sampled_from(["constant", "linear"]), nodes=st.sampled_from([1, 3, 5]), seed=st.integers(0, 1000),
+       split=st.sampled_from(["linear", "axis"]), centre=st.booleans())
+def test_from_tree_inverts_to_tree_under_a_normaliser(leaf, nodes, seed, split, centre):
+    # A policy to start from must be the point the search starts at, whatever moments it starts with.
+    rng = np.random.default_rng(seed)
+    tree = grown(leaf, nodes, seed, split=split)
+    space = SearchSpace(3, centre_leaves=centre, normalize=True)
+    _observed(space, rng)
+    weights = rng.uniform(-2, 2, tree.num_weights)
+    np.testing.assert_allclose(space.to_tree(tree, space.from_tree(tree, weights)), weights, rtol=1e-9, atol=1e-9)
+
+
+def test_zero_terms_stay_zero_in_every_tree_of_the_space():
+    rng = np.random.default_rng(4)
+    tree = grown("linear", 3, 4)
+    zero = tree.input_terms() & (rng.uniform(size=tree.num_weights) < 0.5)
+    space = SearchSpace(3, centre_leaves=True, normalize=True, zero_terms=zero)
+    _observed(space, rng)
+    points = rng.uniform(-1, 1, (6, tree.num_weights))
+    rows = space.to_tree(tree, points)
+    assert np.all(rows[:, zero] == 0.0) and np.all(rows[:, tree.input_terms() & ~zero] != 0.0)
+    # Unmarked, the same points are the same trees as before.
+    np.testing.assert_array_equal(space.to_tree(tree, np.where(zero, 0.0, points)), rows)
+
+
+START = ["optimizer.kind=ars", "optimizer.popsize=4", "optimizer.sigma0=0.05", "growth.strategy=none",
+         "budget.target=none", "budget.generations=3", "budget.confirm_episodes=0", "env.episodes=2",
+         "evaluation.backend=serial", "tree.leaf=linear", "optimizer.normalize_observations=true",
+         "env.id=treevo/Pendulum-v1"]
+
+
+def _start_policy(tmp_path):
+    train(load_config("configs/cartpole.toml", START), tmp_path / "first")
+    path = tmp_path / "first/policies/best.json"
+    policy = treevo.Policy.load(path)
+    w = policy.tree.get_weights()
+    w[np.flatnonzero(policy.tree.input_terms())[::2]] = 0.0  # a simplified policy: every other term gone
+    policy.tree.set_weights(w)
+    policy.save(path)
+    return path, policy
+
+
+def test_a_normalised_search_from_a_policy_starts_at_that_policy(tmp_path):
+    from treevo.train import Trainer
+
+    path, policy = _start_policy(tmp_path)
+    trainer = Trainer(load_config("configs/cartpole.toml", START + [f"tree.init={path}"]), tmp_path / "second")
+    s = trainer.state
+    assert s.space.sums[0] == 4 * 2 * 200 and s.env_steps == 4 * 2 * 200  # popsize x episodes, 200 steps each
+    np.testing.assert_allclose(s.space.to_tree(trainer.tree, s.optimizer.mean), policy.tree.get_weights(),
+                               rtol=1e-9, atol=1e-12)
+    trainer.evaluator.close()
+
+
+def test_keep_zeros_retrains_only_the_terms_a_policy_kept(tmp_path):
+    path, policy = _start_policy(tmp_path)
+    zero = policy.tree.input_terms() & (policy.tree.get_weights() == 0.0)
+    config = load_config("configs/cartpole.toml", START + [f"tree.init={path}", "tree.keep_zeros=true",
+                                                           "budget.generations=4"])
+    train(config, tmp_path / "second")
+    rows = read_metrics(tmp_path / "second")
+    best = treevo.Policy.load(tmp_path / "second/policies/best.json").tree.get_weights()
+    assert zero.any() and np.all(best[zero] == 0.0)
+    assert not np.array_equal(best[~zero], policy.tree.get_weights()[~zero]) and len(rows) == 4

@@ -588,6 +588,17 @@ def test_an_initial_tree_size_that_cannot_be_is_a_config_error(overrides, messag
 
 
 @pytest.mark.parametrize("overrides, why", [
+    ([], "got tree.init is empty"),
+    (["tree.init=policy.json", "growth.strategy=random"], "got growth.strategy = 'random'"),
+])
+def test_keeping_zeros_needs_a_policy_that_does_not_grow(overrides, why):
+    with pytest.raises(ConfigError, match=re.escape("tree.keep_zeros: keeps the zeros of a tree.init policy that "
+                                                    f"does not grow; expected tree.init and growth.strategy = "
+                                                    f'"none", {why}')):
+        config(*overrides, "tree.keep_zeros=true")
+
+
+@pytest.mark.parametrize("overrides, why", [
     (["budget.confirm_mean=false"], "got budget.confirm_mean = false"),
     (["optimizer.kind=rwg"], "rwg has no mean"),
 ])
