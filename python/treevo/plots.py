@@ -29,7 +29,8 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
 
     fig, ax = plt.subplots(figsize=(9, 4.5))
     ax.plot(gen, [r["generation_best"] for r in rows], lw=0.8, alpha=0.5, label="best of generation")
-    ax.plot(gen, [r["best"] for r in rows], lw=1.6, label="best so far (this search)")
+    ax.plot(gen, [np.nan if r["best"] is None else r["best"] for r in rows], lw=1.6,  # None: a search just began
+            label="best so far (this search)")
     checked = [(r["generation"], r["confirmed"]) for r in rows if "confirmed" in r]
     if checked:
         ax.scatter(*zip(*checked), marker="x", color="tab:red", zorder=3,

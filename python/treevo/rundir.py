@@ -10,12 +10,15 @@
 
 Every file but metrics.jsonl is replaced atomically; metrics.jsonl is appended
 line by line and cut back to the checkpoint on resume, so a crash can leave at
-most one partial last line, which readers skip.
+most one partial last line, which readers skip. metrics.jsonl is strict JSON: a value
+that is not a finite number (the best of a search that has just restarted, -inf in
+the trainer) is written as null.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import pickle
 import time
@@ -39,6 +42,11 @@ def new_run_dir(root: str | os.PathLike[str], name: str) -> Path:
         path = base.with_name(f"{base.name}-{k}")
     path.mkdir(parents=True)
     return path
+
+
+def _strict(row: dict[str, Any]) -> dict[str, Any]:
+    """`row` with every non-finite float as None: JSON has no Infinity or NaN."""
+    return {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in row.items()}
 
 
 def read_metrics(run: str | os.PathLike[str]) -> list[dict[str, Any]]:
@@ -67,7 +75,7 @@ class RunDir:
     def append_metrics(self, row: dict[str, Any]) -> None:
         if self._metrics is None:
             self._metrics = open(self.path / METRICS, "a", encoding="utf-8")  # noqa: SIM115 - kept open for the run
-        self._metrics.write(json.dumps(row) + "\n")
+        self._metrics.write(json.dumps(_strict(row), allow_nan=False) + "\n")
         self._metrics.flush()
 
     def truncate_metrics(self, generations: int) -> None:

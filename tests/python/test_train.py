@@ -147,6 +147,12 @@ def test_a_search_that_stagnates_and_cannot_grow_restarts_with_a_larger_populati
             since = 0
     assert grown == [r["generation"] for r in rows if r["grew"]] and len(grown) == 3
     assert restarts == [r["generation"] for r in restarted]
+    # The rows are strict JSON: a restarted search has no best yet, written null (not -Infinity).
+    def refuse(constant):
+        raise ValueError(f"not JSON: {constant}")
+    lines = (tmp_path / "metrics.jsonl").read_text().splitlines()
+    assert [json.loads(line, parse_constant=refuse) for line in lines] == rows
+    assert all(r["best"] is None for r in restarted)
 
 
 def test_a_restart_starts_afresh_from_its_own_seed(tmp_path):
