@@ -302,8 +302,9 @@ class TreeConfig(_Section):
     (popsize x env.episodes), whose observations start the normaliser, so the search starts at
     the policy itself"""
     keep_zeros: bool = _bool(False)
-    """with tree.init: the input terms that are 0 in its policy stay 0, so a simplified policy
-    (treevo simplify) is re-trained on the terms it kept; needs growth.strategy = \"none\"."""
+    """with tree.init: the terms (input weights and biases) that are 0 in its policy stay 0, so
+    a simplified policy (treevo simplify) is re-trained on the terms it kept; needs
+    growth.strategy = \"none\"."""
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,11 @@ a plain tree that every reader runs, and what is saved is what was evaluated):
   far, updated between generations (ARS's "V2"); an input whose std is below
   1e-7 reads 0.
 
-Without either, a point is the tree's weights themselves. With ``zero_terms`` (``tree.keep_zeros``)
-the marked input terms of every point read 0, so those terms stay out of every tree the search
-makes (a term that is 0 in the point is 0 in the tree: both folds only scale input terms).
+Without either, a point is the tree's weights themselves. ``zero_terms`` (``tree.keep_zeros``)
+marks tree weights (input terms and biases, the terms `treevo simplify` removes) that are 0 in
+every tree the space makes: zeroed in the point (so a marked input term moves no bias through
+the normaliser's fold) and again after the folds (which move biases); the search keeps those
+coordinates, but they have no effect.
 """
 
 from __future__ import annotations
@@ -58,12 +60,14 @@ class SearchSpace:
     def to_tree(self, tree: Tree, points: np.ndarray) -> np.ndarray:
         """The tree weights (one row per point) for points of this space, in `tree`'s structure."""
         weights = np.asarray(points, dtype=np.float64)
-        if self.zero_terms is not None:
+        if self.zero_terms is not None:  # before the folds too: a marked input term must not move a bias
             weights = np.where(self.zero_terms, 0.0, weights)
         if self.centre_leaves:
             weights = tree.fold_leaf_outputs(weights, 0.5, 0.5)
         if self.normalize:
             weights = tree.fold_input_scaling(weights, *self.shift_and_scale())
+        if self.zero_terms is not None:
+            weights = np.where(self.zero_terms, 0.0, weights)
         return weights
 
     def from_tree(self, tree: Tree, weights: np.ndarray) -> np.ndarray:

@@ -135,7 +135,7 @@ def _new_search(config: Config, inputs: int, outputs: int, action_space: Any, re
             space.sums = np.array(init_sums, dtype=np.float64)
         x0 = space.from_tree(tree, tree.get_weights())
         if config.tree.keep_zeros:
-            space.zero_terms = tree.input_terms() & (tree.get_weights() == 0.0)
+            space.zero_terms = (tree.weight_roles() <= 1) & (tree.get_weights() == 0.0)  # not constants
     else:
         x0 = rng.uniform(low, high, tree.num_weights)
         tree.set_weights(space.to_tree(tree, x0))
@@ -222,9 +222,14 @@ class Trainer:
             config.evaluation.backend, settings, config.evaluation.workers, config.evaluation.address
         )
         if not resume:
-            tree, space, optimizer = _new_search(config, *self._shape, restart=0, init_sums=self._init_sums(0))
+            try:
+                sums, steps = self._init_observations(restart=0)
+            except BaseException:
+                self.evaluator.close()
+                raise
+            tree, space, optimizer = _new_search(config, *self._shape, restart=0, init_sums=sums)
             self.state = TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space,
-                                    env_steps=self._init_steps)
+                                    env_steps=steps)
         self.tree = Tree.from_dict(self.state.tree)
         self.tree.split = config.tree.split  # a single leaf's dict cannot say which splits it grows
         self.policy = Policy(self.tree, action_space, env_id=config.env.id)
@@ -482,10 +487,9 @@ class Trainer:
         best policy (best.json, overall_best) stays the one to beat."""
         s = self.state
         s.restarts += 1
-        init_sums = self._init_sums(s.restarts)
-        s.env_steps += self._init_steps
-        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts,
-                                                      init_sums=init_sums)
+        sums, steps = self._init_observations(restart=s.restarts)
+        s.env_steps += steps
+        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts, init_sums=sums)
         self.policy = Policy(self.tree, self.policy.action_space, env_id=self.config.env.id)
         s.best, s.best_weights, s.best_seeds = -math.inf, None, []
         self._count_stagnation_afresh()
@@ -493,22 +497,20 @@ class Trainer:
         self.progress.note(f"restart {s.restarts}: a new search of popsize {s.optimizer.popsize} "
                            f"on {self.tree.num_nodes} node(s)")
 
-    def _init_sums(self, restart: int) -> np.ndarray | None:
+    def _init_observations(self, restart: int) -> tuple[np.ndarray | None, int]:
         """With tree.init and a normaliser: the observation sums of the policy playing one
         generation's episodes (popsize x env.episodes, its own seed stream), so the search starts
-        at the policy under moments near those it will see; otherwise the first generation's
-        moments would rescale every weight. Its env steps are left in self._init_steps."""
-        self._init_steps = 0
+        at the policy under moments near those it will see (otherwise the first generation's
+        moments would rescale every weight), and the env steps that took. Else (None, 0)."""
         c = self.config
         if not (c.tree.init and c.optimizer.normalize_observations):
-            return None
+            return None, 0
         tree = _initial_tree(c, *self._shape[:2])
         rng = np.random.default_rng([c.seed, _INIT_STREAM, restart + 1])
         seeds = [int(x) for x in rng.integers(0, TRAIN_SEED_LIMIT, size=c.optimizer.popsize * c.env.episodes)]
         self.evaluator.set_tree(tree)
         played = self.evaluator.evaluate(tree.get_weights()[None, :], seeds)
-        self._init_steps = played.steps
-        return played.observations.reshape(-1, 1 + 2 * tree.inputs).sum(axis=0)
+        return played.observations.reshape(-1, 1 + 2 * tree.inputs).sum(axis=0), played.steps
 
     def _grow(self) -> None:
         s, g = self.state, self.config.growth

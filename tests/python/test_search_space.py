@@ -129,14 +129,18 @@ def test_from_tree_inverts_to_tree_under_a_normaliser(leaf, nodes, seed, split, 
 def test_zero_terms_stay_zero_in_every_tree_of_the_space():
     rng = np.random.default_rng(4)
     tree = grown("linear", 3, 4)
-    zero = tree.input_terms() & (rng.uniform(size=tree.num_weights) < 0.5)
+    zero = (tree.weight_roles() <= 1) & (rng.uniform(size=tree.num_weights) < 0.5)
+    assert zero[tree.weight_roles() == 1].any()  # a bias among them: the folds move biases
     space = SearchSpace(3, centre_leaves=True, normalize=True, zero_terms=zero)
     _observed(space, rng)
     points = rng.uniform(-1, 1, (6, tree.num_weights))
     rows = space.to_tree(tree, points)
-    assert np.all(rows[:, zero] == 0.0) and np.all(rows[:, tree.input_terms() & ~zero] != 0.0)
-    # Unmarked, the same points are the same trees as before.
-    np.testing.assert_array_equal(space.to_tree(tree, np.where(zero, 0.0, points)), rows)
+    assert np.all(rows[:, zero] == 0.0) and np.all(rows[:, ~zero] != 0.0)
+    # What the marks leave is the tree of the point with its marked coordinates at 0: a marked
+    # input term moves no bias (through the normaliser's fold) either.
+    unmarked = SearchSpace(3, centre_leaves=True, normalize=True)
+    unmarked.sums = space.sums
+    np.testing.assert_array_equal(rows[:, ~zero], unmarked.to_tree(tree, np.where(zero, 0.0, points))[:, ~zero])
 
 
 START = ["optimizer.kind=ars", "optimizer.popsize=4", "optimizer.sigma0=0.05", "growth.strategy=none",
@@ -150,7 +154,7 @@ def _start_policy(tmp_path):
     path = tmp_path / "first/policies/best.json"
     policy = treevo.Policy.load(path)
     w = policy.tree.get_weights()
-    w[np.flatnonzero(policy.tree.input_terms())[::2]] = 0.0  # a simplified policy: every other term gone
+    w[np.flatnonzero(policy.tree.weight_roles() <= 1)[1::2]] = 0.0  # a simplified policy: every other term gone, the bias too
     policy.tree.set_weights(w)
     policy.save(path)
     return path, policy
@@ -170,11 +174,11 @@ def test_a_normalised_search_from_a_policy_starts_at_that_policy(tmp_path):
 
 def test_keep_zeros_retrains_only_the_terms_a_policy_kept(tmp_path):
     path, policy = _start_policy(tmp_path)
-    zero = policy.tree.input_terms() & (policy.tree.get_weights() == 0.0)
+    zero = (policy.tree.weight_roles() <= 1) & (policy.tree.get_weights() == 0.0)
     config = load_config("configs/cartpole.toml", START + [f"tree.init={path}", "tree.keep_zeros=true",
                                                            "budget.generations=4"])
     train(config, tmp_path / "second")
     rows = read_metrics(tmp_path / "second")
     best = treevo.Policy.load(tmp_path / "second/policies/best.json").tree.get_weights()
-    assert zero.any() and np.all(best[zero] == 0.0)
+    assert zero[policy.tree.weight_roles() == 1].all() and np.all(best[zero] == 0.0)
     assert not np.array_equal(best[~zero], policy.tree.get_weights()[~zero]) and len(rows) == 4
