@@ -58,6 +58,11 @@ class Episodes:
     def steps(self) -> int:
         return int(self.lengths.sum())
 
+    def observation_sums(self) -> np.ndarray:
+        """The observation sums (count, sums, squares) over every episode; needs observations."""
+        assert self.observations is not None, "episodes played without observe=True"
+        return self.observations.reshape(-1, self.observations.shape[-1]).sum(axis=0)
+
 
 def fitness(episodes: Episodes) -> np.ndarray:
     """Each individual's fitness: its mean return over the generation's seeds."""

@@ -84,4 +84,4 @@ class SearchSpace:
     def observe(self, episodes: Episodes) -> None:
         """Adds a generation's observation sums (in a fixed order, so every backend gives the same)."""
         if self.normalize and episodes.observations is not None:
-            self.sums += episodes.observations.reshape(-1, self.sums.size).sum(axis=0)
+            self.sums += episodes.observation_sums()

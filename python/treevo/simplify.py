@@ -210,7 +210,7 @@ def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float
         played = evaluator.evaluate(weights[None, :], seeds)
         original = float(played.raw_returns.mean())
         floor = original - tolerance
-        means, stds = observation_moments(played.observations.reshape(-1, played.observations.shape[-1]).sum(axis=0))
+        means, stds = observation_moments(played.observation_sums())
         without = substituting(tree, means) if substitute == "mean" else _without
         score = _Scorer(evaluator, seeds)
         if order == "effect":

@@ -25,7 +25,7 @@ from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .progress import Progress
 from .rundir import RunDir
-from .runner import EpisodeSettings, fitness
+from .runner import Episodes, EpisodeSettings, fitness
 from .search_space import SearchSpace
 
 CHECKPOINT_EVERY = 10  # generations
@@ -120,19 +120,19 @@ def _search_space(config: Config, inputs: int, action_space: Any) -> SearchSpace
 
 
 def _new_search(config: Config, inputs: int, outputs: int, action_space: Any, restart: int,
-                init_sums: np.ndarray | None = None) -> tuple[Tree, SearchSpace, Optimizer]:
+                played: Episodes | None = None) -> tuple[Tree, SearchSpace, Optimizer]:
     """The initial tree, a fresh search space and an optimiser at x0, for the run's start
     (restart 0) or its `restart`-th restart: fresh weights and seed, popsize times
     restart_popsize ** restart; with tree.init, every start is at its policy, under a normaliser
-    started from `init_sums` (the policy's own observations)."""
+    that has observed `played` (the policy's own episodes)."""
     tree = _initial_tree(config, inputs, outputs)
     space = _search_space(config, inputs, action_space)
     opt = config.optimizer
     low, high = opt.x0_range
     rng = np.random.default_rng([config.seed, 0] if restart == 0 else [config.seed, _RESTART_STREAM, restart])
     if config.tree.init:  # the search starts at the policy's weights
-        if init_sums is not None:
-            space.sums = np.array(init_sums, dtype=np.float64)
+        if played is not None:
+            space.observe(played)
         x0 = space.from_tree(tree, tree.get_weights())
         if config.tree.keep_zeros:
             space.zero_terms = (tree.weight_roles() <= 1) & (tree.get_weights() == 0.0)  # not constants
@@ -223,13 +223,13 @@ class Trainer:
         )
         if not resume:
             try:
-                sums, steps = self._init_observations(restart=0)
+                played = self._play_init(restart=0)
             except BaseException:
                 self.evaluator.close()
                 raise
-            tree, space, optimizer = _new_search(config, *self._shape, restart=0, init_sums=sums)
+            tree, space, optimizer = _new_search(config, *self._shape, restart=0, played=played)
             self.state = TrainState(generation=0, tree=tree.to_dict(), optimizer=optimizer, space=space,
-                                    env_steps=steps)
+                                    env_steps=played.steps if played else 0)
         self.tree = Tree.from_dict(self.state.tree)
         self.tree.split = config.tree.split  # a single leaf's dict cannot say which splits it grows
         self.policy = Policy(self.tree, action_space, env_id=config.env.id)
@@ -487,9 +487,9 @@ class Trainer:
         best policy (best.json, overall_best) stays the one to beat."""
         s = self.state
         s.restarts += 1
-        sums, steps = self._init_observations(restart=s.restarts)
-        s.env_steps += steps
-        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts, init_sums=sums)
+        played = self._play_init(restart=s.restarts)
+        s.env_steps += played.steps if played else 0
+        self.tree, s.space, s.optimizer = _new_search(self.config, *self._shape, restart=s.restarts, played=played)
         self.policy = Policy(self.tree, self.policy.action_space, env_id=self.config.env.id)
         s.best, s.best_weights, s.best_seeds = -math.inf, None, []
         self._count_stagnation_afresh()
@@ -497,20 +497,19 @@ class Trainer:
         self.progress.note(f"restart {s.restarts}: a new search of popsize {s.optimizer.popsize} "
                            f"on {self.tree.num_nodes} node(s)")
 
-    def _init_observations(self, restart: int) -> tuple[np.ndarray | None, int]:
-        """With tree.init and a normaliser: the observation sums of the policy playing one
-        generation's episodes (popsize x env.episodes, its own seed stream), so the search starts
-        at the policy under moments near those it will see (otherwise the first generation's
-        moments would rescale every weight), and the env steps that took. Else (None, 0)."""
+    def _play_init(self, restart: int) -> Episodes | None:
+        """With tree.init and a normaliser: the policy playing one generation's episodes
+        (popsize x env.episodes, its own seed stream), for the normaliser to observe before the
+        search starts at the policy (otherwise the first generation's moments would rescale every
+        weight). Else None."""
         c = self.config
         if not (c.tree.init and c.optimizer.normalize_observations):
-            return None, 0
+            return None
         tree = _initial_tree(c, *self._shape[:2])
         rng = np.random.default_rng([c.seed, _INIT_STREAM, restart + 1])
         seeds = [int(x) for x in rng.integers(0, TRAIN_SEED_LIMIT, size=c.optimizer.popsize * c.env.episodes)]
         self.evaluator.set_tree(tree)
-        played = self.evaluator.evaluate(tree.get_weights()[None, :], seeds)
-        return played.observations.reshape(-1, 1 + 2 * tree.inputs).sum(axis=0), played.steps
+        return self.evaluator.evaluate(tree.get_weights()[None, :], seeds)
 
     def _grow(self) -> None:
         s, g = self.state, self.config.growth
