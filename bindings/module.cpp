@@ -16,8 +16,9 @@ void init_rollout(pybind11::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "treevo's C++ core: binary-tree policies, growth and action decoding.";
-  treevo::bindings::init_tree(m);
+  // ActionSpace first: Tree.rules takes one, and a signature names only types already bound.
   treevo::bindings::init_action_space(m);
+  treevo::bindings::init_tree(m);
   treevo::bindings::init_policy(m);
   treevo::bindings::init_envs(m);
   treevo::bindings::init_episode(m);

@@ -35,8 +35,10 @@ py::array_t<std::int64_t> to_int_array(const std::vector<std::int64_t>& v) {
   return out;
 }
 
-RenderOptions render_options(std::optional<std::vector<std::string>> names, int precision) {
-  return RenderOptions{names.value_or(std::vector<std::string>{}), precision};
+RenderOptions render_options(std::optional<std::vector<std::string>> names, int precision,
+                             std::optional<ActionSpace> actions, std::optional<std::vector<std::string>> action_names) {
+  return RenderOptions{names.value_or(std::vector<std::string>{}), precision, std::move(actions),
+                       action_names.value_or(std::vector<std::string>{})};
 }
 
 template <class Array>
@@ -216,16 +218,21 @@ input (weight_roles() == 0).
       "Builds a tree from to_dict() data; ValueError names the offending field.");
   cls.def(
       "rules",
-      [](const Tree& t, std::optional<std::vector<std::string>> names, int precision) {
-        return to_rules(t, render_options(std::move(names), precision));
+      [](const Tree& t, std::optional<std::vector<std::string>> names, int precision, std::optional<ActionSpace> actions,
+         std::optional<std::vector<std::string>> action_names) {
+        return to_rules(t, render_options(std::move(names), precision, std::move(actions), std::move(action_names)));
       },
-      "names"_a = py::none(), "precision"_a = 3, "Nested if/else rules, one line per split or leaf.");
+      "names"_a = py::none(), "precision"_a = 3, "actions"_a = py::none(), "action_names"_a = py::none(),
+      "Nested if/else rules, one line per split or leaf; with a discrete action space `actions`, a\n"
+      "constant leaf prints as the action it chooses (its name from `action_names`, else \"action k\").");
   cls.def(
       "to_dot",
-      [](const Tree& t, std::optional<std::vector<std::string>> names, int precision) {
-        return to_dot(t, render_options(std::move(names), precision));
+      [](const Tree& t, std::optional<std::vector<std::string>> names, int precision, std::optional<ActionSpace> actions,
+         std::optional<std::vector<std::string>> action_names) {
+        return to_dot(t, render_options(std::move(names), precision, std::move(actions), std::move(action_names)));
       },
-      "names"_a = py::none(), "precision"_a = 3, "Graphviz DOT text.");
+      "names"_a = py::none(), "precision"_a = 3, "actions"_a = py::none(), "action_names"_a = py::none(),
+      "Graphviz DOT text; `actions` and `action_names` as for rules().");
 
   cls.def("copy", [](const Tree& t) { return std::make_shared<Tree>(t); }, "A deep copy.");
   cls.def("__copy__", [](const Tree& t) { return std::make_shared<Tree>(t); });

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test, from a fresh Debian machine: installs the Debian packages that are
-# missing, pip-installs treevo with its test and ray extras into .venv, then runs one
+# missing, pip-installs treevo with its test, ray and distill extras into .venv, then runs one
 # ctest, which runs the GoogleTest units and the pytest suite, and then the
 # GoogleTest units (and treevo-eval's build) again under ASan and UBSan.
 set -euo pipefail
@@ -24,7 +24,7 @@ python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q ".[test,ray]"
+python -m pip install -q ".[test,ray,distill]"
 
 cmake --workflow --preset dev
 # The C++ units only: a few minutes on two cores (the pytest suite ran above).

@@ -53,10 +53,21 @@ std::vector<std::string> leaf_outputs(const Function& fn, const RenderOptions& o
   return out;
 }
 
+// The action a constant leaf always chooses, when the options' action space is discrete.
+std::optional<std::string> fixed_action(const Function& fn, const RenderOptions& options) {
+  if (fn.kind() != FunctionKind::constant || !options.actions || !options.actions->is_discrete()) return std::nullopt;
+  const auto w = fn.weights();
+  const std::int64_t action = options.actions->decode_discrete(Eigen::Map<const Eigen::VectorXd>(w.data(), fn.outputs()));
+  const auto index = static_cast<std::size_t>(action - options.actions->start());
+  if (index < options.action_names.size() && !options.action_names[index].empty()) return options.action_names[index];
+  return "action " + std::to_string(action);
+}
+
 // Constants and single outputs on one line; several affine outputs one per line,
 // each indented by `pad` + 4 (a leaf of 4 perceptrons on 24 inputs is unreadable in one line).
 std::string leaf_expression(const Function& fn, const RenderOptions& options, const std::string& pad = "",
                             bool multiline = false) {
+  if (const auto action = fixed_action(fn, options)) return *action;
   const auto outputs = leaf_outputs(fn, options);
   const bool split_lines = multiline && fn.kind() != FunctionKind::constant && outputs.size() > 1;
   std::string out = "[";

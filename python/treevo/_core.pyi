@@ -7,6 +7,52 @@ import numpy
 import numpy.typing
 import typing
 __all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'clip_reward', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+class ActionSpace:
+    """
+    How a leaf output becomes an action: the index of the largest output for a
+    discrete space, each output clipped to [0, 1] and rescaled to [low, high] for
+    a box. Build one with ActionSpace.discrete(n) or ActionSpace.box(low, high).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def box(low: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], high: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> ActionSpace:
+        ...
+    @staticmethod
+    def discrete(n: typing.SupportsInt | typing.SupportsIndex, start: typing.SupportsInt | typing.SupportsIndex = 0) -> ActionSpace:
+        ...
+    @staticmethod
+    def from_dict(spec: dict[str, typing.Any]) -> ActionSpace:
+        ...
+    def __eq__(self, arg0: ActionSpace) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def decode(self, output: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        The action for one leaf output.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        ...
+    @property
+    def high(self) -> list[float]:
+        ...
+    @property
+    def low(self) -> list[float]:
+        ...
+    @property
+    def n(self) -> int:
+        ...
+    @property
+    def start(self) -> int:
+        ...
+    @property
+    def tree_outputs(self) -> int:
+        """
+        Leaf outputs this space needs.
+        """
+    @property
+    def type(self) -> str:
+        ...
 class Tree:
     """
     A full binary tree policy: splits at internal nodes (linear: go left when
@@ -104,9 +150,10 @@ class Tree:
         """
     def reset_activation_counts(self) -> None:
         ...
-    def rules(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3) -> str:
+    def rules(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3, actions: ActionSpace | None = None, action_names: collections.abc.Sequence[str] | None = None) -> str:
         """
-        Nested if/else rules, one line per split or leaf.
+        Nested if/else rules, one line per split or leaf; with a discrete action space `actions`, a
+        constant leaf prints as the action it chooses (its name from `action_names`, else "action k").
         """
     def set_weights(self, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
         """
@@ -116,9 +163,9 @@ class Tree:
         """
         The tree as the plain nested NODE description of the policy file.
         """
-    def to_dot(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3) -> str:
+    def to_dot(self, names: collections.abc.Sequence[str] | None = None, precision: typing.SupportsInt | typing.SupportsIndex = 3, actions: ActionSpace | None = None, action_names: collections.abc.Sequence[str] | None = None) -> str:
         """
-        Graphviz DOT text.
+        Graphviz DOT text; `actions` and `action_names` as for rules().
         """
     def weight_roles(self) -> numpy.typing.NDArray[numpy.int8]:
         """
@@ -159,52 +206,6 @@ class Tree:
         """
     @split.setter
     def split(self, arg1: str) -> None:
-        ...
-class ActionSpace:
-    """
-    How a leaf output becomes an action: the index of the largest output for a
-    discrete space, each output clipped to [0, 1] and rescaled to [low, high] for
-    a box. Build one with ActionSpace.discrete(n) or ActionSpace.box(low, high).
-    """
-    __hash__: typing.ClassVar[None] = None
-    @staticmethod
-    def box(low: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], high: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> ActionSpace:
-        ...
-    @staticmethod
-    def discrete(n: typing.SupportsInt | typing.SupportsIndex, start: typing.SupportsInt | typing.SupportsIndex = 0) -> ActionSpace:
-        ...
-    @staticmethod
-    def from_dict(spec: dict[str, typing.Any]) -> ActionSpace:
-        ...
-    def __eq__(self, arg0: ActionSpace) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def decode(self, output: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
-        """
-        The action for one leaf output.
-        """
-    def to_dict(self) -> dict[str, typing.Any]:
-        ...
-    @property
-    def high(self) -> list[float]:
-        ...
-    @property
-    def low(self) -> list[float]:
-        ...
-    @property
-    def n(self) -> int:
-        ...
-    @property
-    def start(self) -> int:
-        ...
-    @property
-    def tree_outputs(self) -> int:
-        """
-        Leaf outputs this space needs.
-        """
-    @property
-    def type(self) -> str:
         ...
 class Policy:
     """

@@ -122,7 +122,8 @@ def _plot(args: argparse.Namespace) -> int:
 
         policy = Policy.load(best)
         try:
-            print(draw_png(policy.tree, Path(args.out or Path(args.run) / "plots") / "tree.png", _names(policy)))
+            print(draw_png(policy.tree, Path(args.out or Path(args.run) / "plots") / "tree.png", _names(policy),
+                           **_action_labels(policy)))
         except ValueError as e:  # the plots are written; say why the picture is not
             print(f"treevo plot: no tree.png: {e}", file=sys.stderr)
     return 0
@@ -136,6 +137,14 @@ def _names(policy) -> list[str] | None:
     return names if names is not None and len(names) == policy.tree.inputs else None
 
 
+def _action_labels(policy, raw: bool = False) -> dict:
+    """What prints a constant leaf of a discrete policy as the action it chooses: named if treevo
+    knows the env's actions (and not `raw`), else "action k"."""
+    from .envs import ACTION_NAMES
+
+    return {"actions": policy.action_space, "action_names": None if raw else ACTION_NAMES.get(policy.env_id or "")}
+
+
 def _show(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -144,13 +153,14 @@ def _show(args: argparse.Namespace) -> int:
     policy = Policy.load(args.policy)
     tree = policy.tree
     names = None if args.raw_names else _names(policy)
+    labels = _action_labels(policy, raw=args.raw_names)
     if args.dot:
-        print(tree.to_dot(names=names, precision=args.precision), end="")
+        print(tree.to_dot(names=names, precision=args.precision, **labels), end="")
         return 0
     if args.png:
         from .picture import draw_png
 
-        print(draw_png(tree, args.png, names, args.precision))
+        print(draw_png(tree, args.png, names, args.precision, **labels))
         return 0
     space = policy.action_space
     weights = tree.get_weights()
@@ -158,7 +168,7 @@ def _show(args: argparse.Namespace) -> int:
           f"{tree.num_weights} weights ({np.count_nonzero(weights)} nonzero, "
           f"{np.count_nonzero(weights[tree.input_terms()])} input terms); {space.type} actions"
           + (f" (argmax of {space.n} outputs)" if space.type == "discrete" else " (outputs in [0, 1] rescaled)"))
-    print(tree.rules(names=names, precision=args.precision), end="")
+    print(tree.rules(names=names, precision=args.precision, **labels), end="")
     return 0
 
 
@@ -175,6 +185,22 @@ def _simplify(args: argparse.Namespace) -> int:
                       refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
                       order=args.order, workers=args.workers,
                       note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
+    result.policy.save(out)
+    print(f"{out}: {result.text()}")
+    return 0
+
+
+def _distill(args: argparse.Namespace) -> int:
+    from .distill import distill
+    from .policy import Policy
+
+    source = Path(args.teacher)
+    out = Path(args.out) if args.out else source.with_name(source.stem + f"-axis{args.leaves}.json")
+    if out.exists() and not args.overwrite:
+        raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
+    result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
+                     seed=args.seed,
+                     note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
     return 0
@@ -220,7 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dot", action="store_true")
     p.add_argument("--png", metavar="FILE", help="draw the tree into this PNG (needs Graphviz's dot)")
     p.add_argument("--precision", type=int, default=3)
-    p.add_argument("--raw-names", action="store_true", help="x0, x1, ... instead of the env's observation names")
+    p.add_argument("--raw-names", action="store_true", help="x0, x1, ... and action k instead of the env's observation and action names")
     p.set_defaults(func=_show)
 
     p = sub.add_parser("simplify", help="remove a policy's terms while its score stays within a tolerance")
@@ -243,6 +269,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_simplify)
+
+    p = sub.add_parser("distill", help="fit an axis-split tree with constant leaves to a policy's actions (DAgger)")
+    p.add_argument("teacher", help="the policy to imitate (discrete actions)")
+    p.add_argument("--leaves", type=int, required=True, help="at most this many leaves")
+    p.add_argument("--env", help="environment id (default: the teacher's)")
+    p.add_argument("--rounds", type=int, default=10, help="DAgger rounds after the teacher's own")
+    p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
+    p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
+    p.add_argument("--out", help="the tree's policy file (default TEACHER-axisN.json)")
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_distill)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config")

@@ -36,8 +36,18 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
 OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
                       if env_id in OBSERVATION_NAMES}
+# Names of the discrete actions, in order (`treevo show` prints a constant leaf as its action).
+ACTION_NAMES: dict[str, list[str]] = {
+    "LunarLander-v3": ["nothing", "left_engine", "main_engine", "right_engine"],
+    "CartPole-v1": ["push_left", "push_right"],
+    "Acrobot-v1": ["torque_minus", "no_torque", "torque_plus"],
+    "MountainCar-v0": ["accelerate_left", "no_acceleration", "accelerate_right"],
+}
+ACTION_NAMES |= {f"treevo/{env_id}": ACTION_NAMES[env_id] for env_id in _core.native_env_ids() if env_id in ACTION_NAMES}
 _SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "pole_angular_velocity"]
 OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
+ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
+                 "treevo/CartPoleSwingUpPy-v1": ACTION_NAMES["CartPole-v1"]}
 
 Shaping = Callable[[float, bool, np.ndarray], float]
 
@@ -142,6 +152,7 @@ def run_episode(
     shaping: Shaping | None = None,
     on_step: Callable[[gym.Env], None] | None = None,
     observations: np.ndarray | None = None,
+    trajectory: list[np.ndarray] | None = None,
 ) -> Episode:
     """One episode (Algorithm 5) on the unwrapped env: Gymnasium's wrappers add
     per-step cost, so the time limit is enforced here instead (see episode_limit).
@@ -149,12 +160,27 @@ def run_episode(
     The step loop runs in C++ (``_core.play_steps``): the interpreter runs only
     the env's own step (and the shaping and on_step hooks, if given).
     ``observations`` (float64, 1 + 2 * inputs values), if given, gets the
-    episode's observation sums added (see _core.play_steps)."""
+    episode's observation sums added (see _core.play_steps). ``trajectory``, if
+    given, gets every observation the policy acted on appended."""
     core = env.unwrapped
     obs = reset_episode(env, seed)
     hook = None if on_step is None else functools.partial(on_step, core)
-    ret, steps, raw = _core.play_steps(policy, core.step, obs, max_steps, shaping, hook, observations)
+    step = core.step if trajectory is None else _recording(core.step, trajectory)
+    if trajectory is not None:
+        trajectory.append(np.array(obs, dtype=np.float64))
+    ret, steps, raw = _core.play_steps(policy, step, obs, max_steps, shaping, hook, observations)
+    if trajectory is not None:
+        trajectory.pop()  # the observation after the last step: nothing acted on it
     return Episode(ret=ret, steps=steps, raw_return=raw)
+
+
+def _recording(step: Callable, trajectory: list[np.ndarray]) -> Callable:
+    def recorded(action):
+        result = step(action)
+        trajectory.append(np.array(result[0], dtype=np.float64))
+        return result
+
+    return recorded
 
 
 def shaping_for(name: str) -> Shaping | None:

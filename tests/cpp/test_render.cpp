@@ -55,6 +55,25 @@ TEST(Rules, UsesInputNamesAndFallsBackToXi) {
             "    return [1]\n");
 }
 
+TEST(Rules, ADiscretePolicysConstantLeafPrintsTheActionItChooses) {
+  // Ties go to the first largest output, as the policy decodes them; a leaf that computes its
+  // outputs (the linear one) is printed as before.
+  const Tree tree = Tree::from_spec(split_spec({1, 0, 0, 0, 0}, constant_leaf(4, {0.5, 2, 2}),
+                                               node_spec("linear", 4, 3, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 3})));
+  RenderOptions options;
+  options.actions = ActionSpace::discrete(3, 5);
+  options.action_names = {"left", ""};  // action 6 unnamed, action 7 beyond the list
+  EXPECT_EQ(lines(to_rules(tree, options))[1], "    return action 6");
+  const auto with_actions = lines(to_rules(tree, options)), without = lines(to_rules(tree));
+  EXPECT_EQ(std::vector<std::string>(with_actions.begin() + 2, with_actions.end()),
+            std::vector<std::string>(without.begin() + 2, without.end()));
+  options.action_names = {"left", "right", "up"};
+  EXPECT_EQ(lines(to_rules(tree, options))[1], "    return right");
+  EXPECT_NE(to_dot(tree, options).find("label=\"right\""), std::string::npos);
+  options.actions = ActionSpace::box({0, 0, 0}, {1, 1, 1});  // a constant leaf is then a point, printed as one
+  EXPECT_EQ(lines(to_rules(tree, options))[1], "    return [0.5, 2, 2]");
+}
+
 TEST(Rules, PerceptronLeavesAndRanges) {
   const Tree tree = Tree::from_spec(
       with(node_spec("perceptron", 3, 2, {0, 0, -1, 0.5, 0, 0, 0, 0.25}), "range", Value::Array{0.0, 0.75}));

@@ -65,6 +65,28 @@ def test_show_counts_the_nonzero_weights_and_input_terms(trained):
             f"{np.count_nonzero(w[tree.input_terms()])} input terms)") in header
 
 
+def test_show_prints_a_constant_leaf_as_the_action_it_chooses(tmp_path, capsys):
+    import treevo
+
+    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 8, "outputs": 1, "feature": 3, "weights": [-0.5],
+                                  "left": {"function": "constant", "inputs": 8, "outputs": 4, "weights": [0, 0, 1, 0]},
+                                  "right": {"function": "constant", "inputs": 8, "outputs": 4,
+                                            "weights": [0.2, 0.9, 0.9, 0]}})
+    policy = treevo.Policy(tree, treevo.ActionSpace.discrete(4), "LunarLander-v3")
+    path = tmp_path / "axis.json"
+    policy.save(path)
+    assert main(["show", str(path)]) == 0
+    # Ties go to the first largest output, as the policy acts.
+    assert capsys.readouterr().out.splitlines()[1:] == [
+        "if vy >= -0.5:", "    return main_engine", "else:", "    return left_engine"]
+    assert main(["show", str(path), "--raw-names"]) == 0
+    assert capsys.readouterr().out.splitlines()[1:] == ["if x3 >= -0.5:", "    return action 2", "else:",
+                                                        "    return action 1"]
+    assert policy.act([0, 0, 0, -1, 0, 0, 0, 0]) == 1
+    assert main(["show", str(path), "--dot"]) == 0
+    assert 'label="main_engine"' in capsys.readouterr().out
+
+
 def test_show_png_draws_the_tree(trained, tmp_path):
     out = tmp_path / "tree.png"
     result = run("show", str(trained / "policies/best.json"), "--png", str(out))

@@ -24,6 +24,7 @@ from treevo.config import (
     dump_config,
     load_config,
 )
+from treevo.policy import Policy
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -113,13 +114,26 @@ workers = 0
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
     assert shipped == ["bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml",
-                       "lunar_lander.toml", "lunar_lander_axis.toml"]
+                       "lunar_lander.toml", "lunar_lander_axis.toml", "lunar_lander_axis_distilled.toml"]
 
 
 def test_lunar_lander_axis_config_grows_readable_trees():
     config = load_config(CONFIGS / "lunar_lander_axis.toml")
     assert (config.tree.split, config.tree.leaf) == ("axis", "constant")
     assert config.optimizer.normalize_observations and config.growth.strategy == "most-activated"
+
+
+def test_lunar_lander_axis_distilled_config_retrains_its_committed_distilled_tree(monkeypatch):
+    monkeypatch.chdir(CONFIGS.parent)  # tree.init is a path from the repository root
+    config = load_config(CONFIGS / "lunar_lander_axis_distilled.toml")
+    init = Policy.load(config.tree.init)
+    assert (config.tree.split, config.tree.leaf, config.growth.strategy) == ("axis", "constant", "none")
+    assert init.tree.split == "axis" and init.tree.num_nodes <= config.growth.max_nodes
+    def functions(node):
+        return {node["function"]} | set().union(*(functions(node[k]) for k in ("left", "right") if k in node))
+
+    assert functions(init.tree.to_dict()) == {"axis", "constant"}
+    assert config.budget.seconds == 0 and config.budget.generations > 0  # a budget that repeats
 
 
 def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_staged_confirmation():
@@ -431,7 +445,8 @@ def round_trip(config):
     return config_from_dict(tomllib.loads(dump_config(config)), "dump")
 
 
-@pytest.mark.parametrize("name", ["lunar_lander", "lunar_lander_axis", "bipedal_walker", "cartpole"])
+@pytest.mark.parametrize("name", ["lunar_lander", "lunar_lander_axis", "lunar_lander_axis_distilled", "bipedal_walker",
+                                  "cartpole"])
 def test_shipped_configs_round_trip(name):
     config = load_config(CONFIGS / f"{name}.toml")
     assert round_trip(config) == config
