@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
@@ -172,19 +173,28 @@ def _show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _free_out(args: argparse.Namespace, default: Path) -> Path:
+    """Where a command that writes one policy writes it: --out, else `default`; refused if it exists."""
+    out = Path(args.out) if args.out else default
+    if out.exists() and not args.overwrite:
+        raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
+    return out
+
+
+def _progress(args: argparse.Namespace) -> Callable[[str], None]:
+    return (lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr))
+
+
 def _simplify(args: argparse.Namespace) -> int:
     from .policy import Policy
     from .simplify import simplify
 
     source = Path(args.policy)
-    out = Path(args.out) if args.out else source.with_name(source.stem + "-simplified.json")
-    if out.exists() and not args.overwrite:
-        raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
+    out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
                       refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
-                      order=args.order, workers=args.workers,
-                      note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
+                      order=args.order, workers=args.workers, note=_progress(args))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
     return 0
@@ -195,12 +205,9 @@ def _distill(args: argparse.Namespace) -> int:
     from .policy import Policy
 
     source = Path(args.teacher)
-    out = Path(args.out) if args.out else source.with_name(source.stem + f"-axis{args.leaves}.json")
-    if out.exists() and not args.overwrite:
-        raise ValueError(f"--out: {out} exists; pass --overwrite to replace it")
+    out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
     result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
-                     seed=args.seed,
-                     note=(lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr)))
+                     seed=args.seed, note=_progress(args))
     result.policy.save(out)
     print(f"{out}: {result.text()}")
     return 0
@@ -209,6 +216,14 @@ def _distill(args: argparse.Namespace) -> int:
 def _config(args: argparse.Namespace) -> int:
     print(dump_config(load_config(args.config, args.set)), end="")
     return 0
+
+
+def _policy_writer_args(p: argparse.ArgumentParser, out_help: str) -> None:
+    """The options of a command that plays training-range episodes and writes one policy."""
+    p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
+    p.add_argument("--out", help=out_help)
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -263,11 +278,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--order", choices=["score", "effect"], default="score",
                    help="which terms go first: the cheapest single removal, scored (score), or the smallest "
                         "|weight| x std of its input, in batches (effect; for noisy episodes)")
-    p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
-    p.add_argument("--out", help="the simplified policy (default POLICY-simplified.json)")
-    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    _policy_writer_args(p, "the simplified policy (default POLICY-simplified.json)")
     p.set_defaults(func=_simplify)
 
     p = sub.add_parser("distill", help="fit an axis-split tree with constant leaves to a policy's actions (DAgger)")
@@ -276,10 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env", help="environment id (default: the teacher's)")
     p.add_argument("--rounds", type=int, default=10, help="DAgger rounds after the teacher's own")
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
-    p.add_argument("--seed", type=int, default=0, help="draws the episode seeds (below 2^31, never held-out)")
-    p.add_argument("--out", help="the tree's policy file (default TEACHER-axisN.json)")
-    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
     p.set_defaults(func=_distill)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
