@@ -261,7 +261,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dot", action="store_true")
     p.add_argument("--png", metavar="FILE", help="draw the tree into this PNG (needs Graphviz's dot)")
     p.add_argument("--precision", type=int, default=3)
-    p.add_argument("--raw-names", action="store_true", help="x0, x1, ... and action k instead of the env's observation and action names")
+    p.add_argument("--raw-names", action="store_true",
+                   help="x0, x1, ... and action k instead of the env's observation and action names")
     p.set_defaults(func=_show)
 
     p = sub.add_parser("simplify", help="remove a policy's terms while its score stays within a tolerance")

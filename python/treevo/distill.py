@@ -126,7 +126,8 @@ def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 1
     try:
         from sklearn.tree import DecisionTreeClassifier  # noqa: F401
     except ImportError:
-        raise ValueError("distill needs scikit-learn: pip install 'treevo[distill]'") from None
+        raise ValueError("distill needs scikit-learn: pip install scikit-learn "
+                         "(or pip install '.[distill]' in treevo's checkout)") from None
     env = make_env(env_id)
     try:
         max_steps = episode_limit(env, 10**9)

@@ -43,7 +43,8 @@ ACTION_NAMES: dict[str, list[str]] = {
     "Acrobot-v1": ["torque_minus", "no_torque", "torque_plus"],
     "MountainCar-v0": ["accelerate_left", "no_acceleration", "accelerate_right"],
 }
-ACTION_NAMES |= {f"treevo/{env_id}": ACTION_NAMES[env_id] for env_id in _core.native_env_ids() if env_id in ACTION_NAMES}
+ACTION_NAMES |= {f"treevo/{env_id}": ACTION_NAMES[env_id] for env_id in _core.native_env_ids()
+                 if env_id in ACTION_NAMES}
 _SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "pole_angular_velocity"]
 OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
 ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
