@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._core import Tree
-from .envs import TRAIN_SEED_LIMIT, episode_limit, make_env, run_episode
+from ._core import ActionSpace, Tree
+from .envs import episode_limit, make_env, run_episode, training_seeds
 from .policy import Policy
 
 # default_rng([seed, 6, round + 1]): apart from training's streams (train.py) and simplify's (3);
@@ -36,8 +36,7 @@ _SEED_STREAM = 6
 
 def distill_seeds(seed: int, round_: int, episodes: int) -> list[int]:
     """The episode seeds of one DAgger round: below 2^31, never held-out."""
-    rng = np.random.default_rng([seed, _SEED_STREAM, round_ + 1])
-    return [int(s) for s in rng.integers(0, TRAIN_SEED_LIMIT, size=episodes)]
+    return training_seeds([seed, _SEED_STREAM, round_ + 1], episodes)
 
 
 @dataclass
@@ -72,6 +71,7 @@ def tree_from_classifier(classifier, inputs: int, outputs: int) -> Tree:
     """
     t = classifier.tree_
     classes = np.asarray(classifier.classes_, dtype=np.int64)
+    action = ActionSpace.discrete(outputs).decode  # which action a leaf's constants choose, as a policy decodes
 
     def leaf(counts: np.ndarray) -> dict:
         return {"function": "constant", "inputs": inputs, "outputs": outputs,
@@ -85,7 +85,7 @@ def tree_from_classifier(classifier, inputs: int, outputs: int) -> Tree:
             return leaf(counts), counts
         left, left_counts = node(int(t.children_right[i]))
         right, right_counts = node(int(t.children_left[i]))
-        if left_counts is not None and right_counts is not None and left_counts.argmax() == right_counts.argmax():
+        if left_counts is not None and right_counts is not None and action(left_counts) == action(right_counts):
             counts = left_counts + right_counts  # the same first maximum as both
             return leaf(counts), counts
         return {"function": "axis", "inputs": inputs, "outputs": 1, "feature": int(t.feature[i]),
@@ -94,19 +94,28 @@ def tree_from_classifier(classifier, inputs: int, outputs: int) -> Tree:
     return Tree.from_dict(node(0)[0])
 
 
+def _classifier_class():
+    try:
+        from sklearn.tree import DecisionTreeClassifier
+    except ImportError:
+        raise ValueError("distill needs scikit-learn: pip install scikit-learn "
+                         "(or pip install '.[distill]' in treevo's checkout)") from None
+    return DecisionTreeClassifier
+
+
 def fit_tree(states: np.ndarray, actions: np.ndarray, leaves: int, outputs: int, seed: int) -> Tree:
     """CART on (state, action) pairs, at most ``leaves`` leaves, as a treevo tree."""
-    from sklearn.tree import DecisionTreeClassifier
-
-    classifier = DecisionTreeClassifier(max_leaf_nodes=leaves, random_state=seed).fit(states, actions)
+    classifier = _classifier_class()(max_leaf_nodes=leaves, random_state=seed).fit(states, actions)
     return tree_from_classifier(classifier, states.shape[1], outputs)
 
 
-def _play(env, policy: Policy, seeds: list[int], max_steps: int) -> tuple[np.ndarray, float]:
-    """The states `policy` acts in over the seeds' episodes, and its mean raw return."""
+def _play(env, policy: Policy, seeds: list[int], max_steps: int,
+          label: Callable[[np.ndarray], int]) -> tuple[np.ndarray, np.ndarray, float]:
+    """The states `policy` acts in over the seeds' episodes, each one's `label`, and its mean raw return."""
     states: list[np.ndarray] = []
     returns = [run_episode(env, policy, s, max_steps, trajectory=states).raw_return for s in seeds]
-    return np.asarray(states, dtype=np.float64), float(np.mean(returns))
+    return (np.asarray(states, dtype=np.float64), np.array([label(x) for x in states], dtype=np.int64),
+            float(np.mean(returns)))
 
 
 def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 10, episodes: int = 50,
@@ -123,27 +132,21 @@ def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 1
         raise ValueError(f"--rounds: expected at least 1, got {rounds}")
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
-    try:
-        from sklearn.tree import DecisionTreeClassifier  # noqa: F401
-    except ImportError:
-        raise ValueError("distill needs scikit-learn: pip install scikit-learn "
-                         "(or pip install '.[distill]' in treevo's checkout)") from None
+    _classifier_class()  # before any episode: a missing scikit-learn is said at once
     env = make_env(env_id)
     try:
         max_steps = episode_limit(env, 10**9)
         space, outputs = teacher.action_space, teacher.tree.outputs
         label = teacher.actor()
-        states, teacher_score = _play(env, teacher, distill_seeds(seed, 0, episodes), max_steps)
-        actions = np.array([label(s) for s in states], dtype=np.int64)
+        states, actions, teacher_score = _play(env, teacher, distill_seeds(seed, 0, episodes), max_steps, label)
         history = [Round(0, teacher_score, len(states))]
         note(f"round 0: the teacher scores {teacher_score:.2f}, {len(states)} states")
         best: tuple[float, Tree] | None = None
         for r in range(1, rounds + 1):
             tree = fit_tree(states, actions - space.start, leaves, outputs, seed)
             student = Policy(tree, space, env_id)
-            seen, score = _play(env, student, distill_seeds(seed, r, episodes), max_steps)
-            states = np.concatenate([states, seen])
-            actions = np.concatenate([actions, np.array([label(s) for s in seen], dtype=np.int64)])
+            seen, labels, score = _play(env, student, distill_seeds(seed, r, episodes), max_steps, label)
+            states, actions = np.concatenate([states, seen]), np.concatenate([actions, labels])
             history.append(Round(tree.num_leaves, score, len(states)))
             note(f"round {r}: a {tree.num_leaves}-leaf tree scores {score:.2f}; {len(states)} states")
             if best is None or score > best[0]:

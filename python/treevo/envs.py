@@ -100,10 +100,15 @@ def episode_limit(env: gym.Env, max_steps: int) -> int:
     return min(max_steps, registered) if registered else max_steps
 
 
+def training_seeds(stream: list[int], episodes: int) -> list[int]:
+    """`episodes` episode seeds below 2^31 (never held-out) from ``default_rng(stream)``: every
+    training-range draw (generations, confirmations, simplify, distill) goes through here."""
+    return [int(s) for s in np.random.default_rng(stream).integers(0, TRAIN_SEED_LIMIT, size=episodes)]
+
+
 def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]:
     """The episode seeds shared by every individual of one generation."""
-    rng = np.random.default_rng([run_seed, generation])
-    return [int(s) for s in rng.integers(0, TRAIN_SEED_LIMIT, size=episodes)]
+    return training_seeds([run_seed, generation], episodes)
 
 
 def held_out_seeds(seed: int, episodes: int) -> list[int]:

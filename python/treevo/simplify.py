@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._core import Tree
+from .envs import training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy
 from .runner import EpisodeSettings
@@ -35,7 +36,7 @@ _SEED_STREAM = 3  # default_rng([seed, 3, 0]): apart from a run's generations ([
 
 def simplify_seeds(seed: int, episodes: int) -> list[int]:
     """The episode seeds a simplification scores on: below 2^31, like training's, never held-out."""
-    return [int(x) for x in np.random.default_rng([seed, _SEED_STREAM, 0]).integers(0, 2**31, size=episodes)]
+    return training_seeds([seed, _SEED_STREAM, 0], episodes)
 
 
 @dataclass

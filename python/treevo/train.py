@@ -19,7 +19,7 @@ from threadpoolctl import threadpool_limits
 
 from ._core import Tree
 from .config import Config, ConfigError, dump_config
-from .envs import TRAIN_SEED_LIMIT, env_spaces, generation_seeds
+from .envs import env_spaces, generation_seeds, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
@@ -427,8 +427,7 @@ class Trainer:
         dropping out. The candidate that stayed in longest, the better mean among those, the
         best sample on a tie: its weights, score and the seeds it played."""
         s, budget = self.state, self.config.budget
-        rng = np.random.default_rng([self.config.seed, _CONFIRM_STREAM, s.generation])
-        seeds = [int(x) for x in rng.integers(0, 2**31, size=budget.confirm_episodes)]
+        seeds = training_seeds([self.config.seed, _CONFIRM_STREAM, s.generation], budget.confirm_episodes)
         named = [(f"best {s.best:.1f}", s.best_weights)] if budget.confirm_best else []
         if self._plays_centre():
             named.append(("the optimiser's mean", self._centre_weights()[0]))
@@ -506,8 +505,7 @@ class Trainer:
         if not (c.tree.init and c.optimizer.normalize_observations):
             return None
         tree = _initial_tree(c, *self._shape[:2])
-        rng = np.random.default_rng([c.seed, _INIT_STREAM, restart + 1])
-        seeds = [int(x) for x in rng.integers(0, TRAIN_SEED_LIMIT, size=c.optimizer.popsize * c.env.episodes)]
+        seeds = training_seeds([c.seed, _INIT_STREAM, restart + 1], c.optimizer.popsize * c.env.episodes)
         self.evaluator.set_tree(tree)
         return self.evaluator.evaluate(tree.get_weights()[None, :], seeds)
 
