@@ -191,6 +191,17 @@ One int8 per flat weight (get_weights' order): 0 where it multiplies an input
 constant leaf's output.
 )doc");
   cls.def(
+      "axis_features",
+      [](const Tree& t) {
+        const auto features = t.axis_features();
+        return py::array_t<std::int64_t>(static_cast<py::ssize_t>(features.size()),
+                                         std::vector<std::int64_t>(features.begin(), features.end()).data());
+      },
+      R"doc(
+One int per flat weight (get_weights' order): the feature an axis split tests
+where the weight is that split's threshold, -1 for every other weight.
+)doc");
+  cls.def(
       "input_terms",
       [](const Tree& t) {
         const auto roles = t.weight_roles();

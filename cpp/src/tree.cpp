@@ -375,6 +375,18 @@ std::vector<Tree::WeightRole> Tree::weight_roles() const {
   return roles;
 }
 
+std::vector<int> Tree::axis_features() const {
+  std::vector<int> features;
+  features.reserve(static_cast<std::size_t>(num_weights()));
+  preorder(static_cast<const Node*>(root_.get()), [&](const Node* node) {
+    const Function& fn = node->fn;
+    if (!fn.learnable()) return;
+    const int feature = fn.kind() == FunctionKind::axis ? fn.feature() : -1;
+    features.insert(features.end(), static_cast<std::size_t>(fn.num_weights()), feature);
+  });
+  return features;
+}
+
 int Tree::pick_random_leaf(Rng& rng) const {
   return descend(*root_, [&](const Node&) { return rng.uniform01() >= 0.5; });
 }

@@ -115,6 +115,11 @@ class Tree:
         """
         add_node at the leaf with this pre-order index; `seed` draws a new root split.
         """
+    def axis_features(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        One int per flat weight (get_weights' order): the feature an axis split tests
+        where the weight is that split's threshold, -1 for every other weight.
+        """
     def copy(self) -> Tree:
         """
         A deep copy.

@@ -213,6 +213,20 @@ def _distill(args: argparse.Namespace) -> int:
     return 0
 
 
+def _refine(args: argparse.Namespace) -> int:
+    from .policy import Policy
+    from .refine import refine
+
+    source = Path(args.policy)
+    out = _free_out(args, source.with_name(source.stem + "-refined.json"))
+    result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
+                    candidates=args.candidates, seed=args.seed, workers=args.workers, note=_progress(args),
+                    on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
+    result.policy.save(out)
+    print(f"{out}: {result.text()}")
+    return 0
+
+
 def _config(args: argparse.Namespace) -> int:
     print(dump_config(load_config(args.config, args.set)), end="")
     return 0
@@ -291,6 +305,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
     _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
     p.set_defaults(func=_distill)
+
+    p = sub.add_parser("refine", help="improve an axis tree's thresholds and leaf actions by a paired local search")
+    p.add_argument("policy", help="a policy with axis splits or constant leaves (e.g. from treevo distill)")
+    p.add_argument("--env", help="environment id (default: the policy's)")
+    p.add_argument("--rounds", type=int, default=20, help="rounds of screen, verify, check")
+    p.add_argument("--screen", type=int, default=10,
+                   help="episodes every move is played on first, each round; the better half then plays twice as "
+                        "many, down to --candidates")
+    p.add_argument("--verify", type=int, default=100,
+                   help="fresh episodes the best moves are played on, then as many for their combination")
+    p.add_argument("--candidates", type=int, default=16, help="best screened moves that are verified")
+    p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
+    _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
+                           "changes it")
+    p.set_defaults(func=_refine)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config")

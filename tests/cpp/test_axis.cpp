@@ -178,5 +178,11 @@ TEST(AxisRoles, TheThresholdIsABias) {
                                                                 Tree::WeightRole::constant}));
 }
 
+TEST(AxisFeatures, NameTheFeatureOfEachThresholdAndNothingElse) {
+  const Tree tree = Tree::from_spec(testing::split_spec(
+      {1, 2, 3, 0.5}, axis_split(3, 1, 0.25, constant_leaf(3, {1}), constant_leaf(3, {2})), constant_leaf(3, {3})));
+  EXPECT_EQ(tree.axis_features(), (std::vector<int>{-1, -1, -1, -1, 1, -1, -1, -1}));
+}
+
 }  // namespace
 }  // namespace treevo

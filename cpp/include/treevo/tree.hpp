@@ -97,6 +97,10 @@ class Tree {
   // output. A sparse policy drops the first two (treevo simplify).
   enum class WeightRole : std::int8_t { input_term = 0, bias = 1, constant = 2 };
   std::vector<WeightRole> weight_roles() const;
+  // For each flat weight, the feature it is the threshold of when it belongs
+  // to an axis split, else -1 (treevo refine moves a threshold in units of its
+  // feature's spread).
+  std::vector<int> axis_features() const;
 
   // Algorithm 3: walk from the root choosing a side at random (left when the
   // draw is >= 0.5) to a leaf; returns its pre-order index.
