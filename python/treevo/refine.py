@@ -104,7 +104,7 @@ def _paired_gains(evaluator: Evaluator, current: np.ndarray, rows: list[np.ndarr
     played = evaluator.evaluate(np.vstack([current, *rows]), seeds)
     diffs = played.raw_returns[1:] - played.raw_returns[0]
     se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else np.full(len(rows), np.inf)
-    return diffs.mean(axis=1), se, played.raw_returns[0], int(played.lengths.sum())
+    return diffs.mean(axis=1), se, played.raw_returns[0], played.steps
 
 
 def _screen(evaluator: Evaluator, current: np.ndarray, options: list[Move], episodes: int, keep: int,
@@ -149,12 +149,10 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
     result = Refined(Policy.from_dict(policy.to_dict()), 0.0)
     try:
         evaluator.set_tree(tree)
+        start = evaluator.evaluate(current[None, :], refine_seeds(seed, 0, 0, screen))
+        _, stds = observation_moments(start.observation_sums())
+        result.start, result.env_steps = float(start.raw_returns.mean()), start.steps
         for r in range(rounds):
-            if r == 0:
-                first = evaluator.evaluate(current[None, :], refine_seeds(seed, 0, 0, screen))
-                _, stds = observation_moments(first.observation_sums())
-                result.start = float(first.raw_returns.mean())
-                result.env_steps += int(first.lengths.sum())
             options = moves(policy, current, stds)
             top, base, steps, stage = _screen(evaluator, current, options, screen, candidates,
                                               lambda stage, n: refine_seeds(seed, r, stage, n))
