@@ -78,22 +78,22 @@ def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray) -> list[Move]:
     tree, space = policy.tree, policy.action_space
     found: list[Move] = []
     features = tree.axis_features()
-    for i in np.flatnonzero(features >= 0):
+    for k, i in enumerate(np.flatnonzero(features >= 0)):  # one threshold per axis split, in pre-order
         f = int(features[i])
         for step in THRESHOLD_STEPS:
             w = weights.copy()
             w[i] += step * stds[f]
-            found.append(Move(int(i), w, f"x{f} threshold {weights[i]:.4g} -> {w[i]:.4g}"))
+            found.append(Move(int(i), w, f"axis split {k + 1} (x{f}): threshold {weights[i]:.4g} -> {w[i]:.4g}"))
     if space.type == "discrete":
         n = tree.outputs
         constant = np.flatnonzero(tree.weight_roles() == 2)
-        for first in constant[::n]:  # a constant leaf's outputs are consecutive, `outputs` of them
+        for k, first in enumerate(constant[::n]):  # a constant leaf's outputs are consecutive, `outputs` of them
             current = int(space.decode(weights[first:first + n])) - space.start
             for action in range(n):
                 if action != current:
                     w = weights.copy()
                     w[first:first + n] = np.eye(n)[action]
-                    found.append(Move(int(first), w, f"leaf action {current} -> {action}"))
+                    found.append(Move(int(first), w, f"constant leaf {k + 1}: action {current} -> {action}"))
     return found
 
 
@@ -108,13 +108,15 @@ def _paired_gains(evaluator: Evaluator, current: np.ndarray, rows: list[np.ndarr
 
 
 def _screen(evaluator: Evaluator, current: np.ndarray, options: list[Move], episodes: int, keep: int,
-            seeds: Callable[[int, int], list[int]]) -> tuple[np.ndarray, np.ndarray, int, int]:
+            seeds: Callable[[int, int], list[int]], note: Callable[[str], None] = lambda _: None
+            ) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Successive halving: every move on `episodes` fresh seeds, then the better half on twice as
     many fresh ones, and so on until at most `keep` are left; a move's rank is its mean paired gain
     over all the seeds it played. The `keep` best (best first), the current tree's returns on the
     first stage, the env steps played and the last stage's number."""
     alive, total, stage, steps, first = np.arange(len(options)), np.zeros(len(options)), 0, 0, None
     while True:
+        note(f"screening {alive.size} moves on {episodes} fresh episodes")
         gains, _, base, played = _paired_gains(evaluator, current, [options[j].weights for j in alive],
                                                seeds(stage, episodes))
         total[alive] += gains * episodes
@@ -155,7 +157,8 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         for r in range(rounds):
             options = moves(policy, current, stds)
             top, base, steps, stage = _screen(evaluator, current, options, screen, candidates,
-                                              lambda stage, n: refine_seeds(seed, r, stage, n))
+                                              lambda stage, n: refine_seeds(seed, r, stage, n),
+                                              lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
             verified, se, _, steps = _paired_gains(evaluator, current, [options[j].weights for j in top],
                                                    refine_seeds(seed, r, stage + 1, verify))

@@ -117,3 +117,10 @@ def test_successive_halving_keeps_the_best_moves_and_doubles_the_seeds_each_stag
     assert stages == [(0, 3), (1, 6), (2, 12), (3, 24)] and last == 3
     assert evaluator.calls == [(41, 3), (21, 6), (11, 12), (6, 24)]  # the current tree and the moves left
     assert steps == 41 * 3 + 21 * 6 + 11 * 12 + 6 * 24 and base.tolist() == [0.0, 1.0, 2.0]
+
+
+def test_each_move_names_its_node():
+    policy = axis_policy(0, 0)
+    texts = [m.text for m in moves(policy, policy.tree.get_weights(), np.ones(4))]
+    assert texts[0] == "axis split 1 (x2): threshold 0 -> -0.3"
+    assert texts[-2:] == ["constant leaf 1: action 0 -> 1", "constant leaf 2: action 0 -> 1"]
