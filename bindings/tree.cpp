@@ -29,7 +29,9 @@ py::array_t<double> to_array(const Vector& v) {
   return out;
 }
 
-py::array_t<std::int64_t> to_int_array(const std::vector<std::int64_t>& v) {
+// Any integer vector as int64 (growth maps, activation counts, axis features).
+template <class Int>
+py::array_t<std::int64_t> to_int_array(const std::vector<Int>& v) {
   py::array_t<std::int64_t> out(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
@@ -193,9 +195,7 @@ constant leaf's output.
   cls.def(
       "axis_features",
       [](const Tree& t) {
-        const auto features = t.axis_features();
-        return py::array_t<std::int64_t>(static_cast<py::ssize_t>(features.size()),
-                                         std::vector<std::int64_t>(features.begin(), features.end()).data());
+        return to_int_array(t.axis_features());
       },
       R"doc(
 One int per flat weight (get_weights' order): the feature an axis split tests
@@ -216,10 +216,7 @@ input (weight_roles() == 0).
 )doc");
   cls.def(
       "activation_counts",
-      [](const Tree& t) {
-        const auto counts = t.activation_counts();
-        return to_int_array(std::vector<std::int64_t>(counts.begin(), counts.end()));
-      },
+      [](const Tree& t) { return to_int_array(t.activation_counts()); },
       "How often each node was activated, pre-order.");
   cls.def("reset_activation_counts", &Tree::reset_activation_counts);
 

@@ -185,6 +185,13 @@ def _progress(args: argparse.Namespace) -> Callable[[str], None]:
     return (lambda _: None) if args.quiet else (lambda line: print(line, file=sys.stderr))
 
 
+def _written(result, out: Path) -> int:
+    """Saves a simplify, distill or refine result's policy (atomically) and says what it is."""
+    result.policy.save(out)
+    print(f"{out}: {result.text()}")
+    return 0
+
+
 def _simplify(args: argparse.Namespace) -> int:
     from .policy import Policy
     from .simplify import simplify
@@ -195,9 +202,7 @@ def _simplify(args: argparse.Namespace) -> int:
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
                       refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
                       order=args.order, workers=args.workers, note=_progress(args))
-    result.policy.save(out)
-    print(f"{out}: {result.text()}")
-    return 0
+    return _written(result, out)
 
 
 def _distill(args: argparse.Namespace) -> int:
@@ -208,9 +213,7 @@ def _distill(args: argparse.Namespace) -> int:
     out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
     result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
                      seed=args.seed, note=_progress(args))
-    result.policy.save(out)
-    print(f"{out}: {result.text()}")
-    return 0
+    return _written(result, out)
 
 
 def _refine(args: argparse.Namespace) -> int:
@@ -222,9 +225,7 @@ def _refine(args: argparse.Namespace) -> int:
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
-    result.policy.save(out)
-    print(f"{out}: {result.text()}")
-    return 0
+    return _written(result, out)
 
 
 def _config(args: argparse.Namespace) -> int:

@@ -103,7 +103,7 @@ def _paired_gains(evaluator: Evaluator, current: np.ndarray, rows: list[np.ndarr
     the current tree's returns; the env steps played."""
     played = evaluator.evaluate(np.vstack([current, *rows]), seeds)
     diffs = played.raw_returns[1:] - played.raw_returns[0]
-    se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else np.full(len(rows), np.inf)
+    se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds))  # every stage plays at least 2 seeds
     return diffs.mean(axis=1), se, played.raw_returns[0], played.steps
 
 
