@@ -222,8 +222,11 @@ def _refine(args: argparse.Namespace) -> int:
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-refined.json"))
+    teacher = None if args.teacher is None else Policy.load(args.teacher)
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
-                    candidates=args.candidates, seed=args.seed, workers=args.workers, note=_progress(args),
+                    candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
+                    teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
+                    split_features=args.split_features, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
 
@@ -317,6 +320,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", type=int, default=100,
                    help="fresh episodes the best moves are played on, then as many for their combination")
     p.add_argument("--candidates", type=int, default=16, help="best screened moves that are verified")
+    p.add_argument("--teacher", help="a policy (e.g. the one the tree was distilled from) whose actions propose "
+                                     "splits of constant leaves as further moves")
+    p.add_argument("--teacher-episodes", type=int, default=100,
+                   help="episodes the tree plays each round for the teacher to label (with --teacher)")
+    p.add_argument("--split-focus", type=float, default=0.25,
+                   help="the share of those episodes, the worst by return, whose states propose splits")
+    p.add_argument("--split-features", type=int, default=2,
+                   help="best features per leaf whose splits are moves (with --teacher)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")

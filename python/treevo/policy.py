@@ -40,6 +40,13 @@ class Policy(_core.Policy):
     The tree is shared: changing its weights changes the policy.
     """
 
+    def __new__(cls, tree: _core.Tree, action_space: Any, env_id: str | None = None) -> Policy:
+        # Validated before this object exists: had __init__ raised, the traceback's frame would
+        # keep a half-built policy (shown by debuggers and pytest) whose accessors crash the
+        # interpreter, since pybind11 does not check that its C++ object was ever made.
+        _core.Policy(tree, action_space_from_gym(action_space), env_id)
+        return super().__new__(cls)
+
     def __init__(self, tree: _core.Tree, action_space: Any, env_id: str | None = None) -> None:
         super().__init__(tree, action_space_from_gym(action_space), env_id)
 

@@ -15,8 +15,20 @@ node, so the paired difference is mostly zero and its noise is small. Each round
 3. plays their combination against the current tree on another ``verify`` fresh seeds and
    takes it if it gains there, else the best single move (which passed step 2).
 
-The shape, the features and the weight count never change. Every seed is drawn below 2^31
-(the training range, never a held-out seed).
+Without a teacher the shape, the features and the weight count never change. With one
+(``teacher``, the policy a tree was distilled from), a move may also split a constant leaf: the
+tree plays ``teacher_episodes`` fresh episodes, the teacher labels every state of the worst
+``split_focus`` share of them (where the tree goes wrong its actions matter; elsewhere many
+disagreements cost nothing, as a landed lander's idle engines), and for each leaf
+and feature the threshold that makes the most of the leaf's states agree with the teacher
+(one side keeps the leaf's action, the other takes one the teacher prefers there) is a candidate.
+The ``split_features`` best features per leaf become split moves. They are played like the other
+moves: leaf by leaf, all of one rank's candidates in one tree in which both children of every
+candidate split copy the leaf (the same policy, so the same returns as the current tree), and a
+move gives one child the new action. Where episodes go wrong the teacher disagrees, so this adds
+structure exactly where the search of thresholds and actions cannot help.
+
+Every seed is drawn below 2^31 (the training range, never a held-out seed).
 """
 
 from __future__ import annotations
@@ -26,7 +38,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .envs import training_seeds
+from ._core import Tree
+from .envs import episode_limit, make_env, run_episode, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy
 from .runner import EpisodeSettings
@@ -35,6 +48,9 @@ from .search_space import observation_moments
 # default_rng([seed, 7, round + 1, stage + 1]) for each stage of a round:
 # apart from training's ([seed, g], [seed, 2, n]), simplify's (3) and distill's (6) streams.
 _SEED_STREAM = 7
+# default_rng([seed, 8, round + 1]): the episodes whose states a teacher labels for split moves.
+_TEACHER_STREAM = 8
+_MIN_SPLIT_GAIN = 2  # states a split must bring into agreement with the teacher
 THRESHOLD_STEPS = (-0.3, -0.1, 0.1, 0.3)  # in units of the tested feature's std
 _SIGNIFICANCE = 1.5  # standard errors a verified gain must exceed
 
@@ -44,11 +60,23 @@ def refine_seeds(seed: int, round_: int, stage: int, episodes: int) -> list[int]
     return training_seeds([seed, _SEED_STREAM, round_ + 1, stage + 1], episodes)
 
 
+@dataclass(frozen=True)
+class Split:
+    leaf: int  # the constant leaf's pre-order node index in the current tree
+    feature: int
+    threshold: float
+    above: bool  # True: the new action where x[feature] >= threshold; False: where it is below
+    action: int  # the new action, 0-based
+    gain: int  # states it brings into agreement with the teacher
+
+
 @dataclass
 class Move:
-    node: int  # the first flat weight of the node it changes
-    weights: np.ndarray  # the whole tree's weights after the move
+    node: int  # the first flat weight of the node it changes (in the current tree)
+    weights: np.ndarray  # the whole tree's weights after the move, in the tree of `shape`
     text: str
+    shape: int = 0  # 0: the current tree; k > 0: the tree with every rank-k candidate split grown
+    split: Split | None = None
 
 
 @dataclass
@@ -97,17 +125,166 @@ def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray) -> list[Move]:
     return found
 
 
-def _paired_gains(evaluator: Evaluator, current: np.ndarray, rows: list[np.ndarray], seeds: list[int]
+def _preorder(spec: dict) -> list[tuple[dict, int]]:
+    """Every node of a tree's dict in pre-order (get_weights' order), with its first flat weight."""
+    found: list[tuple[dict, int]] = []
+    offset = 0
+
+    def walk(d: dict) -> None:
+        nonlocal offset
+        found.append((d, offset))
+        offset += len(d["weights"])
+        if "left" in d:
+            walk(d["left"])
+            walk(d["right"])
+
+    walk(spec)
+    return found
+
+
+def grown(tree: Tree, splits: dict[int, Split]) -> tuple[Tree, dict[int, int]]:
+    """`tree` with each leaf in `splits` replaced by its axis split, both children copies of the
+    leaf (so it acts as `tree` does), and the first flat weight of the child that would take the
+    split's action, per leaf."""
+    node = 0
+
+    def walk(d: dict) -> dict:
+        nonlocal node
+        i, node = node, node + 1
+        if "left" in d:
+            return {**d, "left": walk(d["left"]), "right": walk(d["right"])}
+        s = splits.get(i)
+        if s is None:
+            return d
+        return {"function": "axis", "inputs": d["inputs"], "outputs": 1, "feature": s.feature,
+                "weights": [s.threshold], "left": dict(d), "right": dict(d), "tag": i}
+
+    spec = walk(tree.to_dict())
+    moved: dict[int, int] = {}
+    for d, first in _preorder(spec):
+        if "tag" in d:  # the left child (x[f] >= t) follows the threshold, the right one the left
+            leaf = d.pop("tag")
+            moved[leaf] = first + 1 + (0 if splits[leaf].above else len(d["left"]["weights"]))
+    return Tree.from_dict(spec), moved
+
+
+def best_split(x: np.ndarray, labels: np.ndarray, action: int, outputs: int) -> tuple[int, float, bool, int]:
+    """For one leaf's states' values `x` of one feature and the teacher's `labels` there: the split
+    ``x >= t`` (or ``x < t``) whose side takes another action that brings the most states into
+    agreement with the teacher, as (gain, t, above, new action); t halfway between two values."""
+    order = np.argsort(x, kind="stable")
+    x, labels = x[order], labels[order]
+    cut = np.flatnonzero(x[1:] > x[:-1]) + 1  # states [0, i) below, [i, n) above
+    best = (0, 0.0, True, action)
+    if cut.size == 0:
+        return best
+    for b in range(outputs):
+        if b == action:
+            continue
+        running = np.cumsum((labels == b).astype(np.int64) - (labels == action))
+        below = running[cut - 1]  # what b below the cut gains
+        for gains, is_above in ((running[-1] - below, True), (below, False)):
+            k = int(np.argmax(gains))
+            if gains[k] > best[0]:
+                i = cut[k]
+                best = (int(gains[k]), float((x[i - 1] + x[i]) / 2), is_above, b)
+    return best
+
+
+def candidate_splits(tree: Tree, states: np.ndarray, labels: np.ndarray, leaf_actions: dict[int, int],
+                     per_leaf: int) -> list[dict[int, Split]]:
+    """Per rank k < per_leaf, each constant leaf's k-th best split (by gain, one per feature) on
+    the states that reach it, those that bring at least _MIN_SPLIT_GAIN states into agreement."""
+    reached = np.array([tree.leaf_index(x) for x in states], dtype=np.int64)
+    ranks: list[dict[int, Split]] = [{} for _ in range(per_leaf)]
+    for leaf, action in leaf_actions.items():
+        here = reached == leaf
+        if here.sum() < 2:
+            continue
+        found = []
+        for f in range(tree.inputs):
+            gain, t, above, b = best_split(states[here, f], labels[here], action, tree.outputs)
+            if gain >= _MIN_SPLIT_GAIN:
+                found.append(Split(leaf, f, t, above, b, gain))
+        found.sort(key=lambda s: -s.gain)
+        for k, split in enumerate(found[:per_leaf]):
+            ranks[k][leaf] = split
+    return [r for r in ranks if r]
+
+
+def _constant_leaves(policy: Policy) -> list[tuple[int, int, int]]:
+    """(pre-order node index, first flat weight, 0-based action) of each constant leaf, in pre-order."""
+    space = policy.action_space
+    return [(i, first, int(space.decode(np.asarray(d["weights"]))) - space.start)
+            for i, (d, first) in enumerate(_preorder(policy.tree.to_dict())) if d["function"] == "constant"]
+
+
+def split_moves(policy: Policy, ranks: list[dict[int, Split]]) -> tuple[list[Tree], list[Move]]:
+    """The trees with each rank's candidate splits grown (shapes 1, 2, ...) and a move per split."""
+    leaves = {i: (k + 1, first, action) for k, (i, first, action) in enumerate(_constant_leaves(policy))}
+    n = policy.tree.outputs
+    shapes: list[Tree] = []
+    found: list[Move] = []
+    for rank, splits in enumerate(ranks, start=1):
+        shape, moved = grown(policy.tree, splits)
+        shapes.append(shape)
+        base = shape.get_weights()
+        for leaf, s in splits.items():
+            number, first, action = leaves[leaf]
+            w = base.copy()
+            w[moved[leaf]:moved[leaf] + n] = np.eye(n)[s.action]
+            side = ">=" if s.above else "<"
+            found.append(Move(first, w, f"constant leaf {number}: where x{s.feature} {side} {s.threshold:.4g}, "
+                                        f"action {action} -> {s.action}", rank, s))
+    return shapes, found
+
+
+def applied(tree: Tree, chosen: list[Move]) -> Tree:
+    """A new tree: `tree` with every chosen move made (at most one per node)."""
+    current = tree.get_weights()
+    w = current.copy()
+    for move in chosen:
+        if move.split is None:
+            changed = move.weights != current
+            w[changed] = move.weights[changed]
+    out = tree.copy()
+    out.set_weights(w)
+    splits = {m.split.leaf: m.split for m in chosen if m.split is not None}
+    if splits:
+        out, moved = grown(out, splits)
+        w = out.get_weights()
+        for leaf, first in moved.items():
+            w[first:first + tree.outputs] = np.eye(tree.outputs)[splits[leaf].action]
+        out.set_weights(w)
+    out.reset_activation_counts()
+    return out
+
+
+def _paired_gains(evaluator: Evaluator, shapes: list[Tree], rows: list[tuple[int, np.ndarray]], seeds: list[int]
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """Mean and standard error of each row's return minus the current tree's, seed by seed;
-    the current tree's returns; the env steps played."""
-    played = evaluator.evaluate(np.vstack([current, *rows]), seeds)
-    diffs = played.raw_returns[1:] - played.raw_returns[0]
+    """Mean and standard error of each row's return (its weights in the tree ``shapes[k]``) minus
+    the current tree's (``shapes[0]`` as it is), seed by seed; the current tree's returns; the env
+    steps played. One evaluation per shape."""
+    returns = np.empty((len(rows), len(seeds)))
+    steps, base = 0, None
+    for k, shape in enumerate(shapes):
+        mine = [j for j, (s, _) in enumerate(rows) if s == k]
+        if k and not mine:
+            continue
+        evaluator.set_tree(shape)
+        played = evaluator.evaluate(np.vstack([shape.get_weights()] * (k == 0) + [rows[j][1] for j in mine]), seeds)
+        if k == 0:
+            base, played_rows = played.raw_returns[0], played.raw_returns[1:]
+        else:
+            played_rows = played.raw_returns
+        returns[mine] = played_rows
+        steps += played.steps
+    diffs = returns - base
     se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds))  # every stage plays at least 2 seeds
-    return diffs.mean(axis=1), se, played.raw_returns[0], played.steps
+    return diffs.mean(axis=1), se, base, steps
 
 
-def _screen(evaluator: Evaluator, current: np.ndarray, options: list[Move], episodes: int, keep: int,
+def _screen(evaluator: Evaluator, shapes: list[Tree], options: list[Move], episodes: int, keep: int,
             seeds: Callable[[int, int], list[int]], note: Callable[[str], None] = lambda _: None
             ) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Successive halving: every move on `episodes` fresh seeds, then the better half on twice as
@@ -117,8 +294,8 @@ def _screen(evaluator: Evaluator, current: np.ndarray, options: list[Move], epis
     alive, total, stage, steps, first = np.arange(len(options)), np.zeros(len(options)), 0, 0, None
     while True:
         note(f"screening {alive.size} moves on {episodes} fresh episodes")
-        gains, _, base, played = _paired_gains(evaluator, current, [options[j].weights for j in alive],
-                                               seeds(stage, episodes))
+        gains, _, base, played = _paired_gains(evaluator, shapes, [(options[j].shape, options[j].weights)
+                                                                   for j in alive], seeds(stage, episodes))
         total[alive] += gains * episodes
         steps += played
         first = base if first is None else first
@@ -129,38 +306,86 @@ def _screen(evaluator: Evaluator, current: np.ndarray, options: list[Move], epis
         stage, episodes = stage + 1, 2 * episodes
 
 
+def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float
+                    ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The states `policy` acts in over its worst `focus` share of the seeds' episodes (by
+    return; where it goes wrong, its actions matter), the teacher's 0-based action in each, and
+    the env steps played."""
+    limit = episode_limit(env, 10**9)
+    played: list[tuple[list[np.ndarray], float]] = []
+    steps = 0
+    for s in seeds:
+        states: list[np.ndarray] = []
+        episode = run_episode(env, policy, s, limit, trajectory=states)
+        played.append((states, episode.raw_return))
+        steps += episode.steps
+    worst = np.argsort([r for _, r in played], kind="stable")[:max(1, round(focus * len(played)))]
+    states = [x for k in sorted(worst) for x in played[k][0]]
+    act, start = teacher.actor(), teacher.action_space.start
+    return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
+            np.array([act(x) - start for x in states], dtype=np.int64), steps)
+
+
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
-           candidates: int = 16, seed: int = 0, workers: int = 0, note: Callable[[str], None] = lambda _: None,
+           candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
+           teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2,
+           note: Callable[[str], None] = lambda _: None,
            on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id or policy.env_id
     if not env_id:
         raise ValueError("the policy names no environment; pass --env")
     for name, value, least in (("--rounds", rounds, 1), ("--screen", screen, 2), ("--verify", verify, 2),
-                               ("--candidates", candidates, 1)):
+                               ("--candidates", candidates, 1), ("--teacher-episodes", teacher_episodes, 1),
+                               ("--split-features", split_features, 1)):
         if value < least:
             raise ValueError(f"{name}: expected at least {least}, got {value}")
-    tree = policy.tree
-    if not (tree.axis_features() >= 0).any() and not (
-            policy.action_space.type == "discrete" and (tree.weight_roles() == 2).any()):
+    if not 0.0 < split_focus <= 1.0:
+        raise ValueError(f"--split-focus: expected a share in (0, 1], got {split_focus}")
+    tree, space = policy.tree.copy(), policy.action_space
+    tree.reset_activation_counts()  # the teacher's episodes count where the tree acts; nothing saved should
+    constant = policy.action_space.type == "discrete" and (tree.weight_roles() == 2).any()
+    if not (tree.axis_features() >= 0).any() and not constant:
         raise ValueError("refine moves axis thresholds and discrete constant leaves; the tree has neither "
                          "(train with tree.split = \"axis\" and tree.leaf = \"constant\", or treevo distill)")
-    current = tree.get_weights()
+    if teacher is not None:
+        if teacher.action_space != space or teacher.observation_dim != policy.observation_dim:
+            raise ValueError(f"--teacher: expected a policy of the same observations ({policy.observation_dim}) and "
+                             f"actions ({space!r}), got {teacher.observation_dim} and {teacher.action_space!r}")
+        if not constant:
+            raise ValueError("--teacher: split moves split discrete constant leaves; the tree has none")
     # Observation sums ride along (observe=True) for the features' spread.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    result = Refined(Policy.from_dict(policy.to_dict()), 0.0)
+    env = make_env(env_id) if teacher is not None else None
+    result = Refined(Policy(tree.copy(), space, env_id), 0.0)
     try:
         evaluator.set_tree(tree)
-        start = evaluator.evaluate(current[None, :], refine_seeds(seed, 0, 0, screen))
+        start = evaluator.evaluate(tree.get_weights()[None, :], refine_seeds(seed, 0, 0, screen))
         _, stds = observation_moments(start.observation_sums())
         result.start, result.env_steps = float(start.raw_returns.mean()), start.steps
         for r in range(rounds):
-            options = moves(policy, current, stds)
-            top, base, steps, stage = _screen(evaluator, current, options, screen, candidates,
+            current = Policy(tree, space, env_id)
+            options, shapes = moves(current, tree.get_weights(), stds), [tree]
+            if teacher is not None:
+                states, labels, steps = _teacher_labels(env, current, teacher,
+                                                        training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes),
+                                                        split_focus)
+                result.env_steps += steps
+                leaf_actions = {i: a for i, _, a in _constant_leaves(current)}
+                grown_shapes, splitting = split_moves(current, candidate_splits(tree, states, labels, leaf_actions,
+                                                                                split_features))
+                shapes += grown_shapes
+                options += splitting
+            top, base, steps, stage = _screen(evaluator, shapes, options, screen, candidates,
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
-            verified, se, _, steps = _paired_gains(evaluator, current, [options[j].weights for j in top],
+            if teacher is not None:
+                note(f"round {r + 1}/{rounds}: {sum(options[j].split is not None for j in top)} of the {len(top)} "
+                     f"best screened moves split a leaf ({sum(m.split is not None for m in options)} of "
+                     f"{len(options)} moves)")
+            verified, se, _, steps = _paired_gains(evaluator, shapes, [(options[j].shape, options[j].weights)
+                                                                       for j in top],
                                                    refine_seeds(seed, r, stage + 1, verify))
             result.env_steps += steps
             passed: list[Move] = []
@@ -173,30 +398,27 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 note(f"round {r + 1}/{rounds}: {base.mean():.2f} on its screen; no move passed "
                      f"(best verified {verified.max():+.2f})")
                 continue
-            combined = current.copy()
-            for move in passed:
-                changed = move.weights != current
-                combined[changed] = move.weights[changed]
-            tries = [combined] if len(passed) == 1 else [combined, passed[0].weights]
+            tries = [applied(tree, passed)] + ([applied(tree, passed[:1])] if len(passed) > 1 else [])
             check = refine_seeds(seed, r, stage + 2, verify)
-            gain, _, check_base, steps = _paired_gains(evaluator, current, tries, check)
+            gain, _, check_base, steps = _paired_gains(evaluator, [tree, *tries],
+                                                       [(k + 1, t.get_weights()) for k, t in enumerate(tries)], check)
             result.env_steps += steps
             if gain[0] > 0:
-                taken, g, w = [m.text for m in passed], float(gain[0]), combined
+                taken, g, new = [m.text for m in passed], float(gain[0]), tries[0]
             elif len(passed) > 1 and gain[1] > 0:  # the combination lost: its moves interfere
-                taken, g, w = [passed[0].text], float(gain[1]), passed[0].weights
+                taken, g, new = [passed[0].text], float(gain[1]), tries[1]
             else:
-                taken, g, w = [], 0.0, None
+                taken, g, new = [], 0.0, None
             result.rounds.append(Round(taken, g, float(check_base.mean() + g) if taken else float("nan"), check))
             note(f"round {r + 1}/{rounds}: {len(taken)} of {len(passed)} verified moves taken, {g:+.2f} on the "
                  f"check seeds" + (f": {'; '.join(taken)}" if taken else ""))
-            if w is not None:
-                current = w.copy()
-                result.policy.tree.set_weights(current)
+            if new is not None:
+                tree = new
+                result.policy = Policy(tree.copy(), space, env_id)
                 result.policy.tree.reset_activation_counts()
                 on_round(result.policy)
     finally:
         evaluator.close()
-    result.policy.tree.set_weights(current)
-    result.policy.tree.reset_activation_counts()
+        if env is not None:
+            env.close()
     return result

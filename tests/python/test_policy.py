@@ -117,6 +117,28 @@ def test_mismatched_or_unsupported_spaces_are_rejected(space, message):
         treevo.Policy(treevo.Tree(8, 4, seed=0), space)
 
 
+def test_a_refused_policy_leaves_no_half_built_object_in_its_traceback():
+    # pybind11 does not check that a C++ object was made: a half-built policy that a traceback's
+    # frame keeps (debuggers, pytest and rich tracebacks show its repr) would crash the
+    # interpreter. So every policy the frames hold must be whole: in a child process, so that a
+    # crash fails this test and not the whole run.
+    script = """
+import treevo
+try:
+    treevo.Policy(treevo.Tree(8, 4, seed=0), treevo.ActionSpace.discrete(3))
+except ValueError as e:
+    tb, held = e.__traceback__, []
+    while tb is not None:
+        held += [v for v in tb.tb_frame.f_locals.values() if isinstance(v, treevo.Policy)]
+        tb = tb.tb_next
+    for policy in held:
+        repr(policy), policy.to_dict(), policy.act([0.0] * 8)
+    print("frames", len(held))
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert (done.returncode, done.stdout.strip()) == (0, "frames 0"), done.stderr[-2000:]
+
+
 def test_save_load_round_trip(tmp_path):
     policy = lander_policy()
     path = tmp_path / "policy.json"

@@ -7,7 +7,10 @@ import treevo
 from treevo.cli import main
 from treevo.envs import make_env, run_episode
 from treevo.policy import Policy
-from treevo.refine import THRESHOLD_STEPS, moves, refine, refine_seeds
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from treevo.refine import THRESHOLD_STEPS, Split, applied, best_split, grown, moves, refine, refine_seeds
 
 ENV = "treevo/CartPole-v1"  # native: a round's episodes take milliseconds
 
@@ -70,6 +73,8 @@ def test_a_tree_with_nothing_to_move_is_refused_by_name():
     ({"screen": 1}, "--screen: expected at least 2, got 1"),
     ({"verify": 1}, "--verify: expected at least 2, got 1"),
     ({"candidates": 0}, "--candidates: expected at least 1, got 0"),
+    ({"split_focus": 0.0}, r"--split-focus: expected a share in \(0, 1\], got 0.0"),
+    ({"teacher_episodes": 0}, "--teacher-episodes: expected at least 1, got 0"),
 ])
 def test_bad_arguments_are_named(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -97,6 +102,9 @@ class _FakeEvaluator:
     def __init__(self):
         self.calls = []
 
+    def set_tree(self, tree):
+        pass
+
     def evaluate(self, rows, seeds):
         from treevo.runner import Episodes
         self.calls.append((len(rows), len(seeds)))
@@ -111,7 +119,12 @@ def test_successive_halving_keeps_the_best_moves_and_doubles_the_seeds_each_stag
     gains = np.random.default_rng(0).permutation(40).astype(float)
     options = [Move(i, np.array([g]), str(i)) for i, g in enumerate(gains)]
     evaluator, stages = _FakeEvaluator(), []
-    top, base, steps, last = _screen(evaluator, np.array([0.0]), options, 3, 5,
+
+    class Current:  # the one thing _screen asks of the current tree
+        def get_weights(self):
+            return np.array([0.0])
+
+    top, base, steps, last = _screen(evaluator, [Current()], options, 3, 5,
                                      lambda stage, n: stages.append((stage, n)) or list(range(100 * stage, 100 * stage + n)))
     assert [gains[j] for j in top] == [39, 38, 37, 36, 35]
     assert stages == [(0, 3), (1, 6), (2, 12), (3, 24)] and last == 3
@@ -124,3 +137,99 @@ def test_each_move_names_its_node():
     texts = [m.text for m in moves(policy, policy.tree.get_weights(), np.ones(4))]
     assert texts[0] == "axis split 1 (x2): threshold 0 -> -0.3"
     assert texts[-2:] == ["constant leaf 1: action 0 -> 1", "constant leaf 2: action 0 -> 1"]
+
+
+def test_best_split_finds_where_the_teacher_switches_action():
+    x = np.linspace(-1.0, 1.0, 41)
+    labels = np.where(x >= 0.3, 2, 0)  # the leaf says 0 everywhere; the teacher says 2 from 0.3 on
+    gain, threshold, above, action = best_split(x, labels, 0, 3)
+    assert (gain, above, action) == (int((x >= 0.3).sum()), True, 2)
+    assert x[x < 0.3].max() < threshold < 0.3
+    gain, threshold, above, action = best_split(-x, labels, 0, 3)  # the same, mirrored: below the cut
+    assert (gain, above, action) == (int((x >= 0.3).sum()), False, 2) and -0.3 < threshold
+    assert best_split(x, np.zeros(41, dtype=np.int64), 0, 3)[0] == 0  # the teacher agrees: nothing to gain
+
+
+@settings(max_examples=30, deadline=None)
+@given(leaf=st.sampled_from([1, 2]), feature=st.integers(0, 3), threshold=st.floats(-0.2, 0.2),
+       above=st.booleans(), action=st.integers(0, 1), seed=st.integers(0, 2**31 - 1))
+def test_a_grown_split_acts_as_the_leaf_until_its_child_takes_the_action_on_its_side_only(
+        leaf, feature, threshold, above, action, seed):
+    tree = axis_policy(1, 0).tree
+    states = np.random.default_rng(seed).normal(0.0, 0.2, size=(64, 4))
+    split = Split(leaf, feature, threshold, above, action, 1)
+    shape, moved = grown(tree, {leaf: split})
+    assert shape.num_leaves == 3
+    same = [tree.activate(x).tolist() for x in states]
+    assert [shape.activate(x).tolist() for x in states] == same  # both children copy the leaf: bit for bit
+    w = shape.get_weights()
+    w[moved[leaf]:moved[leaf] + 2] = np.eye(2)[action]
+    shape.set_weights(w)
+    assert applied(tree, [_split_move(tree, split)]).get_weights().tolist() == w.tolist()
+    for x, before in zip(states, same):
+        inside = tree.leaf_index(x) == leaf and (x[feature] >= threshold) == above
+        assert shape.activate(x).tolist() == (np.eye(2)[action].tolist() if inside else before)
+
+
+def _split_move(tree, split):
+    from treevo.refine import split_moves
+    (move,) = split_moves(Policy(tree, make_env(ENV).action_space, ENV), [{split.leaf: split}])[1]
+    return move
+
+
+def test_a_teacher_splits_a_leaf_where_it_acts_otherwise_and_the_gain_replays():
+    teacher = axis_policy(1, 0)  # balances: pushes towards the side the pole falls to
+    leaf = {"function": "constant", "inputs": 4, "outputs": 2, "weights": [1.0, 0.0]}
+    student = Policy(treevo.Tree.from_dict(leaf), make_env(ENV).action_space, ENV)  # one leaf: always left
+    runs = [refine(student, None, rounds=1, screen=8, verify=12, candidates=4, workers=1, teacher=teacher,
+                   teacher_episodes=5, split_focus=1.0) for _ in range(2)]
+    (round_,) = runs[0].rounds
+    assert round_.moves and round_.moves[0].startswith("constant leaf 1: where x2 >= ")
+    refined = runs[0].policy
+    assert refined.tree.num_leaves == 2 and refined.tree.axis_features().tolist() == [2, -1, -1, -1, -1]
+    assert abs(refined.tree.get_weights()[0]) < 0.01  # the teacher's threshold, 0, up to its states' spacing
+    assert refined.tree.activation_counts().sum() == 0  # the teacher's episodes leave no counts behind
+    assert runs[0].env_steps == runs[1].env_steps
+    assert refined.tree.to_dict() == runs[1].policy.tree.to_dict()
+    assert mean_return(refined, round_.check) - mean_return(student, round_.check) == pytest.approx(round_.gain)
+    assert student.tree.num_leaves == 1  # the given policy is not changed
+
+
+def test_a_teacher_of_other_actions_or_without_leaves_to_split_is_refused_by_name():
+    other = Policy(treevo.Tree(5, 2, leaf="constant", seed=0), make_env(ENV).action_space, ENV)  # 5 inputs
+    with pytest.raises(ValueError, match="--teacher: expected a policy of the same observations"):
+        refine(axis_policy(0, 0), None, teacher=other)
+    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
+                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
+                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
+    box = Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
+    with pytest.raises(ValueError, match="split moves split discrete constant leaves; the tree has none"):
+        refine(box, None, teacher=box)
+
+
+def test_cli_refines_with_a_teacher(tmp_path, capsys):
+    source, teacher = tmp_path / "leaf.json", tmp_path / "teacher.json"
+    Policy(treevo.Tree.from_dict({"function": "constant", "inputs": 4, "outputs": 2, "weights": [1.0, 0.0]}),
+           make_env(ENV).action_space, ENV).save(source)
+    axis_policy(1, 0).save(teacher)
+    assert main(["refine", str(source), "--teacher", str(teacher), "--teacher-episodes", "5", "--split-focus", "1", "--rounds", "1",
+                 "--screen", "8", "--verify", "12", "--candidates", "4", "--workers", "1", "--quiet"]) == 0
+    assert Policy.load(tmp_path / "leaf-refined.json").tree.num_leaves == 2
+    assert main(["refine", str(source), "--teacher", str(tmp_path / "missing.json"), "--overwrite"]) == 2
+
+
+@pytest.mark.parametrize("focus", [1.0, 0.5, 0.2])
+def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus):
+    from treevo.refine import _teacher_labels
+    student, teacher = axis_policy(0, 1), axis_policy(1, 0)  # the student pushes the wrong way: short episodes
+    seeds = list(range(10))
+    env = make_env(ENV)
+    played = []
+    for s in seeds:
+        states = []
+        played.append((run_episode(env, student, s, 500, trajectory=states).raw_return, states))
+    worst = sorted(played, key=lambda p: p[0])[:round(focus * len(seeds))]
+    states, labels, steps = _teacher_labels(env, student, teacher, seeds, focus)
+    assert steps == sum(len(s) for _, s in played)
+    assert sorted(map(tuple, states)) == sorted(tuple(x) for _, s in worst for x in s)
+    assert labels.tolist() == [teacher.act(x) for x in states]
