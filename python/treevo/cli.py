@@ -186,7 +186,7 @@ def _progress(args: argparse.Namespace) -> Callable[[str], None]:
 
 
 def _written(result, out: Path) -> int:
-    """Saves a simplify, distill or refine result's policy (atomically) and says what it is."""
+    """Saves a simplify, distill, refine or prune result's policy (atomically) and says what it is."""
     result.policy.save(out)
     print(f"{out}: {result.text()}")
     return 0
@@ -229,6 +229,15 @@ def _refine(args: argparse.Namespace) -> int:
                     split_features=args.split_features, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
+
+
+def _prune(args: argparse.Namespace) -> int:
+    from .policy import Policy
+    from .prune import prune
+
+    source = Path(args.policy)
+    out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
+    return _written(prune(Policy.load(source), args.env, args.episodes, seed=args.seed), out)
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -332,6 +341,14 @@ def build_parser() -> argparse.ArgumentParser:
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")
     p.set_defaults(func=_refine)
+
+    p = sub.add_parser("prune", help="remove the branches of a tree that its own episodes never reach")
+    p.add_argument("policy", help="a policy file")
+    p.add_argument("--env", help="environment id (default: the policy's)")
+    p.add_argument("--episodes", type=int, default=300,
+                   help="episodes whose states decide what is reached (on them the pruned tree acts the same)")
+    _policy_writer_args(p, "the pruned policy (default POLICY-pruned.json)")
+    p.set_defaults(func=_prune)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config")

@@ -1,0 +1,97 @@
+"""treevo prune: a tree without the branches its own episodes never reach."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import treevo
+from treevo.cli import main
+from treevo.envs import make_env, run_episode
+from treevo.policy import Policy
+from treevo.prune import prune, prune_seeds
+
+ENV = "treevo/CartPole-v1"  # native: episodes take microseconds
+
+
+def leaf(weights):
+    return {"function": "constant", "inputs": 4, "outputs": 2, "weights": list(map(float, weights))}
+
+
+def axis(feature, threshold, left, right):
+    return {"function": "axis", "inputs": 4, "outputs": 1, "feature": feature, "weights": [float(threshold)],
+            "left": left, "right": right}
+
+
+def random_tree(rng, depth):
+    """Axis splits on the cart-pole's features at thresholds within and beyond its states' range."""
+    if depth == 0 or rng.random() < 0.25:
+        return leaf(rng.normal(size=2))
+    return axis(int(rng.integers(4)), rng.choice([-1, 1]) * rng.choice([0.01, 0.05, 0.3, 5.0]),
+                random_tree(rng, depth - 1), random_tree(rng, depth - 1))
+
+
+def policy_of(spec):
+    return Policy(treevo.Tree.from_dict(spec), make_env(ENV).action_space, ENV)
+
+
+def returns_and_counts(policy, seeds):
+    env, tree = make_env(ENV), policy.tree.copy()
+    tree.reset_activation_counts()
+    played = Policy(tree, policy.action_space, ENV)
+    returns = [run_episode(env, played, s, 500).raw_return for s in seeds]
+    return returns, tree.to_dict()
+
+
+def splits(d):
+    return [] if "left" not in d else [d, *splits(d["left"]), *splits(d["right"])]
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), depth=st.integers(1, 5), episodes=st.integers(1, 6))
+def test_the_pruned_tree_plays_its_episodes_alike_and_keeps_only_reached_splits_of_unlike_leaves(seed, depth,
+                                                                                                    episodes):
+    policy = policy_of(random_tree(np.random.default_rng(seed), depth))
+    result = prune(policy, None, episodes, seed=seed)
+    seeds = prune_seeds(seed, episodes)
+    before, _ = returns_and_counts(policy, seeds)
+    after, counted = returns_and_counts(result.policy, seeds)
+    assert after == before and result.score == pytest.approx(np.mean(before))
+    assert result.policy.tree.num_nodes <= policy.tree.num_nodes
+    space = policy.action_space
+    for split in splits(counted):
+        assert split["left"]["activations"] > 0 and split["right"]["activations"] > 0
+        children = split["left"], split["right"]
+        if all("left" not in c for c in children):
+            assert space.decode(np.asarray(children[0]["weights"])) != space.decode(np.asarray(children[1]["weights"]))
+    assert result.policy.tree.activation_counts().sum() == 0
+
+
+def test_a_branch_no_state_reaches_goes_and_alike_leaves_become_one():
+    never = axis(2, 100.0, leaf([0.0, 1.0]), leaf([1.0, 0.0]))  # the pole's angle is never >= 100: always right child
+    alike = axis(3, 0.0, leaf([0.2, 0.9]), leaf([0.0, 1.0]))  # both push right, with other constants
+    spec = axis(2, 0.0, never, alike)
+    result = prune(policy_of(spec), None, 20)
+    assert result.policy.tree.to_dict()["weights"] == [0.0]  # the root split stays: both sides are reached
+    assert (result.nodes_before, result.leaves_before) == (7, 4)
+    assert result.policy.tree.num_nodes == 3
+    pruned = result.policy.tree.to_dict()
+    assert pruned["left"]["weights"] == [1.0, 0.0] and pruned["right"]["weights"] == [0.2, 0.9]
+    observations = np.random.default_rng(0).normal(0.0, 0.3, size=(200, 4))
+    original = policy_of(spec)
+    assert [result.policy.act(x) for x in observations] == [original.act(x) for x in observations]
+
+
+def test_cli_writes_the_pruned_tree_refuses_to_overwrite_and_names_bad_arguments(tmp_path, capsys):
+    source = tmp_path / "tree.json"
+    policy_of(axis(2, 0.0, axis(2, 100.0, leaf([1, 0]), leaf([0, 1])), leaf([1, 0]))).save(source)
+    args = ["prune", str(source), "--episodes", "5"]
+    assert main(args) == 0
+    out = tmp_path / "tree-pruned.json"
+    assert f"{out}: 5 -> 3 nodes (3 -> 2 leaves)" in capsys.readouterr().out
+    assert Policy.load(out).tree.num_leaves == 2
+    assert main(args) == 2
+    assert "exists; pass --overwrite" in capsys.readouterr().err
+    assert main(["prune", str(source), "--episodes", "0", "--out", str(tmp_path / "x.json")]) == 2
+    assert "--episodes: expected at least 1, got 0" in capsys.readouterr().err
+    assert not (tmp_path / "x.json").exists()
