@@ -237,7 +237,8 @@ def _prune(args: argparse.Namespace) -> int:
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
-    return _written(prune(Policy.load(source), args.env, args.episodes, seed=args.seed), out)
+    return _written(prune(Policy.load(source), args.env, args.episodes, seed=args.seed, tolerance=args.tolerance,
+                          workers=args.workers, note=_progress(args)), out)
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -347,6 +348,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env", help="environment id (default: the policy's)")
     p.add_argument("--episodes", type=int, default=300,
                    help="episodes whose states decide what is reached (on them the pruned tree acts the same)")
+    p.add_argument("--tolerance", type=float, default=0.0,
+                   help="collapse axis splits too, the cheapest first, while the score on those episodes stays "
+                        "within this of the given tree's")
+    p.add_argument("--workers", type=int, default=0, help="processes for --tolerance (0: one per core)")
     _policy_writer_args(p, "the pruned policy (default POLICY-pruned.json)")
     p.set_defaults(func=_prune)
 

@@ -3,7 +3,13 @@
 The tree plays ``episodes`` training-range episodes (seeds below 2^31, never held-out), counting
 where it acts; a split one of whose children no state reached is replaced by its other child,
 down the whole tree, and a split whose two leaves act alike by one leaf (which changes nothing
-anywhere: a local search's action moves leave such pairs). On those episodes the pruned tree acts exactly as the given one, so it
+anywhere: a local search's action moves leave such pairs).
+
+With a ``tolerance`` it goes on, as ``treevo simplify`` does with terms: each round plays the
+tree with each axis split collapsed in turn (every state sent to the child more of them
+reached), then collapses the cheapest 1, 2, 4, ... at once, as many as keep the score on the
+episodes at or above the given tree's less the tolerance, and prunes again; it stops when even
+the cheapest single collapse would fall below. On those episodes the pruned tree acts exactly as the given one, so it
 scores the same there (replayed and checked); elsewhere it may act otherwise, but only in states
 of a kind the given tree was never seen to meet. It is the inverse of a growth: a growth adds a
 split that changes nothing, pruning removes one that changed nothing on these episodes. A
@@ -13,19 +19,21 @@ distilled tree keeps branches that only its teacher's states reached
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from ._core import ActionSpace, Tree
 from .envs import training_seeds
-from .evaluation import make_evaluator
+from .evaluation import Evaluator, make_evaluator
 from .policy import Policy
 from .runner import EpisodeSettings
 
 # default_rng([seed, 9, 1]): apart from training's ([seed, g], [seed, 2, n]) and the other
 # commands' streams (3, 6, 7, 8); [seed, 9, 0] would be generation 9's ([seed, 9]).
 _SEED_STREAM = (9, 1)
+_BEYOND = 1e300  # a threshold no observation reaches (finite: a policy's weights must be)
 
 
 def prune_seeds(seed: int, episodes: int) -> list[int]:
@@ -36,16 +44,18 @@ def prune_seeds(seed: int, episodes: int) -> list[int]:
 @dataclass
 class Pruned:
     policy: Policy
-    score: float  # mean raw return on the episodes, the same before and after
+    original: float  # the given policy's mean raw return on the episodes
+    score: float  # the pruned one's: the same unless a tolerance let splits collapse
     episodes: int
     nodes_before: int
     leaves_before: int
 
     def text(self) -> str:
         t = self.policy.tree
+        scores = (f"{self.score:.2f} on its {self.episodes} episodes, before and after" if self.score == self.original
+                  else f"score {self.original:.2f} -> {self.score:.2f} on its {self.episodes} episodes")
         return (f"{self.nodes_before} -> {t.num_nodes} nodes ({self.leaves_before} -> {t.num_leaves} leaves); "
-                f"{np.count_nonzero(t.get_weights())} nonzero weights; {self.score:.2f} on its {self.episodes} "
-                "episodes, before and after")
+                f"{np.count_nonzero(t.get_weights())} nonzero weights; {scores}")
 
 
 def pruned(tree: Tree, space: ActionSpace) -> Tree:
@@ -70,24 +80,84 @@ def pruned(tree: Tree, space: ActionSpace) -> Tree:
     return out
 
 
-def prune(policy: Policy, env_id: str | None, episodes: int = 300, *, seed: int = 0) -> Pruned:
+def _exactly(tree: Tree, space: ActionSpace, profiler: Evaluator, seeds: list[int]) -> tuple[Tree, np.ndarray]:
+    """`tree` pruned by its activation counts on the seeds' episodes, and its returns there; the
+    pruned tree keeps the counts of replaying them (the same returns, or a RuntimeError: a bug)."""
+    tree = tree.copy()
+    tree.reset_activation_counts()
+    before = profiler.profile(tree, seeds).raw_returns[0]
+    smaller = pruned(tree, space)
+    if not np.array_equal(profiler.profile(smaller, seeds).raw_returns[0], before):
+        raise RuntimeError("the pruned tree played its episodes differently from the given one")
+    return smaller, before
+
+
+def collapsed(tree: Tree) -> np.ndarray:
+    """One row of weights per axis split (in pre-order): the tree's weights with that split's
+    threshold moved beyond any value, so that every state goes to the child that more of them
+    reached (by the activation counts); a later prune removes the other child."""
+    more_left: list[bool] = []
+
+    def walk(d: dict) -> None:
+        if "left" in d:
+            if d["function"] == "axis":
+                more_left.append(d["left"]["activations"] >= d["right"]["activations"])
+            walk(d["left"])
+            walk(d["right"])
+
+    walk(tree.to_dict())
+    weights = tree.get_weights()
+    rows = np.repeat(weights[None, :], len(more_left), axis=0)
+    for row, i, left in zip(rows, np.flatnonzero(tree.axis_features() >= 0), more_left):
+        row[i] = -_BEYOND if left else _BEYOND  # x[f] >= -1e300 always holds: left; >= 1e300 never: right
+    return rows
+
+
+def prune(policy: Policy, env_id: str | None, episodes: int = 300, *, seed: int = 0, tolerance: float = 0.0,
+          workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Pruned:
     env_id = env_id or policy.env_id
     if not env_id:
         raise ValueError("the policy names no environment; pass --env")
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
-    seeds = prune_seeds(seed, episodes)
-    tree = policy.tree.copy()
-    tree.reset_activation_counts()
-    evaluator = make_evaluator("serial", EpisodeSettings(env_id, 10**9))  # profile plays here, counting
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+    seeds, space = prune_seeds(seed, episodes), policy.action_space
+    settings = EpisodeSettings(env_id, 10**9)
+    profiler = make_evaluator("serial", settings)  # profile plays in this process, counting
+    evaluator = make_evaluator("process", settings, workers) if tolerance > 0 else None
     try:
-        before = evaluator.profile(tree, seeds).raw_returns
-        smaller = pruned(tree, policy.action_space)
-        after = evaluator.profile(smaller, seeds).raw_returns
+        tree, returns = _exactly(policy.tree, space, profiler, seeds)
+        original = score = float(returns.mean())
+        while evaluator is not None and (tree.axis_features() >= 0).any():
+            # Greedy, the cheapest collapse first, then as many of the cheapest at once (1, 2, 4, ...)
+            # as keep the score within the tolerance: simplify's rounds, with splits for terms.
+            rows = collapsed(tree)
+            evaluator.set_tree(tree)
+            single = evaluator.evaluate(rows, seeds).raw_returns.mean(axis=1)
+            order = np.argsort(-single, kind="stable")
+            sizes = [k for k in (2 ** j for j in range(32)) if k <= order.size]
+            thresholds = np.flatnonzero(tree.axis_features() >= 0)  # row r moves thresholds[r]
+            combined = np.repeat(tree.get_weights()[None, :], len(sizes), axis=0)
+            for row, k in zip(combined, sizes):
+                chosen = order[:k]
+                row[thresholds[chosen]] = rows[chosen, thresholds[chosen]]
+            scores = evaluator.evaluate(combined, seeds).raw_returns.mean(axis=1)
+            passing = [j for j, s_ in enumerate(scores) if s_ >= original - tolerance]
+            if not passing:
+                break
+            j = max(passing, key=lambda j: sizes[j])
+            tree = tree.copy()
+            tree.set_weights(combined[j])
+            tree, returns = _exactly(tree, space, profiler, seeds)
+            score = float(returns.mean())
+            note(f"collapsed {sizes[j]} split{'s' * (sizes[j] > 1)}: {tree.num_leaves} "
+                 f"lea{'ves' if tree.num_leaves > 1 else 'f'} left, score {score:.2f} "
+                 f"(floor {original - tolerance:.2f})")
     finally:
-        evaluator.close()
-    if not np.array_equal(before, after):  # the pruned branches were reached after all: a bug, not bad input
-        raise RuntimeError("the pruned tree played its episodes differently from the given one")
-    smaller.reset_activation_counts()
-    return Pruned(Policy(smaller, policy.action_space, env_id), float(before.mean()), episodes,
-                  policy.tree.num_nodes, policy.tree.num_leaves)
+        profiler.close()
+        if evaluator is not None:
+            evaluator.close()
+    tree.reset_activation_counts()
+    return Pruned(Policy(tree, space, env_id), original, score, episodes, policy.tree.num_nodes,
+                  policy.tree.num_leaves)

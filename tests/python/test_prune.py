@@ -94,4 +94,41 @@ def test_cli_writes_the_pruned_tree_refuses_to_overwrite_and_names_bad_arguments
     assert "exists; pass --overwrite" in capsys.readouterr().err
     assert main(["prune", str(source), "--episodes", "0", "--out", str(tmp_path / "x.json")]) == 2
     assert "--episodes: expected at least 1, got 0" in capsys.readouterr().err
+    assert main(["prune", str(source), "--tolerance", "-1", "--out", str(tmp_path / "x.json")]) == 2
+    assert "--tolerance: expected a finite number >= 0, got -1.0" in capsys.readouterr().err
+    assert main(["prune", str(source), "--episodes", "5", "--tolerance", "1000", "--workers", "1",
+                 "--out", str(tmp_path / "one.json")]) == 0
+    assert Policy.load(tmp_path / "one.json").tree.num_leaves == 1  # anything goes: one leaf
     assert not (tmp_path / "x.json").exists()
+
+
+def test_a_tolerance_collapses_the_splits_that_cost_least_and_the_result_scores_what_it_reports():
+    useless = axis(0, 0.01, leaf([0, 1]), axis(3, 0.5, leaf([0, 1]), leaf([1, 0])))  # mostly "push right"
+    policy = policy_of(axis(2, 0.0, useless, leaf([1, 0])))
+    exact = prune(policy, None, 50)
+    loose = prune(policy, None, 50, tolerance=1.0, workers=1)
+    assert exact.policy.tree.num_leaves == 4 and loose.policy.tree.num_leaves == 2
+    assert loose.policy.tree.rules() == policy_of(axis(2, 0.0, leaf([0, 1]), leaf([1, 0]))).tree.rules()
+    assert loose.original == exact.score and loose.score >= loose.original - 1.0
+    replayed, _ = returns_and_counts(loose.policy, prune_seeds(0, 50))
+    assert np.mean(replayed) == pytest.approx(loose.score)
+    assert "score " in loose.text() and "before and after" in exact.text()
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), depth=st.integers(1, 4), tolerance=st.sampled_from([0.5, 5.0, 50.0]))
+def test_a_tolerance_never_costs_more_than_it_allows_nor_keeps_more_leaves_than_the_exact_prune(seed, depth,
+                                                                                                    tolerance):
+    policy = policy_of(random_tree(np.random.default_rng(seed), depth))
+    exact = prune(policy, None, 4, seed=seed)
+    loose = prune(policy, None, 4, seed=seed, tolerance=tolerance, workers=1)
+    assert loose.score >= loose.original - tolerance and loose.original == exact.score
+    assert loose.policy.tree.num_leaves <= exact.policy.tree.num_leaves
+    replayed, _ = returns_and_counts(loose.policy, prune_seeds(seed, 4))
+    assert np.mean(replayed) == pytest.approx(loose.score)
+
+
+@pytest.mark.parametrize("tolerance", [-1.0, float("nan"), float("inf")])
+def test_a_bad_tolerance_is_named(tolerance):
+    with pytest.raises(ValueError, match="--tolerance: expected a finite number >= 0"):
+        prune(policy_of(leaf([1, 0])), None, 5, tolerance=tolerance)
