@@ -3,18 +3,18 @@
 The tree plays ``episodes`` training-range episodes (seeds below 2^31, never held-out), counting
 where it acts; a split one of whose children no state reached is replaced by its other child,
 down the whole tree, and a split whose two leaves act alike by one leaf (which changes nothing
-anywhere: a local search's action moves leave such pairs).
+anywhere: a local search's action moves leave such pairs). On those episodes the pruned tree
+acts exactly as the given one, so it scores the same there (replayed and checked); elsewhere it
+may act otherwise, but only in states of a kind the given tree was never seen to meet. It is
+the inverse of a growth: a growth adds a split that changes nothing, pruning removes one that
+changed nothing on these episodes. A distilled tree keeps branches that only its teacher's
+states reached (``results/lunar_lander_axis/``).
 
 With a ``tolerance`` it goes on, as ``treevo simplify`` does with terms: each round plays the
 tree with each axis split collapsed in turn (every state sent to the child more of them
 reached), then collapses the cheapest 1, 2, 4, ... at once, as many as keep the score on the
 episodes at or above the given tree's less the tolerance, and prunes again; it stops when even
-the cheapest single collapse would fall below. On those episodes the pruned tree acts exactly as the given one, so it
-scores the same there (replayed and checked); elsewhere it may act otherwise, but only in states
-of a kind the given tree was never seen to meet. It is the inverse of a growth: a growth adds a
-split that changes nothing, pruning removes one that changed nothing on these episodes. A
-distilled tree keeps branches that only its teacher's states reached
-(``results/lunar_lander_axis/``).
+the cheapest single collapse would fall below.
 """
 
 from __future__ import annotations
