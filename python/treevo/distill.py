@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._core import ActionSpace, Tree
-from .envs import episode_limit, make_env, run_episode, training_seeds
-from .policy import Policy
+from .envs import Episode, episode_limit, make_env, run_episode, training_seeds
+from .policy import Policy, env_id_for
 
 # default_rng([seed, 6, round + 1]): apart from training's streams (train.py) and simplify's (3);
 # round + 1, since numpy's default_rng([a, b, 0]) is default_rng([a, b]), generation 6's episodes.
@@ -109,20 +109,28 @@ def fit_tree(states: np.ndarray, actions: np.ndarray, leaves: int, outputs: int,
     return tree_from_classifier(classifier, states.shape[1], outputs)
 
 
+def trajectories(env, policy: Policy, seeds: list[int], max_steps: int) -> list[tuple[list[np.ndarray], Episode]]:
+    """Each seed's episode of `policy`: the states it acted in, and the episode (distill's
+    students and teacher, refine's split candidates)."""
+    played = []
+    for s in seeds:
+        states: list[np.ndarray] = []
+        played.append((states, run_episode(env, policy, s, max_steps, trajectory=states)))
+    return played
+
+
 def _play(env, policy: Policy, seeds: list[int], max_steps: int,
           label: Callable[[np.ndarray], int]) -> tuple[np.ndarray, np.ndarray, float]:
     """The states `policy` acts in over the seeds' episodes, each one's `label`, and its mean raw return."""
-    states: list[np.ndarray] = []
-    returns = [run_episode(env, policy, s, max_steps, trajectory=states).raw_return for s in seeds]
+    played = trajectories(env, policy, seeds, max_steps)
+    states = [x for trajectory, _ in played for x in trajectory]
     return (np.asarray(states, dtype=np.float64), np.array([label(x) for x in states], dtype=np.int64),
-            float(np.mean(returns)))
+            float(np.mean([episode.raw_return for _, episode in played])))
 
 
 def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 10, episodes: int = 50,
             seed: int = 0, note: Callable[[str], None] = lambda _: None) -> Distilled:
-    env_id = env_id or teacher.env_id
-    if not env_id:
-        raise ValueError("the teacher names no environment; pass --env")
+    env_id = env_id_for(teacher, env_id, "teacher")
     if teacher.action_space.type != "discrete":
         raise ValueError(f"distill: a constant leaf chooses one action, so the action space must be discrete; "
                          f"the teacher's is {teacher.action_space.type}")

@@ -11,7 +11,7 @@ import numpy as np
 
 from .envs import episode_limit, held_out_seeds, make_env, run_episode
 from .evaluation import make_evaluator
-from .policy import Policy
+from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
 
 
@@ -46,9 +46,7 @@ def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 1
                     max_steps: int | None = None, gif: str | None = None, workers: int = 1) -> EvalReport:
     """Raw (unshaped) returns under the env's registered time limit, on `workers`
     processes (1: this one; 0: one per core), as training plays its episodes."""
-    env_id = env_id or policy.env_id
-    if not env_id:
-        raise ValueError("the policy names no environment; pass --env")
+    env_id = env_id_for(policy, env_id)
     seeds = held_out_seeds(seed, episodes)
     settings = EpisodeSettings(env_id, max_steps or 10**9)
     evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)

@@ -18,6 +18,14 @@ from . import _core
 from .atomic import atomic_write_text
 
 
+def env_id_for(policy: _core.Policy, env_id: str | None, role: str = "policy") -> str:
+    """`env_id` if given, else the one the policy file names; a ValueError if neither is there."""
+    env_id = env_id or policy.env_id
+    if not env_id:
+        raise ValueError(f"the {role} names no environment; pass --env")
+    return env_id
+
+
 def action_space_from_gym(space: Any) -> _core.ActionSpace:
     """The core action space for a Gymnasium ``Discrete`` or 1-D ``Box`` space."""
     if isinstance(space, _core.ActionSpace):

@@ -27,8 +27,9 @@ import numpy as np
 from ._core import ActionSpace, Tree
 from .envs import training_seeds
 from .evaluation import Evaluator, make_evaluator
-from .policy import Policy
+from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
+from .simplify import check_tolerance
 
 # default_rng([seed, 9, 1]): apart from training's ([seed, g], [seed, 2, n]) and the other
 # commands' streams (3, 6, 7, 8); [seed, 9, 0] would be generation 9's ([seed, 9]).
@@ -115,13 +116,10 @@ def collapsed(tree: Tree) -> np.ndarray:
 
 def prune(policy: Policy, env_id: str | None, episodes: int = 300, *, seed: int = 0, tolerance: float = 0.0,
           workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Pruned:
-    env_id = env_id or policy.env_id
-    if not env_id:
-        raise ValueError("the policy names no environment; pass --env")
+    env_id = env_id_for(policy, env_id)
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
-    if not (np.isfinite(tolerance) and tolerance >= 0):
-        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+    check_tolerance(tolerance)
     seeds, space = prune_seeds(seed, episodes), policy.action_space
     settings = EpisodeSettings(env_id, 10**9)
     profiler = make_evaluator("serial", settings)  # profile plays in this process, counting

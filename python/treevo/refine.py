@@ -39,9 +39,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._core import Tree
-from .envs import episode_limit, make_env, run_episode, training_seeds
+from .distill import trajectories
+from .envs import episode_limit, make_env, training_seeds
 from .evaluation import Evaluator, make_evaluator
-from .policy import Policy
+from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
 from .search_space import observation_moments
 
@@ -114,8 +115,7 @@ def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray) -> list[Move]:
             found.append(Move(int(i), w, f"axis split {k + 1} (x{f}): threshold {weights[i]:.4g} -> {w[i]:.4g}"))
     if space.type == "discrete":
         n = tree.outputs
-        constant = np.flatnonzero(tree.weight_roles() == 2)
-        for k, first in enumerate(constant[::n]):  # a constant leaf's outputs are consecutive, `outputs` of them
+        for k, (_, first, _) in enumerate(_constant_leaves(policy)):
             current = int(space.decode(weights[first:first + n])) - space.start
             for action in range(n):
                 if action != current:
@@ -311,19 +311,12 @@ def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focu
     """The states `policy` acts in over its worst `focus` share of the seeds' episodes (by
     return; where it goes wrong, its actions matter), the teacher's 0-based action in each, and
     the env steps played."""
-    limit = episode_limit(env, 10**9)
-    played: list[tuple[list[np.ndarray], float]] = []
-    steps = 0
-    for s in seeds:
-        states: list[np.ndarray] = []
-        episode = run_episode(env, policy, s, limit, trajectory=states)
-        played.append((states, episode.raw_return))
-        steps += episode.steps
-    worst = np.argsort([r for _, r in played], kind="stable")[:max(1, round(focus * len(played)))]
+    played = trajectories(env, policy, seeds, episode_limit(env, 10**9))
+    worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
     states = [x for k in sorted(worst) for x in played[k][0]]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
-            np.array([act(x) - start for x in states], dtype=np.int64), steps)
+            np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
 
 
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
@@ -332,9 +325,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
            note: Callable[[str], None] = lambda _: None,
            on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
-    env_id = env_id or policy.env_id
-    if not env_id:
-        raise ValueError("the policy names no environment; pass --env")
+    env_id = env_id_for(policy, env_id)
     for name, value, least in (("--rounds", rounds, 1), ("--screen", screen, 2), ("--verify", verify, 2),
                                ("--candidates", candidates, 1), ("--teacher-episodes", teacher_episodes, 1),
                                ("--split-features", split_features, 1)):

@@ -27,7 +27,7 @@ import numpy as np
 from ._core import Tree
 from .envs import training_seeds
 from .evaluation import Evaluator, make_evaluator
-from .policy import Policy
+from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
 from .search_space import observation_moments
 
@@ -185,16 +185,19 @@ def _effects(tree: Tree, weights: np.ndarray, stds: np.ndarray) -> np.ndarray:
     return np.where(tree.input_terms(), np.abs(scaled), np.inf)
 
 
+def check_tolerance(tolerance: float) -> None:
+    """The score a simplification may lose: a finite number >= 0 (simplify's, prune's)."""
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+
+
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
              refit_generations: int = 0, keep_biases: bool = False, substitute: str = "mean",
              order: str = "score", workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Simplified:
-    env_id = env_id or policy.env_id
-    if not env_id:
-        raise ValueError("the policy names no environment; pass --env")
+    env_id = env_id_for(policy, env_id)
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
-    if not (np.isfinite(tolerance) and tolerance >= 0):
-        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+    check_tolerance(tolerance)
     if refit_generations < 0:
         raise ValueError(f"--refit: expected generations >= 0, got {refit_generations}")
     if substitute not in SUBSTITUTES:
