@@ -6,7 +6,9 @@ gain of 5 from luck. A move here changes one node: a constant leaf chooses anoth
 (discrete actions), or an axis split's threshold moves by 0.1 or 0.3 of its feature's
 standard deviation over the policy's own episodes, either way. Every move is played on the
 same seeds as the current tree (common random numbers): most episodes never reach the
-node, so the paired difference is mostly zero and its noise is small. Each round
+node, so the paired difference is mostly zero and its noise is small; and such an episode is
+not even played: the current tree plays each seed first, and a move whose tree acts as it
+does in every state of that episode plays the same episode. Each round
 
 1. screens the moves by successive halving: all of them on ``screen`` fresh seeds, the better
    half on twice as many fresh ones, and so on down to ``candidates``,
@@ -94,11 +96,14 @@ class Refined:
     start: float  # the given policy's mean return on round 0's first screen seeds
     rounds: list[Round] = field(default_factory=list)
     env_steps: int = 0
+    paired: int = 0  # a move's episodes compared with the current tree's
+    played: int = 0  # those of them played (in the others the move's tree acted as the current one)
 
     def text(self) -> str:
         taken = sum(len(r.moves) for r in self.rounds)
         return (f"{taken} moves in {sum(bool(r.moves) for r in self.rounds)} of {len(self.rounds)} rounds, "
-                f"gaining {sum(r.gain for r in self.rounds):+.2f} on their check seeds; {self.env_steps:,} env steps")
+                f"gaining {sum(r.gain for r in self.rounds):+.2f} on their check seeds; {self.env_steps:,} env steps; "
+                f"{self.played:,} of {self.paired:,} paired episodes played, the rest could not differ")
 
 
 def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray) -> list[Move]:
@@ -260,31 +265,72 @@ def applied(tree: Tree, chosen: list[Move]) -> Tree:
     return out
 
 
-def _paired_gains(evaluator: Evaluator, shapes: list[Tree], rows: list[tuple[int, np.ndarray]], seeds: list[int]
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """Mean and standard error of each row's return (its weights in the tree ``shapes[k]``) minus
-    the current tree's (``shapes[0]`` as it is), seed by seed; the current tree's returns; the env
-    steps played. One evaluation per shape."""
-    returns = np.empty((len(rows), len(seeds)))
-    steps, base = 0, None
-    for k, shape in enumerate(shapes):
-        mine = [j for j, (s, _) in enumerate(rows) if s == k]
-        if k and not mine:
-            continue
-        evaluator.set_tree(shape)
-        played = evaluator.evaluate(np.vstack([shape.get_weights()] * (k == 0) + [rows[j][1] for j in mine]), seeds)
-        if k == 0:
-            base, played_rows = played.raw_returns[0], played.raw_returns[1:]
-        else:
-            played_rows = played.raw_returns
-        returns[mine] = played_rows
-        steps += played.steps
-    diffs = returns - base
-    se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds))  # every stage plays at least 2 seeds
-    return diffs.mean(axis=1), se, base, steps
+class _Pairing:
+    """Rows of weights played against the current tree on common seeds.
+
+    The current tree plays each seed here, recording the states it acts in. A row whose tree
+    gives the same outputs in every one of those states plays the same episode (the env is
+    deterministic given its seed and the actions), so its difference there is exactly 0 and the
+    episode is not played: most moves change a node that most episodes never reach.
+    """
+
+    def __init__(self, evaluator: Evaluator, env, space) -> None:
+        self.evaluator, self.env, self.space = evaluator, env, space
+        self.paired = self.played = 0  # row-episodes compared, and those of them actually played
+
+    def _current(self, tree: Tree, seeds: list[int]) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
+        """The current tree's raw returns and env steps on `seeds`, every state it acted in, and
+        the index of the seed each state belongs to."""
+        played = trajectories(self.env, Policy(tree.copy(), self.space), seeds, episode_limit(self.env, 10**9))
+        states = np.asarray([x for trajectory, _ in played for x in trajectory], dtype=np.float64)
+        owner = np.repeat(np.arange(len(seeds)), [len(trajectory) for trajectory, _ in played])
+        return (np.array([e.raw_return for _, e in played]), sum(e.steps for _, e in played),
+                states.reshape(-1, tree.inputs), owner)
+
+    def changed(self, shapes: list[Tree], rows: list[tuple[int, np.ndarray]], states: np.ndarray,
+                owner: np.ndarray, seeds: int) -> np.ndarray:
+        """(row, seed): whether the row's tree gives other outputs than the current one in a
+        state of the current tree's episode on that seed (only there can the episodes differ)."""
+        out = np.zeros((len(rows), seeds), dtype=bool)
+        if not len(states):
+            return out
+        current = shapes[0].copy().activate_batch(states)
+        probes: dict[int, Tree] = {}
+        for j, (k, weights) in enumerate(rows):
+            probe = probes.setdefault(k, shapes[k].copy())
+            probe.set_weights(weights)
+            out[j, owner[np.any(probe.activate_batch(states) != current, axis=1)]] = True
+        return out
+
+    def gains(self, shapes: list[Tree], rows: list[tuple[int, np.ndarray]], seeds: list[int]
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """Mean and standard error of each row's return (its weights in the tree ``shapes[k]``)
+        minus the current tree's (``shapes[0]`` as it is), seed by seed; the current tree's
+        returns; the env steps played."""
+        base, steps, states, owner = self._current(shapes[0], seeds)
+        changed = self.changed(shapes, rows, states, owner, len(seeds))
+        returns = np.tile(base, (len(rows), 1))
+        for k, shape in enumerate(shapes):
+            mine = [j for j, (s, _) in enumerate(rows) if s == k and changed[j].any()]
+            if not mine:
+                continue
+            self.evaluator.set_tree(shape)
+            columns = np.flatnonzero(changed[mine].any(axis=0))
+            # One evaluation per row on its seeds, or per seed on its rows, whichever are fewer.
+            groups = ([([j], np.flatnonzero(changed[j])) for j in mine] if len(mine) <= len(columns) else
+                      [([j for j in mine if changed[j, i]], np.array([i])) for i in columns])
+            for js, cs in groups:
+                played = self.evaluator.evaluate(np.vstack([rows[j][1] for j in js]), [seeds[i] for i in cs])
+                returns[np.ix_(js, cs)] = played.raw_returns
+                steps += played.steps
+                self.played += played.raw_returns.size
+        self.paired += changed.size
+        diffs = returns - base
+        se = diffs.std(axis=1, ddof=1) / np.sqrt(len(seeds))  # every stage plays at least 2 seeds
+        return diffs.mean(axis=1), se, base, steps
 
 
-def _screen(evaluator: Evaluator, shapes: list[Tree], options: list[Move], episodes: int, keep: int,
+def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes: int, keep: int,
             seeds: Callable[[int, int], list[int]], note: Callable[[str], None] = lambda _: None
             ) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Successive halving: every move on `episodes` fresh seeds, then the better half on twice as
@@ -294,8 +340,8 @@ def _screen(evaluator: Evaluator, shapes: list[Tree], options: list[Move], episo
     alive, total, stage, steps, first = np.arange(len(options)), np.zeros(len(options)), 0, 0, None
     while True:
         note(f"screening {alive.size} moves on {episodes} fresh episodes")
-        gains, _, base, played = _paired_gains(evaluator, shapes, [(options[j].shape, options[j].weights)
-                                                                   for j in alive], seeds(stage, episodes))
+        gains, _, base, played = pairing.gains(shapes, [(options[j].shape, options[j].weights) for j in alive],
+                                               seeds(stage, episodes))
         total[alive] += gains * episodes
         steps += played
         first = base if first is None else first
@@ -347,7 +393,8 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
             raise ValueError("--teacher: split moves split discrete constant leaves; the tree has none")
     # Observation sums ride along (observe=True) for the features' spread.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    env = make_env(env_id) if teacher is not None else None
+    env = make_env(env_id)
+    pairing = _Pairing(evaluator, env, space)
     result = Refined(Policy(tree.copy(), space, env_id), 0.0)
     try:
         evaluator.set_tree(tree)
@@ -367,7 +414,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                                                                                 split_features))
                 shapes += grown_shapes
                 options += splitting
-            top, base, steps, stage = _screen(evaluator, shapes, options, screen, candidates,
+            top, base, steps, stage = _screen(pairing, shapes, options, screen, candidates,
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
@@ -375,8 +422,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 note(f"round {r + 1}/{rounds}: {sum(options[j].split is not None for j in top)} of the {len(top)} "
                      f"best screened moves split a leaf ({sum(m.split is not None for m in options)} of "
                      f"{len(options)} moves)")
-            verified, se, _, steps = _paired_gains(evaluator, shapes, [(options[j].shape, options[j].weights)
-                                                                       for j in top],
+            verified, se, _, steps = pairing.gains(shapes, [(options[j].shape, options[j].weights) for j in top],
                                                    refine_seeds(seed, r, stage + 1, verify))
             result.env_steps += steps
             passed: list[Move] = []
@@ -391,7 +437,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 continue
             tries = [applied(tree, passed)] + ([applied(tree, passed[:1])] if len(passed) > 1 else [])
             check = refine_seeds(seed, r, stage + 2, verify)
-            gain, _, check_base, steps = _paired_gains(evaluator, [tree, *tries],
+            gain, _, check_base, steps = pairing.gains([tree, *tries],
                                                        [(k + 1, t.get_weights()) for k, t in enumerate(tries)], check)
             result.env_steps += steps
             if gain[0] > 0:
@@ -409,7 +455,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 result.policy.tree.reset_activation_counts()
                 on_round(result.policy)
     finally:
+        result.paired, result.played = pairing.paired, pairing.played
         evaluator.close()
-        if env is not None:
-            env.close()
+        env.close()
     return result

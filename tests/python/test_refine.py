@@ -96,40 +96,100 @@ def test_cli_writes_the_refined_tree_and_refuses_to_overwrite(tmp_path, capsys):
     assert not (tmp_path / "x.json").exists()
 
 
-class _FakeEvaluator:
-    """Returns row[0] + a per-seed offset (the same for every row: paired noise cancels)."""
+class _FakePairing:
+    """Gains row[0] on every seed; the current tree returns the seed's number."""
 
     def __init__(self):
         self.calls = []
 
-    def set_tree(self, tree):
-        pass
-
-    def evaluate(self, rows, seeds):
-        from treevo.runner import Episodes
+    def gains(self, shapes, rows, seeds):
         self.calls.append((len(rows), len(seeds)))
-        out = Episodes.empty(len(rows), len(seeds))
-        out.raw_returns[:] = rows[:, :1] + np.asarray(seeds, dtype=float)[None, :] % 7
-        out.lengths[:] = 1
-        return out
+        means = np.array([w[0] for _, w in rows])
+        return means, np.zeros(len(rows)), np.asarray(seeds, dtype=float), len(rows) * len(seeds)
 
 
 def test_successive_halving_keeps_the_best_moves_and_doubles_the_seeds_each_stage():
     from treevo.refine import Move, _screen
     gains = np.random.default_rng(0).permutation(40).astype(float)
     options = [Move(i, np.array([g]), str(i)) for i, g in enumerate(gains)]
-    evaluator, stages = _FakeEvaluator(), []
-
-    class Current:  # the one thing _screen asks of the current tree
-        def get_weights(self):
-            return np.array([0.0])
-
-    top, base, steps, last = _screen(evaluator, [Current()], options, 3, 5,
+    pairing, stages = _FakePairing(), []
+    top, base, steps, last = _screen(pairing, [None], options, 3, 5,
                                      lambda stage, n: stages.append((stage, n)) or list(range(100 * stage, 100 * stage + n)))
     assert [gains[j] for j in top] == [39, 38, 37, 36, 35]
     assert stages == [(0, 3), (1, 6), (2, 12), (3, 24)] and last == 3
-    assert evaluator.calls == [(41, 3), (21, 6), (11, 12), (6, 24)]  # the current tree and the moves left
-    assert steps == 41 * 3 + 21 * 6 + 11 * 12 + 6 * 24 and base.tolist() == [0.0, 1.0, 2.0]
+    assert pairing.calls == [(40, 3), (20, 6), (10, 12), (5, 24)]  # the moves left, on the stage's seeds
+    assert steps == 40 * 3 + 20 * 6 + 10 * 12 + 5 * 24 and base.tolist() == [0.0, 1.0, 2.0]
+
+
+class _EveryEpisode:
+    """An evaluator that records what it is asked to play, around a serial one."""
+
+    def __init__(self):
+        from treevo.evaluation import SerialEvaluator
+        from treevo.runner import EpisodeSettings
+        self.inner, self.asked = SerialEvaluator(EpisodeSettings(ENV, 10**9)), 0
+
+    def set_tree(self, tree):
+        self.inner.set_tree(tree)
+
+    def evaluate(self, rows, seeds):
+        self.asked += len(rows) * len(seeds)
+        return self.inner.evaluate(rows, seeds)
+
+
+def _deep_axis_policy(features, thresholds, actions) -> Policy:
+    """A complete axis tree of depth 2: the root tests features[0], its children features[1:]."""
+    def leaf(a):
+        return {"function": "constant", "inputs": 4, "outputs": 2, "weights": np.eye(2)[a].tolist()}
+
+    def split(f, t, left, right):
+        return {"function": "axis", "inputs": 4, "outputs": 1, "feature": f, "weights": [t], "left": left, "right": right}
+    tree = split(features[0], thresholds[0], split(features[1], thresholds[1], leaf(actions[0]), leaf(actions[1])),
+                 split(features[2], thresholds[2], leaf(actions[2]), leaf(actions[3])))
+    return Policy(treevo.Tree.from_dict(tree), make_env(ENV).action_space, ENV)
+
+
+@settings(max_examples=15, deadline=None)
+@given(features=st.lists(st.integers(0, 3), min_size=3, max_size=3),
+       thresholds=st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3),
+       actions=st.lists(st.integers(0, 1), min_size=4, max_size=4), seed=st.integers(0, 2**31 - 1))
+def test_the_gains_are_those_of_every_episode_played_though_unchanged_episodes_are_not(features, thresholds,
+                                                                                      actions, seed):
+    from treevo.refine import _Pairing
+    policy = _deep_axis_policy(features, thresholds, actions)
+    tree = policy.tree
+    rows = [(0, m.weights) for m in moves(policy, tree.get_weights(), np.array([1.0, 1.0, 0.2, 1.0]))]
+    seeds = [int(s) for s in np.random.default_rng(seed).integers(0, 2**31, size=6)]
+    evaluator = _EveryEpisode()
+    pairing = _Pairing(evaluator, make_env(ENV), policy.action_space)
+    mean, se, base, steps = pairing.gains([tree], rows, seeds)
+    every = np.array([[run_episode(make_env(ENV), Policy(_with(tree, w), policy.action_space), s, 500).raw_return
+                       for s in seeds] for _, w in rows])
+    current = np.array([run_episode(make_env(ENV), policy, s, 500).raw_return for s in seeds])
+    np.testing.assert_array_equal(base, current)
+    np.testing.assert_array_equal(mean, (every - current).mean(axis=1))
+    np.testing.assert_array_equal(se, (every - current).std(axis=1, ddof=1) / np.sqrt(len(seeds)))
+    assert evaluator.asked == pairing.played <= pairing.paired == len(rows) * len(seeds)
+
+
+def _with(tree, weights):
+    out = tree.copy()
+    out.set_weights(weights)
+    return out
+
+
+def test_a_move_no_state_of_the_current_trees_episodes_reaches_plays_no_episode():
+    from treevo.refine import _Pairing
+    # The pole's angle never reaches 10 radians: the root's left leaf is never reached.
+    policy = _deep_axis_policy([2, 3, 3], [10.0, 0.0, 0.0], [0, 0, 0, 1])
+    tree, evaluator = policy.tree, _EveryEpisode()
+    pairing = _Pairing(evaluator, make_env(ENV), policy.action_space)
+    unreached = tree.get_weights()
+    unreached[2:4] = [0.0, 1.0]  # the leaf under the root's x2 >= 10 side, first of its pair
+    reached = tree.get_weights()
+    reached[7:] = [0.0, 1.0, 1.0, 0.0]  # both leaves of the other side: every state acts otherwise
+    mean, _, _, _ = pairing.gains([tree], [(0, unreached), (0, reached)], [1, 2, 3, 4])
+    assert mean[0] == 0.0 and pairing.played == evaluator.asked == 4  # the other move, on each seed
 
 
 def test_each_move_names_its_node():
