@@ -226,7 +226,7 @@ def _refine(args: argparse.Namespace) -> int:
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
-                    split_features=args.split_features, note=_progress(args),
+                    split_features=args.split_features, threshold_steps=args.threshold_steps, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
 
@@ -330,6 +330,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", type=int, default=100,
                    help="fresh episodes the best moves are played on, then as many for their combination")
     p.add_argument("--candidates", type=int, default=16, help="best screened moves that are verified")
+    p.add_argument("--threshold-steps", type=float, nargs="+", default=[0.1, 0.3], metavar="STEP",
+                   help="how far a threshold move goes, down and up, in stds of the split's feature")
     p.add_argument("--teacher", help="a policy (e.g. the one the tree was distilled from) whose actions propose "
                                      "splits of constant leaves as further moves")
     p.add_argument("--teacher-episodes", type=int, default=100,

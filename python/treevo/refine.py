@@ -35,6 +35,7 @@ Every seed is drawn below 2^31 (the training range, never a held-out seed).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -54,7 +55,7 @@ _SEED_STREAM = 7
 # default_rng([seed, 8, round + 1]): the episodes whose states a teacher labels for split moves.
 _TEACHER_STREAM = 8
 _MIN_SPLIT_GAIN = 2  # states a split must bring into agreement with the teacher
-THRESHOLD_STEPS = (-0.3, -0.1, 0.1, 0.3)  # in units of the tested feature's std
+THRESHOLD_STEPS = (0.1, 0.3)  # each way, in units of the tested feature's std
 _SIGNIFICANCE = 1.5  # standard errors a verified gain must exceed
 
 
@@ -106,15 +107,17 @@ class Refined:
                 f"{self.played:,} of {self.paired:,} paired episodes played, the rest could not differ")
 
 
-def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray) -> list[Move]:
+def moves(policy: Policy, weights: np.ndarray, stds: np.ndarray, steps: tuple[float, ...] = THRESHOLD_STEPS
+          ) -> list[Move]:
     """Every single-node move from `weights`: each constant leaf to each other action (discrete
-    action spaces), each axis threshold by each of THRESHOLD_STEPS x its feature's std."""
+    action spaces), each axis threshold down and up by each of `steps` x its feature's std."""
+    signed = sorted([-s for s in steps] + list(steps))
     tree, space = policy.tree, policy.action_space
     found: list[Move] = []
     features = tree.axis_features()
     for k, i in enumerate(np.flatnonzero(features >= 0)):  # one threshold per axis split, in pre-order
         f = int(features[i])
-        for step in THRESHOLD_STEPS:
+        for step in signed:
             w = weights.copy()
             w[i] += step * stds[f]
             found.append(Move(int(i), w, f"axis split {k + 1} (x{f}): threshold {weights[i]:.4g} -> {w[i]:.4g}"))
@@ -368,7 +371,7 @@ def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focu
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
            candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
            teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2,
-           note: Callable[[str], None] = lambda _: None,
+           threshold_steps: tuple[float, ...] = THRESHOLD_STEPS, note: Callable[[str], None] = lambda _: None,
            on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
@@ -377,6 +380,11 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                                ("--split-features", split_features, 1)):
         if value < least:
             raise ValueError(f"{name}: expected at least {least}, got {value}")
+    step_sizes = tuple(float(x) for x in threshold_steps)
+    if not step_sizes or len(set(step_sizes)) < len(step_sizes) or not all(math.isfinite(x) and x > 0
+                                                                            for x in step_sizes):
+        raise ValueError(f"--threshold-steps: expected distinct positive numbers (in feature stds), got "
+                         f"{list(threshold_steps)}")
     if not 0.0 < split_focus <= 1.0:
         raise ValueError(f"--split-focus: expected a share in (0, 1], got {split_focus}")
     tree, space = policy.tree.copy(), policy.action_space
@@ -403,7 +411,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         result.start, result.env_steps = float(start.raw_returns.mean()), start.steps
         for r in range(rounds):
             current = Policy(tree, space, env_id)
-            options, shapes = moves(current, tree.get_weights(), stds), [tree]
+            options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
             if teacher is not None:
                 states, labels, steps = _teacher_labels(env, current, teacher,
                                                         training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes),

@@ -33,7 +33,10 @@ def test_moves_are_every_threshold_step_and_every_other_action_of_each_leaf():
     policy = axis_policy(0, 0)
     found = moves(policy, policy.tree.get_weights(), np.array([1.0, 1.0, 0.5, 1.0]))
     thresholds = [m.weights[0] for m in found if m.node == 0]
-    np.testing.assert_allclose(thresholds, [0.5 * s for s in THRESHOLD_STEPS])
+    np.testing.assert_allclose(thresholds, [-0.15, -0.05, 0.05, 0.15])  # THRESHOLD_STEPS each way, x std 0.5
+    assert THRESHOLD_STEPS == (0.1, 0.3)
+    finer = moves(policy, policy.tree.get_weights(), np.array([1.0, 1.0, 0.5, 1.0]), (0.02,))
+    np.testing.assert_allclose([m.weights[0] for m in finer if m.node == 0], [-0.01, 0.01])
     leaves = [m.weights[1:].tolist() for m in found if m.node != 0]
     assert leaves == [[0.0, 1.0, 1.0, 0.0], [1.0, 0.0, 0.0, 1.0]]  # each leaf in turn to action 1
 
@@ -75,6 +78,10 @@ def test_a_tree_with_nothing_to_move_is_refused_by_name():
     ({"candidates": 0}, "--candidates: expected at least 1, got 0"),
     ({"split_focus": 0.0}, r"--split-focus: expected a share in \(0, 1\], got 0.0"),
     ({"teacher_episodes": 0}, "--teacher-episodes: expected at least 1, got 0"),
+    ({"threshold_steps": (0.1, -0.1)},
+     r"--threshold-steps: expected distinct positive numbers \(in feature stds\), got \[0.1, -0.1\]"),
+    ({"threshold_steps": ()}, r"--threshold-steps: expected distinct positive numbers"),
+    ({"threshold_steps": (0.1, 0.1)}, r"--threshold-steps: expected distinct positive numbers"),
 ])
 def test_bad_arguments_are_named(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -93,6 +100,9 @@ def test_cli_writes_the_refined_tree_and_refuses_to_overwrite(tmp_path, capsys):
     assert "exists; pass --overwrite" in capsys.readouterr().err
     assert main(args + ["--overwrite"]) == 0
     assert main(["refine", str(source), "--rounds", "0", "--out", str(tmp_path / "x.json")]) == 2
+    assert not (tmp_path / "x.json").exists()
+    assert main(["refine", str(source), "--threshold-steps", "0.1", "0", "--out", str(tmp_path / "x.json")]) == 2
+    assert "--threshold-steps: expected distinct positive numbers" in capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
 
 
