@@ -3,12 +3,12 @@
 CMA-ES re-training of a distilled axis tree is noise-bound (``results/lunar_lander_axis/``):
 a step changes the action in a few states, and five episodes per individual cannot tell a
 gain of 5 from luck. A move here changes one node: a constant leaf chooses another action
-(discrete actions), or an axis split's threshold moves by 0.1 or 0.3 of its feature's
-standard deviation over the policy's own episodes, either way. Every move is played on the
-same seeds as the current tree (common random numbers): most episodes never reach the
-node, so the paired difference is mostly zero and its noise is small; and such an episode is
-not even played: the current tree plays each seed first, and a move whose tree acts as it
-does in every state of that episode plays the same episode. Each round
+(discrete actions), or an axis split's threshold moves by each of ``threshold_steps`` (0.1 and
+0.3 by default) times its feature's standard deviation over the policy's own episodes, either
+way. Every move is played on the same seeds as the current tree (common random numbers): most
+episodes never reach the node, so the paired difference is mostly zero and its noise is small;
+and such an episode is not even played: the current tree plays each seed first, and a move
+whose tree acts as it does in every state of that episode plays the same episode. Each round
 
 1. screens the moves by successive halving: all of them on ``screen`` fresh seeds, the better
    half on twice as many fresh ones, and so on down to ``candidates``,
