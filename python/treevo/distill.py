@@ -111,7 +111,7 @@ def fit_tree(states: np.ndarray, actions: np.ndarray, leaves: int, outputs: int,
 
 def trajectories(env, policy: Policy, seeds: list[int], max_steps: int) -> list[tuple[list[np.ndarray], Episode]]:
     """Each seed's episode of `policy`: the states it acted in, and the episode (distill's
-    students and teacher, refine's split candidates)."""
+    students and teacher; refine's split candidates and the current tree its moves are paired with)."""
     played = []
     for s in seeds:
         states: list[np.ndarray] = []
