@@ -226,7 +226,8 @@ def _refine(args: argparse.Namespace) -> int:
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
-                    split_features=args.split_features, threshold_steps=args.threshold_steps, note=_progress(args),
+                    split_features=args.split_features, split_window=args.split_window,
+                    threshold_steps=args.threshold_steps, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
 
@@ -340,6 +341,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the share of those episodes, the worst by return, whose states propose splits")
     p.add_argument("--split-features", type=int, default=2,
                    help="best features per leaf whose splits are moves (with --teacher)")
+    p.add_argument("--split-window", type=int, default=0,
+                   help="only the last this many states of each of those episodes propose splits (0: all of them)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")

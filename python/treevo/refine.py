@@ -21,7 +21,8 @@ Without a teacher the shape, the features and the weight count never change. Wit
 (``teacher``, the policy a tree was distilled from), a move may also split a constant leaf: the
 tree plays ``teacher_episodes`` fresh episodes, the teacher labels every state of the worst
 ``split_focus`` share of them (where the tree goes wrong its actions matter; elsewhere many
-disagreements cost nothing, as a landed lander's idle engines), and for each leaf
+disagreements cost nothing, as a landed lander's idle engines), or only the last
+``split_window`` states of each (where an episode fails, its end), and for each leaf
 and feature the threshold that makes the most of the leaf's states agree with the teacher
 (one side keeps the leaf's action, the other takes one the teacher prefers there) is a candidate.
 The ``split_features`` best features per leaf become split moves. They are played like the other
@@ -355,14 +356,14 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
         stage, episodes = stage + 1, 2 * episodes
 
 
-def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float
+def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int = 0
                     ) -> tuple[np.ndarray, np.ndarray, int]:
     """The states `policy` acts in over its worst `focus` share of the seeds' episodes (by
-    return; where it goes wrong, its actions matter), the teacher's 0-based action in each, and
-    the env steps played."""
+    return; where it goes wrong, its actions matter), or only the last `window` of each (0: all),
+    the teacher's 0-based action in each, and the env steps played."""
     played = trajectories(env, policy, seeds, episode_limit(env, 10**9))
     worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
-    states = [x for k in sorted(worst) for x in played[k][0]]
+    states = [x for k in sorted(worst) for x in (played[k][0][-window:] if window else played[k][0])]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
             np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
@@ -370,14 +371,14 @@ def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focu
 
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
            candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
-           teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2,
+           teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2, split_window: int = 0,
            threshold_steps: tuple[float, ...] = THRESHOLD_STEPS, note: Callable[[str], None] = lambda _: None,
            on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
     for name, value, least in (("--rounds", rounds, 1), ("--screen", screen, 2), ("--verify", verify, 2),
                                ("--candidates", candidates, 1), ("--teacher-episodes", teacher_episodes, 1),
-                               ("--split-features", split_features, 1)):
+                               ("--split-features", split_features, 1), ("--split-window", split_window, 0)):
         if value < least:
             raise ValueError(f"{name}: expected at least {least}, got {value}")
     step_sizes = tuple(float(x) for x in threshold_steps)
@@ -415,7 +416,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
             if teacher is not None:
                 states, labels, steps = _teacher_labels(env, current, teacher,
                                                         training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes),
-                                                        split_focus)
+                                                        split_focus, split_window)
                 result.env_steps += steps
                 leaf_actions = {i: a for i, _, a in _constant_leaves(current)}
                 grown_shapes, splitting = split_moves(current, candidate_splits(tree, states, labels, leaf_actions,

@@ -78,6 +78,7 @@ def test_a_tree_with_nothing_to_move_is_refused_by_name():
     ({"candidates": 0}, "--candidates: expected at least 1, got 0"),
     ({"split_focus": 0.0}, r"--split-focus: expected a share in \(0, 1\], got 0.0"),
     ({"teacher_episodes": 0}, "--teacher-episodes: expected at least 1, got 0"),
+    ({"split_window": -1}, "--split-window: expected at least 0, got -1"),
     ({"threshold_steps": (0.1, -0.1)},
      r"--threshold-steps: expected distinct positive numbers \(in feature stds\), got \[0.1, -0.1\]"),
     ({"threshold_steps": ()}, r"--threshold-steps: expected distinct positive numbers"),
@@ -288,8 +289,8 @@ def test_cli_refines_with_a_teacher(tmp_path, capsys):
     assert main(["refine", str(source), "--teacher", str(tmp_path / "missing.json"), "--overwrite"]) == 2
 
 
-@pytest.mark.parametrize("focus", [1.0, 0.5, 0.2])
-def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus):
+@pytest.mark.parametrize("focus, window", [(1.0, 0), (0.5, 0), (0.2, 0), (0.5, 3), (1.0, 10**6)])
+def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus, window):
     from treevo.refine import _teacher_labels
     student, teacher = axis_policy(0, 1), axis_policy(1, 0)  # the student pushes the wrong way: short episodes
     seeds = list(range(10))
@@ -299,7 +300,8 @@ def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus):
         states = []
         played.append((run_episode(env, student, s, 500, trajectory=states).raw_return, states))
     worst = sorted(played, key=lambda p: p[0])[:round(focus * len(seeds))]
-    states, labels, steps = _teacher_labels(env, student, teacher, seeds, focus)
+    states, labels, steps = _teacher_labels(env, student, teacher, seeds, focus, window)
     assert steps == sum(len(s) for _, s in played)
-    assert sorted(map(tuple, states)) == sorted(tuple(x) for _, s in worst for x in s)
+    assert sorted(map(tuple, states)) == sorted(tuple(x) for _, s in worst for x in (s[-window:] if window else s))
+    assert len(states) == sum(min(len(s), window or len(s)) for _, s in worst)
     assert labels.tolist() == [teacher.act(x) for x in states]
