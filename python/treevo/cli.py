@@ -226,7 +226,7 @@ def _refine(args: argparse.Namespace) -> int:
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
-                    split_features=args.split_features, split_window=args.split_window,
+                    split_features=args.split_features, split_window=args.split_window, rollout=args.rollout_splits,
                     threshold_steps=args.threshold_steps, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
@@ -335,8 +335,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="how far a threshold move goes, down and up, in stds of the split's feature")
     p.add_argument("--teacher", help="a policy (e.g. the one the tree was distilled from) whose actions propose "
                                      "splits of constant leaves as further moves")
+    p.add_argument("--rollout-splits", action="store_true",
+                   help="split moves without a teacher: a state's label is the action after which its episode "
+                        "returns most, the tree playing the rest (tried by replaying the episode)")
     p.add_argument("--teacher-episodes", type=int, default=100,
-                   help="episodes the tree plays each round for the teacher to label (with --teacher)")
+                   help="episodes the tree plays each round for the labels (with --teacher or --rollout-splits)")
     p.add_argument("--split-focus", type=float, default=0.25,
                    help="the share of those episodes, the worst by return, whose states propose splits")
     p.add_argument("--split-features", type=int, default=2,

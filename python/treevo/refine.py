@@ -42,9 +42,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._core import Tree
+from ._core import Tree, play_steps
 from .distill import trajectories
-from .envs import episode_limit, make_env, training_seeds
+from .envs import episode_limit, make_env, reset_episode, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
@@ -356,23 +356,69 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
         stage, episodes = stage + 1, 2 * episodes
 
 
-def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int = 0
-                    ) -> tuple[np.ndarray, np.ndarray, int]:
-    """The states `policy` acts in over its worst `focus` share of the seeds' episodes (by
-    return; where it goes wrong, its actions matter), or only the last `window` of each (0: all),
-    the teacher's 0-based action in each, and the env steps played."""
+def _worst(env, policy: Policy, seeds: list[int], focus: float, window: int):
+    """`policy`'s episodes on the seeds, and for each of the worst `focus` share of them (by return;
+    where it goes wrong, its actions matter), in seed order: its index, its states and the first
+    one's step, the last `window` states only (0: all)."""
     played = trajectories(env, policy, seeds, episode_limit(env, 10**9))
     worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
-    states = [x for k in sorted(worst) for x in (played[k][0][-window:] if window else played[k][0])]
+    first = {k: max(0, len(played[k][0]) - window) if window else 0 for k in worst}
+    return played, [(k, played[k][0][first[k]:], first[k]) for k in sorted(worst)]
+
+
+def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int = 0
+                    ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The states of `policy`'s worst episodes (`_worst`), the teacher's 0-based action in each,
+    and the env steps played."""
+    played, worst = _worst(env, policy, seeds, focus, window)
+    states = [x for _, chosen, _ in worst for x in chosen]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
             np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
 
 
+def _replayed(env, policy: Policy, seed: int, actions: list, limit: int) -> tuple[float, int]:
+    """The raw return and steps of the episode on `seed` that takes `actions` first, then `policy`'s."""
+    core = env.unwrapped
+    obs, total, steps = reset_episode(env, seed), 0.0, 0
+    for a in actions:
+        obs, reward, terminated, truncated, _ = core.step(a)
+        total, steps = total + float(reward), steps + 1
+        if terminated or truncated or steps >= limit:
+            return total, steps
+    _, more, raw = play_steps(policy, core.step, obs, limit - steps)
+    return total + raw, steps + more
+
+
+def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window: int = 0
+                    ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
+    which the episode returns most when `policy` plays the rest (the env is deterministic given
+    its seed and actions: each other action is tried by replaying the episode up to that state):
+    one step of policy improvement by rollouts; the env steps played."""
+    played, worst = _worst(env, policy, seeds, focus, window)
+    act, space, limit = policy.actor(), policy.action_space, episode_limit(env, 10**9)
+    states, labels, steps = [], [], sum(e.steps for _, e in played)
+    for k, chosen, first in worst:
+        taken = [act(x) for x in played[k][0]]
+        for t, x in enumerate(chosen, start=first):
+            best, best_return = taken[t], played[k][1].raw_return
+            for b in range(space.start, space.start + policy.tree.outputs):
+                if b != taken[t]:
+                    ret, n = _replayed(env, policy, seeds[k], taken[:t] + [b], limit)
+                    steps += n
+                    if ret > best_return:
+                        best, best_return = b, ret
+            states.append(x)
+            labels.append(best - space.start)
+    return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs), np.array(labels, dtype=np.int64),
+            steps)
+
+
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
            candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
            teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2, split_window: int = 0,
-           threshold_steps: tuple[float, ...] = THRESHOLD_STEPS, note: Callable[[str], None] = lambda _: None,
+           rollout: bool = False, threshold_steps: tuple[float, ...] = THRESHOLD_STEPS, note: Callable[[str], None] = lambda _: None,
            on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
@@ -394,6 +440,10 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
     if not (tree.axis_features() >= 0).any() and not constant:
         raise ValueError("refine moves axis thresholds and discrete constant leaves; the tree has neither "
                          "(train with tree.split = \"axis\" and tree.leaf = \"constant\", or treevo distill)")
+    if teacher is not None and rollout:
+        raise ValueError("--teacher and --rollout-splits: split moves take their labels from one of them, not both")
+    if rollout and not constant:
+        raise ValueError("--rollout-splits: split moves split discrete constant leaves; the tree has none")
     if teacher is not None:
         if teacher.action_space != space or teacher.observation_dim != policy.observation_dim:
             raise ValueError(f"--teacher: expected a policy of the same observations ({policy.observation_dim}) and "
@@ -413,10 +463,11 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         for r in range(rounds):
             current = Policy(tree, space, env_id)
             options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
-            if teacher is not None:
-                states, labels, steps = _teacher_labels(env, current, teacher,
-                                                        training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes),
-                                                        split_focus, split_window)
+            if teacher is not None or rollout:
+                label_seeds = training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes)
+                states, labels, steps = (_rollout_labels(env, current, label_seeds, split_focus, split_window) if rollout
+                                         else _teacher_labels(env, current, teacher, label_seeds, split_focus,
+                                                              split_window))
                 result.env_steps += steps
                 leaf_actions = {i: a for i, _, a in _constant_leaves(current)}
                 grown_shapes, splitting = split_moves(current, candidate_splits(tree, states, labels, leaf_actions,
@@ -427,7 +478,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
-            if teacher is not None:
+            if teacher is not None or rollout:
                 note(f"round {r + 1}/{rounds}: {sum(options[j].split is not None for j in top)} of the {len(top)} "
                      f"best screened moves split a leaf ({sum(m.split is not None for m in options)} of "
                      f"{len(options)} moves)")

@@ -305,3 +305,50 @@ def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus, window)
     assert sorted(map(tuple, states)) == sorted(tuple(x) for _, s in worst for x in (s[-window:] if window else s))
     assert len(states) == sum(min(len(s), window or len(s)) for _, s in worst)
     assert labels.tolist() == [teacher.act(x) for x in states]
+
+
+def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_replays():
+    from treevo.refine import _replayed, _rollout_labels
+    student = axis_policy(1, 1, threshold=0.0)  # always right: the pole falls within a few dozen steps
+    env = make_env(ENV)
+    seeds = [3, 4, 5]
+    states, labels, steps = _rollout_labels(env, student, seeds, 1.0, 5)
+    act = student.actor()
+    for s in seeds:
+        trajectory = []
+        episode = run_episode(env, student, s, 500, trajectory=trajectory)
+        taken = [act(x) for x in trajectory]
+        assert _replayed(env, student, s, taken, 500) == (episode.raw_return, episode.steps)
+        assert _replayed(env, student, s, taken[:4], 500) == (episode.raw_return, episode.steps)
+    assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
+    assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
+    k = 0
+    for s in seeds:  # each label's replay is at least the episode, and better where it differs
+        trajectory = []
+        episode = run_episode(env, student, s, 500, trajectory=trajectory)
+        taken = [act(x) for x in trajectory]
+        for t in range(len(trajectory) - 5, len(trajectory)):
+            ret, _ = _replayed(env, student, s, taken[:t] + [labels[k]], 500)
+            assert ret > episode.raw_return if labels[k] != taken[t] else ret == episode.raw_return
+            k += 1
+
+
+def test_rollout_splits_propose_split_moves_without_a_teacher():
+    leaf = {"function": "constant", "inputs": 4, "outputs": 2, "weights": [1.0, 0.0]}
+    student = Policy(treevo.Tree.from_dict(leaf), make_env(ENV).action_space, ENV)  # one leaf: always left
+    notes: list[str] = []
+    kwargs = dict(rounds=1, screen=8, verify=12, candidates=4, workers=1, teacher_episodes=5, split_focus=1.0,
+                  split_features=4)
+    with_rollouts = refine(student, None, rollout=True, note=notes.append, **kwargs)
+    (line,) = [n for n in notes if "split a leaf" in n]
+    assert "(4 of 5 moves)" in line  # one split per feature of the leaf, beside the leaf's own action move
+    assert with_rollouts.env_steps > refine(student, None, **kwargs).env_steps  # the replays are counted
+    assert with_rollouts.policy.tree.to_dict() == refine(student, None, rollout=True, **kwargs).policy.tree.to_dict()
+    with pytest.raises(ValueError, match="--teacher and --rollout-splits: split moves take their labels from one"):
+        refine(student, None, rollout=True, teacher=axis_policy(1, 0))
+    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
+                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
+                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
+    box = Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
+    with pytest.raises(ValueError, match="--rollout-splits: split moves split discrete constant leaves"):
+        refine(box, None, rollout=True)
