@@ -31,6 +31,11 @@ candidate split copy the leaf (the same policy, so the same returns as the curre
 move gives one child the new action. Where episodes go wrong the teacher disagrees, so this adds
 structure exactly where the search of thresholds and actions cannot help.
 
+Without a teacher, ``rollout`` labels the same states by rollouts of the tree itself: a state's
+label is the action after which its episode, replayed up to that state (the env is
+deterministic given its seed and actions) and played on by the tree, returns most; one step of
+policy improvement, which knows what the tree does next, as a teacher's labels do not.
+
 Every seed is drawn below 2^31 (the training range, never a held-out seed).
 """
 
