@@ -266,14 +266,18 @@ def test_a_teacher_splits_a_leaf_where_it_acts_otherwise_and_the_gain_replays():
     assert student.tree.num_leaves == 1  # the given policy is not changed
 
 
+def _box_policy_without_constant_leaves() -> Policy:
+    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
+                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
+                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
+    return Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
+
+
 def test_a_teacher_of_other_actions_or_without_leaves_to_split_is_refused_by_name():
     other = Policy(treevo.Tree(5, 2, leaf="constant", seed=0), make_env(ENV).action_space, ENV)  # 5 inputs
     with pytest.raises(ValueError, match="--teacher: expected a policy of the same observations"):
         refine(axis_policy(0, 0), None, teacher=other)
-    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
-                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
-                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
-    box = Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
+    box = _box_policy_without_constant_leaves()
     with pytest.raises(ValueError, match="split moves split discrete constant leaves; the tree has none"):
         refine(box, None, teacher=box)
 
@@ -346,9 +350,6 @@ def test_rollout_splits_propose_split_moves_without_a_teacher():
     assert with_rollouts.policy.tree.to_dict() == refine(student, None, rollout=True, **kwargs).policy.tree.to_dict()
     with pytest.raises(ValueError, match="--teacher and --rollout-splits: split moves take their labels from one"):
         refine(student, None, rollout=True, teacher=axis_policy(1, 0))
-    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
-                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
-                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
-    box = Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
+    box = _box_policy_without_constant_leaves()
     with pytest.raises(ValueError, match="--rollout-splits: split moves split discrete constant leaves"):
         refine(box, None, rollout=True)
