@@ -343,7 +343,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--split-focus", type=float, default=0.25,
                    help="the share of those episodes, the worst by return, whose states propose splits")
     p.add_argument("--split-features", type=int, default=2,
-                   help="best features per leaf whose splits are moves (with --teacher)")
+                   help="best features per leaf whose splits are moves (with --teacher or --rollout-splits)")
     p.add_argument("--split-window", type=int, default=0,
                    help="only the last this many states of each of those episodes propose splits (0: all of them)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")

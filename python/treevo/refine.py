@@ -423,8 +423,8 @@ def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window:
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
            candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
            teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2, split_window: int = 0,
-           rollout: bool = False, threshold_steps: tuple[float, ...] = THRESHOLD_STEPS, note: Callable[[str], None] = lambda _: None,
-           on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
+           rollout: bool = False, threshold_steps: tuple[float, ...] = THRESHOLD_STEPS,
+           note: Callable[[str], None] = lambda _: None, on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
     for name, value, least in (("--rounds", rounds, 1), ("--screen", screen, 2), ("--verify", verify, 2),
