@@ -362,40 +362,34 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
 
 
 def _worst(env, policy: Policy, seeds: list[int], focus: float, window: int):
-    """`policy`'s episodes on the seeds, and for each of the worst `focus` share of them (by return;
-    where it goes wrong, its actions matter), in seed order: its index, its states and the first
-    one's step, the last `window` states only (0: all)."""
+    """`policy`'s episodes on the seeds, and (index, first labelled step) of each of the worst
+    `focus` share of them by return (where it goes wrong, its actions matter), in seed order:
+    its last `window` states are labelled (0: all)."""
     played = trajectories(env, policy, seeds, episode_limit(env, 10**9))
     worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
-    first = {k: max(0, len(played[k][0]) - window) if window else 0 for k in worst}
-    return played, [(k, played[k][0][first[k]:], first[k]) for k in sorted(worst)]
+    return played, [(k, max(0, len(played[k][0]) - window) if window else 0) for k in sorted(worst)]
 
 
-def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int = 0
+def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int
                     ) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), the teacher's 0-based action in each,
     and the env steps played."""
     played, worst = _worst(env, policy, seeds, focus, window)
-    states = [x for _, chosen, _ in worst for x in chosen]
+    states = [x for k, first in worst for x in played[k][0][first:]]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
             np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
 
 
 def _replayed(env, policy: Policy, seed: int, actions: list, limit: int) -> tuple[float, int]:
-    """The raw return and steps of the episode on `seed` that takes `actions` first, then `policy`'s."""
-    core = env.unwrapped
-    obs, total, steps = reset_episode(env, seed), 0.0, 0
-    for a in actions:
-        obs, reward, terminated, truncated, _ = core.step(a)
-        total, steps = total + float(reward), steps + 1
-        if terminated or truncated or steps >= limit:
-            return total, steps
-    _, more, raw = play_steps(policy, core.step, obs, limit - steps)
-    return total + raw, steps + more
+    """The raw return and steps of the episode on `seed` that takes `actions` first, then `policy`'s:
+    the one step loop, with the policy's first actions overridden."""
+    core, forced = env.unwrapped, iter(actions)
+    _, steps, raw = play_steps(policy, lambda action: core.step(next(forced, action)), reset_episode(env, seed), limit)
+    return raw, steps
 
 
-def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window: int = 0
+def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window: int
                     ) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
     which the episode returns most when `policy` plays the rest (the env is deterministic given
@@ -404,17 +398,18 @@ def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window:
     played, worst = _worst(env, policy, seeds, focus, window)
     act, space, limit = policy.actor(), policy.action_space, episode_limit(env, 10**9)
     states, labels, steps = [], [], sum(e.steps for _, e in played)
-    for k, chosen, first in worst:
-        taken = [act(x) for x in played[k][0]]
-        for t, x in enumerate(chosen, start=first):
-            best, best_return = taken[t], played[k][1].raw_return
+    for k, first in worst:
+        trajectory, episode = played[k]
+        taken = [act(x) for x in trajectory]
+        for t in range(first, len(trajectory)):
+            best, best_return = taken[t], episode.raw_return
             for b in range(space.start, space.start + policy.tree.outputs):
                 if b != taken[t]:
                     ret, n = _replayed(env, policy, seeds[k], taken[:t] + [b], limit)
                     steps += n
                     if ret > best_return:
                         best, best_return = b, ret
-            states.append(x)
+            states.append(trajectory[t])
             labels.append(best - space.start)
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs), np.array(labels, dtype=np.int64),
             steps)
@@ -447,14 +442,12 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                          "(train with tree.split = \"axis\" and tree.leaf = \"constant\", or treevo distill)")
     if teacher is not None and rollout:
         raise ValueError("--teacher and --rollout-splits: split moves take their labels from one of them, not both")
-    if rollout and not constant:
-        raise ValueError("--rollout-splits: split moves split discrete constant leaves; the tree has none")
-    if teacher is not None:
-        if teacher.action_space != space or teacher.observation_dim != policy.observation_dim:
-            raise ValueError(f"--teacher: expected a policy of the same observations ({policy.observation_dim}) and "
-                             f"actions ({space!r}), got {teacher.observation_dim} and {teacher.action_space!r}")
-        if not constant:
-            raise ValueError("--teacher: split moves split discrete constant leaves; the tree has none")
+    if teacher is not None and (teacher.action_space != space or teacher.observation_dim != policy.observation_dim):
+        raise ValueError(f"--teacher: expected a policy of the same observations ({policy.observation_dim}) and "
+                         f"actions ({space!r}), got {teacher.observation_dim} and {teacher.action_space!r}")
+    labeller = "--teacher" if teacher is not None else "--rollout-splits" if rollout else None
+    if labeller is not None and not constant:
+        raise ValueError(f"{labeller}: split moves split discrete constant leaves; the tree has none")
     # Observation sums ride along (observe=True) for the features' spread.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
     env = make_env(env_id)
@@ -468,7 +461,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         for r in range(rounds):
             current = Policy(tree, space, env_id)
             options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
-            if teacher is not None or rollout:
+            if labeller is not None:
                 label_seeds = training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes)
                 states, labels, steps = (_rollout_labels(env, current, label_seeds, split_focus, split_window) if rollout
                                          else _teacher_labels(env, current, teacher, label_seeds, split_focus,
@@ -483,7 +476,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
-            if teacher is not None or rollout:
+            if labeller is not None:
                 note(f"round {r + 1}/{rounds}: {sum(options[j].split is not None for j in top)} of the {len(top)} "
                      f"best screened moves split a leaf ({sum(m.split is not None for m in options)} of "
                      f"{len(options)} moves)")
