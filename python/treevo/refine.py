@@ -11,7 +11,7 @@ and such an episode is not even played: the current tree plays each seed first, 
 whose tree acts as it does in every state of that episode plays the same episode. Each round
 
 1. screens the moves by successive halving: all of them on ``screen`` fresh seeds, the better
-   half on twice as many fresh ones, and so on down to ``candidates``,
+   half on twice as many fresh ones, and so on down to ``candidates`` (ties in a drawn order),
 2. plays those on ``verify`` fresh seeds and keeps the ones that gain
    more than 1.5 standard errors there (the best per node),
 3. plays their combination against the current tree on another ``verify`` fresh seeds and
@@ -55,7 +55,8 @@ from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
 from .search_space import observation_moments
 
-# default_rng([seed, 7, round + 1, stage + 1]) for each stage of a round:
+# default_rng([seed, 7, round + 1, stage + 1]) for each stage of a round, and
+# default_rng([seed, 7, round + 1]) for the order of its screen's ties:
 # apart from training's ([seed, g], [seed, 2, n]), simplify's (3) and distill's (6) streams.
 _SEED_STREAM = 7
 # default_rng([seed, 8, round + 1]): the episodes whose states a teacher labels for split moves.
@@ -340,12 +341,12 @@ class _Pairing:
 
 
 def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes: int, keep: int,
-            seeds: Callable[[int, int], list[int]], note: Callable[[str], None] = lambda _: None
-            ) -> tuple[np.ndarray, np.ndarray, int, int]:
+            seeds: Callable[[int, int], list[int]], rng: np.random.Generator,
+            note: Callable[[str], None] = lambda _: None) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Successive halving: every move on `episodes` fresh seeds, then the better half on twice as
     many fresh ones, and so on until at most `keep` are left; a move's rank is its mean paired gain
-    over all the seeds it played. The `keep` best (best first), the current tree's returns on the
-    first stage, the env steps played and the last stage's number."""
+    over all the seeds it played, ties in an order drawn from `rng`. The `keep` best (best first),
+    the current tree's returns on the first stage, the env steps played and the last stage's number."""
     alive, total, stage, steps, first = np.arange(len(options)), np.zeros(len(options)), 0, 0, None
     while True:
         note(f"screening {alive.size} moves on {episodes} fresh episodes")
@@ -354,6 +355,9 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
         total[alive] += gains * episodes
         steps += played
         first = base if first is None else first
+        # Ties are common (a move that none of a stage's episodes reach gains exactly 0), and in
+        # the list's order they would always cut the moves listed last: the split moves.
+        alive = rng.permutation(alive)
         alive = alive[np.argsort(-total[alive], kind="stable")]
         if alive.size <= keep:
             return alive, first, steps, stage
@@ -474,6 +478,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 options += splitting
             top, base, steps, stage = _screen(pairing, shapes, options, screen, candidates,
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
+                                              np.random.default_rng([seed, _SEED_STREAM, r + 1]),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
             if labeller is not None:

@@ -125,11 +125,31 @@ def test_successive_halving_keeps_the_best_moves_and_doubles_the_seeds_each_stag
     options = [Move(i, np.array([g]), str(i)) for i, g in enumerate(gains)]
     pairing, stages = _FakePairing(), []
     top, base, steps, last = _screen(pairing, [None], options, 3, 5,
-                                     lambda stage, n: stages.append((stage, n)) or list(range(100 * stage, 100 * stage + n)))
+                                     lambda stage, n: stages.append((stage, n)) or list(range(100 * stage, 100 * stage + n)),
+                                     np.random.default_rng(0))
     assert [gains[j] for j in top] == [39, 38, 37, 36, 35]
     assert stages == [(0, 3), (1, 6), (2, 12), (3, 24)] and last == 3
     assert pairing.calls == [(40, 3), (20, 6), (10, 12), (5, 24)]  # the moves left, on the stage's seeds
     assert steps == 40 * 3 + 20 * 6 + 10 * 12 + 5 * 24 and base.tolist() == [0.0, 1.0, 2.0]
+
+
+def test_ties_in_the_screen_are_cut_in_a_drawn_order_not_the_lists():
+    """Moves no episode reaches gain exactly 0; in the list's order the last listed (the split
+    moves) would always be cut."""
+    from treevo.refine import Move, _screen
+    gains = np.zeros(40)
+    gains[39] = 1.0  # the one move that gains, listed last
+    options = [Move(i, np.array([g]), str(i)) for i, g in enumerate(gains)]
+    kept = []
+    for seed in range(10):
+        top, *_ = _screen(_FakePairing(), [None], options, 3, 5, lambda stage, n: list(range(n)),
+                          np.random.default_rng(seed))
+        assert top[0] == 39 and len(top) == 5
+        kept.append(tuple(top[1:]))
+    tied = {j for k in kept for j in k}
+    assert len(set(kept)) > 1 and any(j >= 20 for j in tied) and tied != {0, 1, 2, 3}
+    again, *_ = _screen(_FakePairing(), [None], options, 3, 5, lambda stage, n: list(range(n)), np.random.default_rng(0))
+    assert tuple(again[1:]) == kept[0]  # drawn from the seed: reproducible
 
 
 class _EveryEpisode:
