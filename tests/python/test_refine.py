@@ -337,21 +337,16 @@ def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_repla
     env = make_env(ENV)
     seeds = [3, 4, 5]
     states, labels, steps = _rollout_labels(env, student, seeds, 1.0, 5)
-    act = student.actor()
+    assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
+    assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
+    act, k = student.actor(), 0
     for s in seeds:
         trajectory = []
         episode = run_episode(env, student, s, 500, trajectory=trajectory)
         taken = [act(x) for x in trajectory]
         assert _replayed(env, student, s, taken, 500) == (episode.raw_return, episode.steps)
         assert _replayed(env, student, s, taken[:4], 500) == (episode.raw_return, episode.steps)
-    assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
-    assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
-    k = 0
-    for s in seeds:  # each label's replay is at least the episode, and better where it differs
-        trajectory = []
-        episode = run_episode(env, student, s, 500, trajectory=trajectory)
-        taken = [act(x) for x in trajectory]
-        for t in range(len(trajectory) - 5, len(trajectory)):
+        for t in range(len(trajectory) - 5, len(trajectory)):  # each label's replay: better where it differs
             ret, _ = _replayed(env, student, s, taken[:t] + [labels[k]], 500)
             assert ret > episode.raw_return if labels[k] != taken[t] else ret == episode.raw_return
             k += 1
