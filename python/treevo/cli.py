@@ -212,7 +212,7 @@ def _distill(args: argparse.Namespace) -> int:
     source = Path(args.teacher)
     out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
     result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
-                     seed=args.seed, note=_progress(args))
+                     seed=args.seed, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
 
@@ -318,6 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env", help="environment id (default: the teacher's)")
     p.add_argument("--rounds", type=int, default=10, help="DAgger rounds after the teacher's own")
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
+    p.add_argument("--workers", type=int, default=0, help="processes (0: one per core; 1: this one)")
     _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
     p.set_defaults(func=_distill)
 

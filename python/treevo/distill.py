@@ -26,8 +26,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._core import ActionSpace, Tree
-from .envs import Episode, episode_limit, make_env, run_episode, training_seeds
+from .envs import training_seeds
+from .evaluation import Evaluator, make_evaluator
 from .policy import Policy, env_id_for
+from .runner import EpisodeSettings
 
 # default_rng([seed, 6, round + 1]): apart from training's streams (train.py) and simplify's (3);
 # round + 1, since numpy's default_rng([a, b, 0]) is default_rng([a, b]), generation 6's episodes.
@@ -109,27 +111,18 @@ def fit_tree(states: np.ndarray, actions: np.ndarray, leaves: int, outputs: int,
     return tree_from_classifier(classifier, states.shape[1], outputs)
 
 
-def trajectories(env, policy: Policy, seeds: list[int], max_steps: int) -> list[tuple[list[np.ndarray], Episode]]:
-    """Each seed's episode of `policy`: the states it acted in, and the episode (distill's
-    students and teacher; refine's split candidates and the current tree its moves are paired with)."""
-    played = []
-    for s in seeds:
-        states: list[np.ndarray] = []
-        played.append((states, run_episode(env, policy, s, max_steps, trajectory=states)))
-    return played
-
-
-def _play(env, policy: Policy, seeds: list[int], max_steps: int,
+def _play(evaluator: Evaluator, policy: Policy, seeds: list[int],
           label: Callable[[np.ndarray], int]) -> tuple[np.ndarray, np.ndarray, float]:
     """The states `policy` acts in over the seeds' episodes, each one's `label`, and its mean raw return."""
-    played = trajectories(env, policy, seeds, max_steps)
+    played = evaluator.trajectories(policy.tree, seeds)
     states = [x for trajectory, _ in played for x in trajectory]
     return (np.asarray(states, dtype=np.float64), np.array([label(x) for x in states], dtype=np.int64),
             float(np.mean([episode.raw_return for _, episode in played])))
 
 
 def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 10, episodes: int = 50,
-            seed: int = 0, note: Callable[[str], None] = lambda _: None) -> Distilled:
+            seed: int = 0, workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Distilled:
+    """`workers` processes play the episodes (0: one per core; 1: this process); the result is the same."""
     env_id = env_id_for(teacher, env_id, "teacher")
     if teacher.action_space.type != "discrete":
         raise ValueError(f"distill: a constant leaf chooses one action, so the action space must be discrete; "
@@ -141,26 +134,27 @@ def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 1
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
     _classifier_class()  # before any episode: a missing scikit-learn is said at once
-    env = make_env(env_id)
+    if workers < 0:
+        raise ValueError(f"--workers: expected at least 0, got {workers}")
+    evaluator = make_evaluator("serial" if workers == 1 else "process", EpisodeSettings(env_id, 10**9), workers)
     try:
-        max_steps = episode_limit(env, 10**9)
         space, outputs = teacher.action_space, teacher.tree.outputs
         label = teacher.actor()
-        states, actions, teacher_score = _play(env, teacher, distill_seeds(seed, 0, episodes), max_steps, label)
+        states, actions, teacher_score = _play(evaluator, teacher, distill_seeds(seed, 0, episodes), label)
         history = [Round(0, teacher_score, len(states))]
         note(f"round 0: the teacher scores {teacher_score:.2f}, {len(states)} states")
         best: tuple[float, Tree] | None = None
         for r in range(1, rounds + 1):
             tree = fit_tree(states, actions - space.start, leaves, outputs, seed)
             student = Policy(tree, space, env_id)
-            seen, labels, score = _play(env, student, distill_seeds(seed, r, episodes), max_steps, label)
+            seen, labels, score = _play(evaluator, student, distill_seeds(seed, r, episodes), label)
             states, actions = np.concatenate([states, seen]), np.concatenate([actions, labels])
             history.append(Round(tree.num_leaves, score, len(states)))
             note(f"round {r}: a {tree.num_leaves}-leaf tree scores {score:.2f}; {len(states)} states")
             if best is None or score > best[0]:
                 best = (score, tree.copy())
     finally:
-        env.close()
+        evaluator.close()
     score, tree = best
     tree.reset_activation_counts()
     return Distilled(Policy(tree, space, env_id), teacher_score, score, history)

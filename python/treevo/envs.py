@@ -180,6 +180,18 @@ def run_episode(
     return Episode(ret=ret, steps=steps, raw_return=raw)
 
 
+def trajectories(env: gym.Env, policy: Policy, seeds: list[int], max_steps: int
+                 ) -> list[tuple[list[np.ndarray], Episode]]:
+    """Each seed's episode of `policy` (unshaped): the states it acted in, and the episode
+    (distill's students and teacher; refine's split labels and the current tree its moves are
+    paired with, through an evaluator's ``trajectories``)."""
+    played = []
+    for s in seeds:
+        states: list[np.ndarray] = []
+        played.append((states, run_episode(env, policy, s, max_steps, trajectory=states)))
+    return played
+
+
 def _recording(step: Callable, trajectory: list[np.ndarray]) -> Callable:
     def recorded(action):
         result = step(action)

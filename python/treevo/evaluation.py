@@ -3,7 +3,9 @@
 Every backend returns the same :class:`~treevo.runner.Episodes` for the same
 weights and seeds (each episode depends on its weights and seed alone), so a
 run is the same whichever backend evaluates it. Each also gives activation
-profiles (``profile``), the episodes that decide where a tree grows.
+profiles (``profile``), the episodes that decide where a tree grows, and
+trajectories (``trajectories``), the states a tree acts in (refine's pairing
+and split labels).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
-from .envs import REWARD_CLIPS
+from .envs import REWARD_CLIPS, Episode
 from .native_envs import is_native
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
                      episode_error, episode_name)
@@ -39,6 +41,10 @@ class Evaluator(Protocol):
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         """`tree` itself (structure and weights) on each seed, in this process, so
         that its activation counts grow: where a tree acts, for a growth."""
+
+    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
+        """`tree` (structure and weights) on each seed, unshaped: the states it acted in and the
+        episode, in seed order; the same as ``envs.trajectories`` in this process, bit for bit."""
 
     def close(self) -> None: ...
 
@@ -62,6 +68,9 @@ class SerialEvaluator:
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
         return self._runner.profile(tree, list(seeds))
 
+    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
+        return self._runner.trajectories(tree, seeds)
+
     def close(self) -> None:
         self._runner.close()
 
@@ -72,12 +81,13 @@ def runs_natively(settings: EpisodeSettings) -> bool:
     return (settings.shaping == "none" or settings.shaping in REWARD_CLIPS) and is_native(settings.env_id)
 
 
-class NativeEvaluator:
+class NativeEvaluator(LocalProfiles):
     """Whole populations in C++ (``_core.native_population``) on a thread pool with
     the GIL released: the path for ``treevo/`` ids, with no Python per step.
 
     Its episodes are the step-by-step Python path's for the same weights and
-    seeds, bit for bit, whatever the thread count.
+    seeds, bit for bit, whatever the thread count. Trajectories (states are
+    Python's business) play in this process.
     """
 
     def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
@@ -116,6 +126,7 @@ class NativeEvaluator:
 
     def close(self) -> None:
         self._tree = None
+        self._close_profiler()
 
 
 # A pool worker's own state: its settings (from the initializer), and the
@@ -165,28 +176,45 @@ def _worker_init(settings: EpisodeSettings) -> None:
     _worker_settings = settings
 
 
-def _worker_chunk(version: int, spec: dict[str, Any], population: np.ndarray, seeds: list[int],
-                  tasks: list[int]) -> list[tuple]:
-    """Episodes `tasks` of a generation in a pool worker, which keeps its env and
-    tree between calls and rebuilds the tree only when the structure changed."""
-    global _worker_runner, _worker_version
+def _runner() -> EpisodeRunner:
+    """The worker's runner, built on first use: here, not in the initializer, so that an env
+    that cannot be built says why in the parent."""
+    global _worker_runner
     assert _worker_settings is not None, "the pool's initializer sets the settings"
     if _worker_runner is None:
-        try:  # the env is built here, not in the initializer, so that its error reaches the parent
+        try:
             _worker_runner = EpisodeRunner(_worker_settings)
         except Exception as e:  # noqa: BLE001 - raised in the parent
             raise EvaluationError(f"the worker could not set up {_worker_settings.env_id!r}: "
                                   f"{type(e).__name__}: {e}") from None
+    return _worker_runner
+
+
+def _worker_chunk(version: int, spec: dict[str, Any], population: np.ndarray, seeds: list[int],
+                  tasks: list[int]) -> list[tuple]:
+    """Episodes `tasks` of a generation in a pool worker, which keeps its env and
+    tree between calls and rebuilds the tree only when the structure changed."""
+    global _worker_version
+    runner = _runner()
     if _worker_version != version:
-        _worker_runner.set_structure(spec)
+        runner.set_structure(spec)
         _worker_version = version
     results = []
     for t in tasks:
         try:
-            results.append(_worker_runner.task(population, seeds, t))
+            results.append(runner.task(population, seeds, t))
         except Exception:  # noqa: BLE001 - the same weights and seed would fail again: report, don't retry
             raise EvaluationError(episode_error(t, seeds)) from None
     return results
+
+
+def _worker_trajectories(spec: dict[str, Any], seeds: list[int]) -> list[tuple]:
+    """A tree's (structure and weights) episodes on `seeds` in a pool worker: the states it
+    acted in (an array), and the episode's return, length and raw return."""
+    played = _runner().trajectories(Tree.from_dict(spec), seeds)
+    width = spec["inputs"]
+    return [(np.asarray(states, dtype=np.float64).reshape(-1, width), e.ret, e.steps, e.raw_return)
+            for states, e in played]
 
 
 class ProcessEvaluator(LocalProfiles):
@@ -271,6 +299,32 @@ class ProcessEvaluator(LocalProfiles):
                 self._restart()  # the pool stays usable after the error
             raise EvaluationError(f"{self._settings.env_id}: {error}") from None
         return sorted(left)
+
+    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
+        """The episodes in a few chunks per worker. A worker that dies is replaced and the
+        chunks run again, up to ``WorkerDeaths.MAX_ATTEMPTS`` times; an episode that raises is
+        an EvaluationError at once (it would raise again)."""
+        if self._executor is None:
+            raise RuntimeError("the evaluator is closed")
+        seeds, spec = list(seeds), tree.to_dict()
+        size = max(1, -(-len(seeds) // (self.workers * self.CHUNKS_PER_WORKER)))
+        for _ in range(WorkerDeaths.MAX_ATTEMPTS):
+            try:
+                futures = [self._executor.submit(_worker_trajectories, spec, seeds[i:i + size])
+                           for i in range(0, len(seeds), size)]
+                chunks = [f.result() for f in futures]
+            except BrokenProcessPool:
+                self._restart()
+                continue
+            except EvaluationError as e:  # the worker could not build its env
+                raise EvaluationError(f"{self._settings.env_id}: {e}") from None
+            except Exception as e:  # noqa: BLE001 - an episode raised: it would again
+                raise EvaluationError(f"{self._settings.env_id}: the trajectories of {len(seeds)} seeds raised "
+                                      f"{type(e).__name__}: {e}") from e
+            return [(list(states), Episode(ret=ret, steps=steps, raw_return=raw))
+                    for chunk in chunks for states, ret, steps, raw in chunk]
+        raise EvaluationError(f"{self._settings.env_id}: the trajectories of {len(seeds)} seeds took down "
+                              f"{WorkerDeaths.MAX_ATTEMPTS} workers in a row")
 
     def _restart(self) -> None:
         """A fresh executor in a broken one's place."""

@@ -48,7 +48,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._core import Tree, play_steps
-from .distill import trajectories
 from .envs import episode_limit, make_env, reset_episode, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy, env_id_for
@@ -284,14 +283,14 @@ class _Pairing:
     episode is not played: most moves change a node that most episodes never reach.
     """
 
-    def __init__(self, evaluator: Evaluator, env, space) -> None:
-        self.evaluator, self.env, self.space = evaluator, env, space
+    def __init__(self, evaluator: Evaluator) -> None:
+        self.evaluator = evaluator
         self.paired = self.played = 0  # row-episodes compared, and those of them actually played
 
     def _current(self, tree: Tree, seeds: list[int]) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
         """The current tree's raw returns and env steps on `seeds`, every state it acted in, and
         the index of the seed each state belongs to."""
-        played = trajectories(self.env, Policy(tree.copy(), self.space), seeds, episode_limit(self.env, 10**9))
+        played = self.evaluator.trajectories(tree, seeds)
         states = np.asarray([x for trajectory, _ in played for x in trajectory], dtype=np.float64)
         owner = np.repeat(np.arange(len(seeds)), [len(trajectory) for trajectory, _ in played])
         return (np.array([e.raw_return for _, e in played]), sum(e.steps for _, e in played),
@@ -365,20 +364,20 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
         stage, episodes = stage + 1, 2 * episodes
 
 
-def _worst(env, policy: Policy, seeds: list[int], focus: float, window: int):
+def _worst(evaluator: Evaluator, policy: Policy, seeds: list[int], focus: float, window: int):
     """`policy`'s episodes on the seeds, and (index, first labelled step) of each of the worst
     `focus` share of them by return (where it goes wrong, its actions matter), in seed order:
     its last `window` states are labelled (0: all)."""
-    played = trajectories(env, policy, seeds, episode_limit(env, 10**9))
+    played = evaluator.trajectories(policy.tree, seeds)
     worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
     return played, [(k, max(0, len(played[k][0]) - window) if window else 0) for k in sorted(worst)]
 
 
-def _teacher_labels(env, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int
+def _teacher_labels(evaluator: Evaluator, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int
                     ) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), the teacher's 0-based action in each,
     and the env steps played."""
-    played, worst = _worst(env, policy, seeds, focus, window)
+    played, worst = _worst(evaluator, policy, seeds, focus, window)
     states = [x for k, first in worst for x in played[k][0][first:]]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
@@ -393,13 +392,13 @@ def _replayed(env, policy: Policy, seed: int, actions: list, limit: int) -> tupl
     return raw, steps
 
 
-def _rollout_labels(env, policy: Policy, seeds: list[int], focus: float, window: int
+def _rollout_labels(evaluator: Evaluator, env, policy: Policy, seeds: list[int], focus: float, window: int
                     ) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
     which the episode returns most when `policy` plays the rest (the env is deterministic given
     its seed and actions: each other action is tried by replaying the episode up to that state):
     one step of policy improvement by rollouts; the env steps played."""
-    played, worst = _worst(env, policy, seeds, focus, window)
+    played, worst = _worst(evaluator, policy, seeds, focus, window)
     act, space, limit = policy.actor(), policy.action_space, episode_limit(env, 10**9)
     states, labels, steps = [], [], sum(e.steps for _, e in played)
     for k, first in worst:
@@ -455,7 +454,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
     # Observation sums ride along (observe=True) for the features' spread.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
     env = make_env(env_id)
-    pairing = _Pairing(evaluator, env, space)
+    pairing = _Pairing(evaluator)
     result = Refined(Policy(tree.copy(), space, env_id), 0.0)
     try:
         evaluator.set_tree(tree)
@@ -467,8 +466,8 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
             options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
             if labeller is not None:
                 label_seeds = training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes)
-                states, labels, steps = (_rollout_labels(env, current, label_seeds, split_focus, split_window) if rollout
-                                         else _teacher_labels(env, current, teacher, label_seeds, split_focus,
+                states, labels, steps = (_rollout_labels(evaluator, env, current, label_seeds, split_focus, split_window) if rollout
+                                         else _teacher_labels(evaluator, current, teacher, label_seeds, split_focus,
                                                               split_window))
                 result.env_steps += steps
                 leaf_actions = {i: a for i, _, a in _constant_leaves(current)}

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ._core import Tree
-from .envs import episode_limit, make_env, run_episode, shaping_for
+from .envs import Episode, episode_limit, make_env, run_episode, shaping_for, trajectories
 from .policy import Policy
 
 
@@ -157,22 +157,33 @@ class EpisodeRunner:
             out.record(k, e.ret, e.steps, e.raw_return, None)
         return out
 
+    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
+        """`tree` (its structure and weights) on each seed, unshaped: the states it acted in and the episode."""
+        return trajectories(self.env, Policy(tree.copy(), self.env.action_space), list(seeds), self.max_steps)
+
     def close(self) -> None:
         self.env.close()
 
 
 class LocalProfiles:
-    """``profile`` for a backend whose episodes run elsewhere: profiles are rare
-    (a growth, the end of a run) and count on the tree that acts, so they run
-    here, in an EpisodeRunner made on first use."""
+    """``profile`` and ``trajectories`` for a backend whose episodes run elsewhere:
+    profiles are rare (a growth, the end of a run) and count on the tree that
+    acts, so they run here, in an EpisodeRunner made on first use; so do
+    trajectories, unless the backend plays them itself."""
 
     _settings: EpisodeSettings
     _profiler: EpisodeRunner | None = None
 
-    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+    def _local(self) -> EpisodeRunner:
         if self._profiler is None:
             self._profiler = EpisodeRunner(self._settings)
-        return self._profiler.profile(tree, list(seeds))
+        return self._profiler
+
+    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
+        return self._local().profile(tree, list(seeds))
+
+    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
+        return self._local().trajectories(tree, seeds)
 
     def _close_profiler(self) -> None:
         if self._profiler is not None:

@@ -85,6 +85,12 @@ def test_distill_is_reproducible_from_its_seed():
     assert a == b and a != c
 
 
+def test_the_pools_workers_distill_the_tree_this_process_distills():
+    here = distill(balancing_teacher(), None, 3, rounds=2, episodes=6, seed=3, workers=1)
+    pool = distill(balancing_teacher(), None, 3, rounds=2, episodes=6, seed=3, workers=2)
+    assert pool.policy.to_dict() == here.policy.to_dict() and pool.rounds == here.rounds
+
+
 def test_the_trajectory_holds_every_observation_acted_on():
     env, teacher = make_env(ENV), balancing_teacher()
     states: list[np.ndarray] = []
@@ -97,6 +103,7 @@ def test_the_trajectory_holds_every_observation_acted_on():
     ({"leaves": 1}, "--leaves: expected at least 2, got 1"),
     ({"rounds": 0}, "--rounds: expected at least 1, got 0"),
     ({"episodes": 0}, "--episodes: expected at least 1, got 0"),
+    ({"workers": -1}, "--workers: expected at least 0, got -1"),
 ])
 def test_bad_arguments_are_named(kwargs, message):
     args = {"leaves": 4} | kwargs

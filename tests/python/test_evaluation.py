@@ -12,7 +12,7 @@ import pytest
 
 import treevo
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
-                         held_out_seeds, make_env, run_episode, shaping_for)
+                         held_out_seeds, make_env, run_episode, shaping_for, trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
 from treevo.held_out import evaluate_policy
 from treevo.runner import EpisodeSettings, EvaluationError, fitness
@@ -362,3 +362,57 @@ def test_held_out_seeds_follow_the_base_and_reject_seeds_past_64_bits():
     assert held_out_seeds(5, 2) == [2**31 + 5, 2**31 + 6]
     with pytest.raises(ValueError, match="is too large"):
         held_out_seeds(2**64 - 2**31, 1)
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
+def test_every_backend_plays_the_trajectories_this_process_plays(env_id):
+    tree = treevo.Tree(4, 2, seed=3)
+    tree.add_node(0)
+    seeds = generation_seeds(2, 0, 9)
+    env = make_env(env_id)
+    expected = trajectories(env, treevo.Policy(tree, env.action_space), seeds, 150)
+    assert len({len(states) for states, _ in expected}) > 1  # episodes of different lengths, in seed order
+    for backend in ("serial", "process"):
+        evaluator = make_evaluator(backend, EpisodeSettings(env_id, 150), workers=2)
+        try:
+            got = evaluator.trajectories(tree, seeds)
+        finally:
+            evaluator.close()
+        assert [e for _, e in got] == [e for _, e in expected], backend
+        for (states, _), (want, _) in zip(got, expected):
+            np.testing.assert_array_equal(np.asarray(states), np.asarray(want), err_msg=backend)
+
+
+def test_a_worker_that_cannot_build_its_env_says_why_for_trajectories_too():
+    pool = ProcessEvaluator(EpisodeSettings("Nope-v0", 10), workers=1)
+    try:
+        with pytest.raises(EvaluationError, match=r"^Nope-v0: the worker could not set up 'Nope-v0': ValueError"):
+            pool.trajectories(treevo.Tree(4, 2, seed=0), [1])
+    finally:
+        pool.close()
+
+
+def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(monkeypatch, tmp_path):
+    tree, _, seeds = failing_case()
+    env = make_env("CartPole-v1")
+    expected = trajectories(env, treevo.Policy(tree, env.action_space), seeds, 200)
+    monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
+    monkeypatch.setenv(failing_env.KILL_ONCE_MARKER, str(tmp_path / "killed"))
+    with failing_pool(tree) as pool:
+        got = pool.trajectories(tree, seeds)
+        assert (tmp_path / "killed").exists() and pool.restarts == 1
+    assert [e for _, e in got] == [e for _, e in expected]
+
+
+def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch):
+    tree, _, seeds = failing_case()
+    monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[0]))
+    with failing_pool(tree) as pool:
+        with pytest.raises(EvaluationError, match=rf"FailingCartPole-v1: the trajectories of 3 seeds raised "
+                                                  rf"RuntimeError: seed {seeds[0]} is cursed"):
+            pool.trajectories(tree, seeds)
+        assert pool.restarts == 0
+    monkeypatch.delenv(failing_env.RAISE_SEED)
+    monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
+    with failing_pool(tree) as pool, pytest.raises(EvaluationError, match=r"took down 3 workers in a row"):
+        pool.trajectories(tree, seeds)

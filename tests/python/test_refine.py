@@ -167,6 +167,15 @@ class _EveryEpisode:
         self.asked += len(rows) * len(seeds)
         return self.inner.evaluate(rows, seeds)
 
+    def trajectories(self, tree, seeds):  # the current tree's: not a move's, not counted
+        return self.inner.trajectories(tree, seeds)
+
+
+def _serial():
+    from treevo.evaluation import SerialEvaluator
+    from treevo.runner import EpisodeSettings
+    return SerialEvaluator(EpisodeSettings(ENV, 10**9))
+
 
 def _deep_axis_policy(features, thresholds, actions) -> Policy:
     """A complete axis tree of depth 2: the root tests features[0], its children features[1:]."""
@@ -192,7 +201,7 @@ def test_the_gains_are_those_of_every_episode_played_though_unchanged_episodes_a
     rows = [(0, m.weights) for m in moves(policy, tree.get_weights(), np.array([1.0, 1.0, 0.2, 1.0]))]
     seeds = [int(s) for s in np.random.default_rng(seed).integers(0, 2**31, size=6)]
     evaluator = _EveryEpisode()
-    pairing = _Pairing(evaluator, make_env(ENV), policy.action_space)
+    pairing = _Pairing(evaluator)
     mean, se, base, steps = pairing.gains([tree], rows, seeds)
     every = np.array([[run_episode(make_env(ENV), Policy(_with(tree, w), policy.action_space), s, 500).raw_return
                        for s in seeds] for _, w in rows])
@@ -214,7 +223,7 @@ def test_a_move_no_state_of_the_current_trees_episodes_reaches_plays_no_episode(
     # The pole's angle never reaches 10 radians: the root's left leaf is never reached.
     policy = _deep_axis_policy([2, 3, 3], [10.0, 0.0, 0.0], [0, 0, 0, 1])
     tree, evaluator = policy.tree, _EveryEpisode()
-    pairing = _Pairing(evaluator, make_env(ENV), policy.action_space)
+    pairing = _Pairing(evaluator)
     unreached = tree.get_weights()
     unreached[2:4] = [0.0, 1.0]  # the leaf under the root's x2 >= 10 side, first of its pair
     reached = tree.get_weights()
@@ -324,7 +333,7 @@ def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus, window)
         states = []
         played.append((run_episode(env, student, s, 500, trajectory=states).raw_return, states))
     worst = sorted(played, key=lambda p: p[0])[:round(focus * len(seeds))]
-    states, labels, steps = _teacher_labels(env, student, teacher, seeds, focus, window)
+    states, labels, steps = _teacher_labels(_serial(), student, teacher, seeds, focus, window)
     assert steps == sum(len(s) for _, s in played)
     assert sorted(map(tuple, states)) == sorted(tuple(x) for _, s in worst for x in (s[-window:] if window else s))
     assert len(states) == sum(min(len(s), window or len(s)) for _, s in worst)
@@ -336,7 +345,7 @@ def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_repla
     student = axis_policy(1, 1, threshold=0.0)  # always right: the pole falls within a few dozen steps
     env = make_env(ENV)
     seeds = [3, 4, 5]
-    states, labels, steps = _rollout_labels(env, student, seeds, 1.0, 5)
+    states, labels, steps = _rollout_labels(_serial(), env, student, seeds, 1.0, 5)
     assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
     assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
     act, k = student.actor(), 0
