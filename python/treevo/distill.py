@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._core import ActionSpace, Tree
-from .envs import training_seeds
+from .envs import make_env, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
@@ -134,8 +134,7 @@ def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 1
     if episodes < 1:
         raise ValueError(f"--episodes: expected at least 1, got {episodes}")
     _classifier_class()  # before any episode: a missing scikit-learn is said at once
-    if workers < 0:
-        raise ValueError(f"--workers: expected at least 0, got {workers}")
+    make_env(env_id).close()  # an unknown id is said here, before any worker starts
     evaluator = make_evaluator("serial" if workers == 1 else "process", EpisodeSettings(env_id, 10**9), workers)
     try:
         space, outputs = teacher.action_space, teacher.tree.outputs

@@ -16,7 +16,7 @@ import os
 import signal
 import threading
 from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor, as_completed, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
@@ -301,9 +301,9 @@ class ProcessEvaluator(LocalProfiles):
         return sorted(left)
 
     def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
-        """The episodes in a few chunks per worker. A worker that dies is replaced and the
-        chunks run again, up to ``WorkerDeaths.MAX_ATTEMPTS`` times; an episode that raises is
-        an EvaluationError at once (it would raise again)."""
+        """The episodes in a few chunks per worker. If a worker dies, the pool is replaced and
+        every chunk plays again, in ``WorkerDeaths.MAX_ATTEMPTS`` attempts at most; an episode
+        that raises is an EvaluationError with the worker's traceback (it would raise again)."""
         if self._executor is None:
             raise RuntimeError("the evaluator is closed")
         seeds, spec = list(seeds), tree.to_dict()
@@ -312,15 +312,17 @@ class ProcessEvaluator(LocalProfiles):
             try:
                 futures = [self._executor.submit(_worker_trajectories, spec, seeds[i:i + size])
                            for i in range(0, len(seeds), size)]
+            except BrokenProcessPool:  # a worker died since the last call
+                self._restart()
+                continue
+            wait(futures)  # every chunk ends before anything is raised, as in evaluate
+            try:
                 chunks = [f.result() for f in futures]
             except BrokenProcessPool:
                 self._restart()
                 continue
-            except EvaluationError as e:  # the worker could not build its env
-                raise EvaluationError(f"{self._settings.env_id}: {e}") from None
-            except Exception as e:  # noqa: BLE001 - an episode raised: it would again
-                raise EvaluationError(f"{self._settings.env_id}: the trajectories of {len(seeds)} seeds raised "
-                                      f"{type(e).__name__}: {e}") from e
+            except EvaluationError as e:  # an episode raised (it would again), or the env could not be built
+                raise EvaluationError(str(e)) from None
             return [(list(states), Episode(ret=ret, steps=steps, raw_return=raw))
                     for chunk in chunks for states, ret, steps, raw in chunk]
         raise EvaluationError(f"{self._settings.env_id}: the trajectories of {len(seeds)} seeds took down "
@@ -350,6 +352,8 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
     faster than any pool of Python workers, and gives the same numbers."""
     if backend not in ("serial", "process", "ray"):
         raise ValueError(f"unknown evaluation backend {backend!r}: expected 'serial', 'process' or 'ray'")
+    if workers < 0:
+        raise ValueError(f"workers: expected at least 0 (0: one per core), got {workers}")
     if runs_natively(settings):
         return NativeEvaluator(settings, 1 if backend == "serial" else workers)
     if backend == "serial":

@@ -277,7 +277,7 @@ def applied(tree: Tree, chosen: list[Move]) -> Tree:
 class _Pairing:
     """Rows of weights played against the current tree on common seeds.
 
-    The current tree plays each seed here, recording the states it acts in. A row whose tree
+    The current tree plays each seed first (the evaluator's trajectories), recording the states it acts in. A row whose tree
     gives the same outputs in every one of those states plays the same episode (the env is
     deterministic given its seed and the actions), so its difference there is exactly 0 and the
     episode is not played: most moves change a node that most episodes never reach.
@@ -453,7 +453,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         raise ValueError(f"{labeller}: split moves split discrete constant leaves; the tree has none")
     # Observation sums ride along (observe=True) for the features' spread.
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    env = make_env(env_id)
+    env = make_env(env_id)  # for --rollout-splits' replays; an unknown id is said here
     pairing = _Pairing(evaluator)
     result = Refined(Policy(tree.copy(), space, env_id), 0.0)
     try:

@@ -158,8 +158,16 @@ class EpisodeRunner:
         return out
 
     def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
-        """`tree` (its structure and weights) on each seed, unshaped: the states it acted in and the episode."""
-        return trajectories(self.env, Policy(tree.copy(), self.env.action_space), list(seeds), self.max_steps)
+        """`tree` (its structure and weights) on each seed, unshaped: the states it acted in and the
+        episode; an episode that raises is an EvaluationError that names the env and seed."""
+        policy, played = Policy(tree.copy(), self.env.action_space), []
+        for seed in seeds:
+            try:
+                played += trajectories(self.env, policy, [seed], self.max_steps)
+            except Exception as e:
+                raise EvaluationError(f"{self.env_id}: the episode on seed {seed} raised:\n"
+                                      f"{traceback.format_exc()}") from e
+        return played
 
     def close(self) -> None:
         self.env.close()

@@ -86,9 +86,16 @@ def test_distill_is_reproducible_from_its_seed():
 
 
 def test_the_pools_workers_distill_the_tree_this_process_distills():
-    here = distill(balancing_teacher(), None, 3, rounds=2, episodes=6, seed=3, workers=1)
-    pool = distill(balancing_teacher(), None, 3, rounds=2, episodes=6, seed=3, workers=2)
+    # Gymnasium's CartPole, not the native one: its episodes play on the pool's workers.
+    here = distill(balancing_teacher(), "CartPole-v1", 3, rounds=2, episodes=6, seed=3, workers=1)
+    pool = distill(balancing_teacher(), "CartPole-v1", 3, rounds=2, episodes=6, seed=3, workers=2)
     assert pool.policy.to_dict() == here.policy.to_dict() and pool.rounds == here.rounds
+    assert pool.policy.env_id == "CartPole-v1"
+
+
+def test_an_unknown_env_is_said_before_any_worker_starts():
+    with pytest.raises(ValueError, match="cannot make environment 'Nope-v0'"):
+        distill(balancing_teacher(), "Nope-v0", 3, workers=2)
 
 
 def test_the_trajectory_holds_every_observation_acted_on():
@@ -103,7 +110,7 @@ def test_the_trajectory_holds_every_observation_acted_on():
     ({"leaves": 1}, "--leaves: expected at least 2, got 1"),
     ({"rounds": 0}, "--rounds: expected at least 1, got 0"),
     ({"episodes": 0}, "--episodes: expected at least 1, got 0"),
-    ({"workers": -1}, "--workers: expected at least 0, got -1"),
+    ({"workers": -1}, r"workers: expected at least 0 \(0: one per core\), got -1"),
 ])
 def test_bad_arguments_are_named(kwargs, message):
     args = {"leaves": 4} | kwargs

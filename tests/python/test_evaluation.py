@@ -196,6 +196,8 @@ def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(
 def test_unknown_backend_and_env_are_clear_errors():
     with pytest.raises(ValueError, match="unknown evaluation backend 'gpu'"):
         make_evaluator("gpu", SETTINGS)
+    with pytest.raises(ValueError, match=r"workers: expected at least 0 \(0: one per core\), got -1"):
+        make_evaluator("process", SETTINGS, -1)
     with pytest.raises(ValueError, match="cannot make environment 'Nope-v0'"):
         make_env("Nope-v0")
 
@@ -386,7 +388,7 @@ def test_every_backend_plays_the_trajectories_this_process_plays(env_id):
 def test_a_worker_that_cannot_build_its_env_says_why_for_trajectories_too():
     pool = ProcessEvaluator(EpisodeSettings("Nope-v0", 10), workers=1)
     try:
-        with pytest.raises(EvaluationError, match=r"^Nope-v0: the worker could not set up 'Nope-v0': ValueError"):
+        with pytest.raises(EvaluationError, match=r"^the worker could not set up 'Nope-v0': ValueError"):
             pool.trajectories(treevo.Tree(4, 2, seed=0), [1])
     finally:
         pool.close()
@@ -406,12 +408,15 @@ def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(m
 
 def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch):
     tree, _, seeds = failing_case()
-    monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[0]))
+    monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[1]))
+    raised = rf"(?s)^{FAILING.env_id}: the episode on seed {seeds[1]} raised:.*Traceback.*seed {seeds[1]} is cursed"
     with failing_pool(tree) as pool:
-        with pytest.raises(EvaluationError, match=rf"FailingCartPole-v1: the trajectories of 3 seeds raised "
-                                                  rf"RuntimeError: seed {seeds[0]} is cursed"):
+        with pytest.raises(EvaluationError, match=raised):
             pool.trajectories(tree, seeds)
         assert pool.restarts == 0
+        assert len(pool.trajectories(tree, [seeds[0], seeds[2]])) == 2  # the pool is still whole
+    with pytest.raises(EvaluationError, match=raised):
+        SerialEvaluator(FAILING).trajectories(tree, seeds)
     monkeypatch.delenv(failing_env.RAISE_SEED)
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(EvaluationError, match=r"took down 3 workers in a row"):
