@@ -227,6 +227,7 @@ def _refine(args: argparse.Namespace) -> int:
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
                     split_features=args.split_features, split_window=args.split_window, rollout=args.rollout_splits,
+                    feature_moves=args.feature_moves,
                     threshold_steps=args.threshold_steps, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
     return _written(result, out)
@@ -340,13 +341,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="split moves without a teacher: a state's label is the action after which its episode "
                         "returns most, the tree playing the rest (tried by replaying the episode)")
     p.add_argument("--teacher-episodes", type=int, default=100,
-                   help="episodes the tree plays each round for the labels (with --teacher or --rollout-splits)")
+                   help="episodes the tree plays each round for the labels (with --teacher or --rollout-splits) "
+                        "and for --feature-moves' thresholds")
     p.add_argument("--split-focus", type=float, default=0.25,
                    help="the share of those episodes, the worst by return, whose states propose splits")
     p.add_argument("--split-features", type=int, default=2,
                    help="best features per leaf whose splits are moves (with --teacher or --rollout-splits)")
     p.add_argument("--split-window", type=int, default=0,
                    help="only the last this many states of each of those episodes propose splits (0: all of them)")
+    p.add_argument("--feature-moves", action="store_true",
+                   help="moves that make an axis split test another feature, at the threshold that routes most of "
+                        "the split's states as before")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")

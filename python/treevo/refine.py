@@ -85,8 +85,9 @@ class Move:
     node: int  # the first flat weight of the node it changes (in the current tree)
     weights: np.ndarray  # the whole tree's weights after the move, in the tree of `shape`
     text: str
-    shape: int = 0  # 0: the current tree; k > 0: the tree with every rank-k candidate split grown
+    shape: int = 0  # 0: the current tree; k > 0: the tree with every rank-k candidate split grown, or a feature move's
     split: Split | None = None
+    feature: int | None = None  # a feature move: the axis split at `node` tests this feature instead
 
 
 @dataclass
@@ -253,6 +254,74 @@ def split_moves(policy: Policy, ranks: list[dict[int, Split]]) -> tuple[list[Tre
     return shapes, found
 
 
+def _subtree_sizes(spec: dict) -> list[int]:
+    """The node count of each node's subtree, in pre-order."""
+    sizes: list[int] = []
+
+    def walk(d: dict) -> int:
+        k = len(sizes)
+        sizes.append(1)
+        if "left" in d:
+            sizes[k] += walk(d["left"]) + walk(d["right"])
+        return sizes[k]
+
+    walk(spec)
+    return sizes
+
+
+def matching_threshold(x: np.ndarray, left: np.ndarray) -> tuple[int, float]:
+    """For the values `x` of one feature at a split's states and whether each goes `left` there:
+    the threshold t for which ``x >= t`` sends the most of them the way they go now, as
+    (states routed as now, t); t halfway between two values, (0, 0.0) if all values are equal."""
+    order = np.argsort(x, kind="stable")
+    x, left = x[order], left[order]
+    cut = np.flatnonzero(x[1:] > x[:-1]) + 1  # states [0, i) below t, [i, n) above
+    if cut.size == 0:
+        return 0, 0.0
+    right_below = np.cumsum(~left)[cut - 1]
+    left_above = int(left.sum()) - np.cumsum(left)[cut - 1]
+    agree = right_below + left_above
+    k = int(np.argmax(agree))
+    return int(agree[k]), float((x[cut[k] - 1] + x[cut[k]]) / 2)
+
+
+def feature_change_moves(tree: Tree, states: np.ndarray, first_shape: int) -> tuple[list[Tree], list[Move]]:
+    """For each axis split and each feature it does not test, a move whose split tests that
+    feature instead, at the threshold that routes the most of the split's `states` as now
+    (`matching_threshold`; only if that is more than either child alone gets): a new tree per
+    move (shapes `first_shape`, ...), whose weights keep the current layout."""
+    spec = tree.to_dict()
+    nodes, sizes = _preorder(spec), _subtree_sizes(spec)
+    reached = np.array([tree.leaf_index(x) for x in states], dtype=np.int64)
+    shapes: list[Tree] = []
+    found: list[Move] = []
+    for k, i in enumerate([i for i, (d, _) in enumerate(nodes) if d["function"] == "axis"]):
+        d, first = nodes[i]
+        if d.get("learnable", True) is False:
+            continue
+        here = (reached >= i) & (reached < i + sizes[i])
+        goes_left = reached[here] < i + 1 + sizes[i + 1]
+        if here.sum() < 2:
+            continue
+        majority = max(int(goes_left.sum()), int((~goes_left).sum()))
+        tested, threshold = d["feature"], d["weights"]
+        for g in range(tree.inputs):
+            if g == tested:
+                continue
+            agree, t = matching_threshold(states[here, g], goes_left)
+            if agree <= majority:
+                continue
+            d["feature"], d["weights"] = g, [t]
+            shapes.append(Tree.from_dict(spec))
+            shapes[-1].reset_activation_counts()
+            d["feature"], d["weights"] = tested, threshold
+            found.append(Move(first, shapes[-1].get_weights(),
+                              f"axis split {k + 1}: x{tested} >= {threshold[0]:.4g} -> x{g} >= {t:.4g} "
+                              f"({agree} of {int(here.sum())} states routed as before)",
+                              first_shape + len(shapes) - 1, feature=g))
+    return shapes, found
+
+
 def applied(tree: Tree, chosen: list[Move]) -> Tree:
     """A new tree: `tree` with every chosen move made (at most one per node)."""
     current = tree.get_weights()
@@ -263,6 +332,13 @@ def applied(tree: Tree, chosen: list[Move]) -> Tree:
             w[changed] = move.weights[changed]
     out = tree.copy()
     out.set_weights(w)
+    features = {m.node: m.feature for m in chosen if m.feature is not None}
+    if features:  # a feature move keeps the weights' layout: its threshold is set above
+        spec = out.to_dict()
+        for d, first in _preorder(spec):
+            if first in features:
+                d["feature"] = features[first]
+        out = Tree.from_dict(spec)
     splits = {m.split.leaf: m.split for m in chosen if m.split is not None}
     if splits:
         out, moved = grown(out, splits)
@@ -421,7 +497,7 @@ def _rollout_labels(evaluator: Evaluator, env, policy: Policy, seeds: list[int],
 def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int = 10, verify: int = 100,
            candidates: int = 16, seed: int = 0, workers: int = 0, teacher: Policy | None = None,
            teacher_episodes: int = 100, split_focus: float = 0.25, split_features: int = 2, split_window: int = 0,
-           rollout: bool = False, threshold_steps: tuple[float, ...] = THRESHOLD_STEPS,
+           rollout: bool = False, feature_moves: bool = False, threshold_steps: tuple[float, ...] = THRESHOLD_STEPS,
            note: Callable[[str], None] = lambda _: None, on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
@@ -475,6 +551,13 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                                                                                 split_features))
                 shapes += grown_shapes
                 options += splitting
+            if feature_moves:  # the label episodes' states (played again: the same episodes)
+                played = evaluator.trajectories(tree, training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes))
+                result.env_steps += sum(e.steps for _, e in played)
+                changing, changed = feature_change_moves(
+                    tree, np.asarray([x for states, _ in played for x in states]).reshape(-1, tree.inputs), len(shapes))
+                shapes += changing
+                options += changed
             top, base, steps, stage = _screen(pairing, shapes, options, screen, candidates,
                                               lambda stage, n: refine_seeds(seed, r, stage, n),
                                               np.random.default_rng([seed, _SEED_STREAM, r + 1]),
@@ -484,6 +567,10 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 note(f"round {r + 1}/{rounds}: {sum(options[j].split is not None for j in top)} of the {len(top)} "
                      f"best screened moves split a leaf ({sum(m.split is not None for m in options)} of "
                      f"{len(options)} moves)")
+            if feature_moves:
+                note(f"round {r + 1}/{rounds}: {sum(options[j].feature is not None for j in top)} of the {len(top)} "
+                     f"best screened moves change a split's feature ({sum(m.feature is not None for m in options)} "
+                     f"of {len(options)} moves)")
             verified, se, _, steps = pairing.gains(shapes, [(options[j].shape, options[j].weights) for j in top],
                                                    refine_seeds(seed, r, stage + 1, verify))
             result.env_steps += steps

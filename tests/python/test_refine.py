@@ -10,7 +10,8 @@ from treevo.policy import Policy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from treevo.refine import THRESHOLD_STEPS, Split, applied, best_split, grown, moves, refine, refine_seeds
+from treevo.refine import (THRESHOLD_STEPS, Split, applied, best_split, feature_change_moves, grown, matching_threshold,
+                           moves, refine, refine_seeds)
 
 ENV = "treevo/CartPole-v1"  # native: a round's episodes take milliseconds
 
@@ -377,3 +378,65 @@ def test_rollout_splits_propose_split_moves_without_a_teacher():
     box = _box_policy_without_constant_leaves()
     with pytest.raises(ValueError, match="--rollout-splits: split moves split discrete constant leaves"):
         refine(box, None, rollout=True)
+
+
+@settings(max_examples=60, deadline=None)
+@given(values=st.lists(st.integers(-3, 3), min_size=1, max_size=30), data=st.data())
+def test_the_matching_threshold_routes_the_most_states_as_before(values, data):
+    x = np.array(values, dtype=np.float64) / 2
+    left = np.array(data.draw(st.lists(st.booleans(), min_size=len(x), max_size=len(x))))
+    agree, t = matching_threshold(x, left)
+    cuts = np.unique(x)
+    if cuts.size == 1:
+        assert (agree, t) == (0, 0.0)
+        return
+    brute = max(int(np.sum((x >= c) == left)) for c in (cuts[1:] + cuts[:-1]) / 2)
+    assert agree == brute == int(np.sum((x >= t) == left))
+    assert np.any(np.isclose(t, (cuts[1:] + cuts[:-1]) / 2))  # halfway between two values
+
+
+def test_a_feature_move_tests_another_feature_and_routes_its_states_as_it_says():
+    from treevo.refine import _preorder
+    policy = _deep_axis_policy([2, 3, 3], [0.0, 0.0, 0.0], [0, 1, 1, 0])
+    tree = policy.tree
+    env = make_env(ENV)
+    states = np.asarray([x for s in range(5) for x in _trajectory(env, policy, s)])
+    shapes, found = feature_change_moves(tree, states, 3)
+    assert found and [m.shape for m in found] == list(range(3, 3 + len(found)))
+    reached = np.array([tree.leaf_index(x) for x in states])
+    splits = {first: i for i, (d, first) in enumerate(_preorder(tree.to_dict())) if d["function"] == "axis"}
+    left_child = {0: range(1, 4), 1: range(2, 3), 4: range(5, 6)}  # the pre-order nodes under each left child
+    subtree = {0: range(0, 7), 1: range(1, 4), 4: range(4, 7)}
+    for shape, move in zip(shapes, found):
+        node = splits[move.node]
+        assert _preorder(shape.to_dict())[node][0]["feature"] == move.feature
+        assert _preorder(tree.to_dict())[node][0]["feature"] != move.feature
+        np.testing.assert_array_equal(shape.get_weights(), move.weights)
+        assert applied(tree, [move]).to_dict() == shape.to_dict()  # a taken move is the tree screened
+        agree, total = map(int, move.text.split("(")[1].split(" states")[0].split(" of "))
+        here = np.isin(reached, subtree[node])
+        assert total == here.sum()
+        before = np.isin(reached[here], left_child[node])
+        after = np.isin([shape.leaf_index(x) for x in states[here]], left_child[node])
+        assert np.sum(after == before) == agree > max(before.sum(), (~before).sum())
+
+
+def _trajectory(env, policy, seed):
+    states = []
+    run_episode(env, policy, seed, 500, trajectory=states)
+    return states
+
+
+def test_refine_with_feature_moves_is_reproducible_and_takes_moves_that_keep_the_layout():
+    policy = _deep_axis_policy([0, 3, 1], [0.0, 0.0, 0.0], [0, 1, 1, 0])
+    a = refine(policy, None, rounds=2, screen=4, verify=8, candidates=4, seed=3, feature_moves=True,
+               teacher_episodes=6)
+    b = refine(policy, None, rounds=2, screen=4, verify=8, candidates=4, seed=3, feature_moves=True,
+               teacher_episodes=6)
+    assert a.policy.to_dict() == b.policy.to_dict() and [r.moves for r in a.rounds] == [r.moves for r in b.rounds]
+    assert a.policy.tree.num_weights == policy.tree.num_weights
+    notes: list[str] = []
+    refine(policy, None, rounds=1, screen=4, verify=8, candidates=4, seed=3, feature_moves=True, teacher_episodes=6,
+           note=notes.append)
+    (line,) = [n for n in notes if "change a split's feature" in n]
+    assert int(line.split("(")[1].split(" of")[0]) > 0  # among the moves screened
