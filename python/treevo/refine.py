@@ -1,11 +1,12 @@
-"""`treevo refine`: a paired local search over an axis tree's thresholds and leaf actions.
+"""`treevo refine`: a paired local search over an axis tree's thresholds, leaf actions and splits.
 
 CMA-ES re-training of a distilled axis tree is noise-bound (``results/lunar_lander_axis/``):
 a step changes the action in a few states, and five episodes per individual cannot tell a
 gain of 5 from luck. A move here changes one node: a constant leaf chooses another action
 (discrete actions), or an axis split's threshold moves by each of ``threshold_steps`` (0.1 and
 0.3 by default) times its feature's standard deviation over the policy's own episodes, either
-way. Every move is played on the same seeds as the current tree (common random numbers): most
+way; with ``feature_moves``, an axis split may also test another feature (at the threshold that
+routes the most of its states as now). Every move is played on the same seeds as the current tree (common random numbers): most
 episodes never reach the node, so the paired difference is mostly zero and its noise is small;
 and such an episode is not even played: the current tree plays each seed first, and a move
 whose tree acts as it does in every state of that episode plays the same episode. Each round
@@ -17,7 +18,7 @@ whose tree acts as it does in every state of that episode plays the same episode
 3. plays their combination against the current tree on another ``verify`` fresh seeds and
    takes it if it gains there, else the best single move (which passed step 2).
 
-Without a teacher the shape, the features and the weight count never change. With one
+Without a teacher the shape and the weight count never change. With one
 (``teacher``, the policy a tree was distilled from), a move may also split a constant leaf: the
 tree plays ``teacher_episodes`` fresh episodes, the teacher labels every state of the worst
 ``split_focus`` share of them (where the tree goes wrong its actions matter; elsewhere many
@@ -202,7 +203,7 @@ def best_split(x: np.ndarray, labels: np.ndarray, action: int, outputs: int) -> 
             k = int(np.argmax(gains))
             if gains[k] > best[0]:
                 i = cut[k]
-                best = (int(gains[k]), float((x[i - 1] + x[i]) / 2), is_above, b)
+                best = (int(gains[k]), _between(float(x[i - 1]), float(x[i])), is_above, b)
     return best
 
 
@@ -282,7 +283,14 @@ def matching_threshold(x: np.ndarray, left: np.ndarray) -> tuple[int, float]:
     left_above = int(left.sum()) - np.cumsum(left)[cut - 1]
     agree = right_below + left_above
     k = int(np.argmax(agree))
-    return int(agree[k]), float((x[cut[k] - 1] + x[cut[k]]) / 2)
+    return int(agree[k]), _between(float(x[cut[k] - 1]), float(x[cut[k]]))
+
+
+def _between(low: float, high: float) -> float:
+    """A threshold t with low < t <= high: halfway, unless rounding puts halfway on `low`
+    (adjacent doubles), and then `high`, so that ``x >= t`` still separates the two."""
+    t = (low + high) / 2
+    return t if low < t else high
 
 
 def feature_change_moves(tree: Tree, states: np.ndarray, first_shape: int) -> tuple[list[Tree], list[Move]]:
@@ -297,8 +305,6 @@ def feature_change_moves(tree: Tree, states: np.ndarray, first_shape: int) -> tu
     found: list[Move] = []
     for k, i in enumerate([i for i, (d, _) in enumerate(nodes) if d["function"] == "axis"]):
         d, first = nodes[i]
-        if d.get("learnable", True) is False:
-            continue
         here = (reached >= i) & (reached < i + sizes[i])
         goes_left = reached[here] < i + 1 + sizes[i + 1]
         if here.sum() < 2:
@@ -515,6 +521,10 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         raise ValueError(f"--split-focus: expected a share in (0, 1], got {split_focus}")
     tree, space = policy.tree.copy(), policy.action_space
     tree.reset_activation_counts()  # the teacher's episodes count where the tree acts; nothing saved should
+    frozen = [i for i, (d, _) in enumerate(_preorder(tree.to_dict())) if d.get("learnable", True) is False]
+    if frozen:  # a move names its node by its first flat weight, which a frozen node does not have
+        raise ValueError(f"refine moves every node's weights; node {frozen[0]} (pre-order) is frozen "
+                         f"(\"learnable\": false): make it learnable in the policy file first")
     constant = policy.action_space.type == "discrete" and (tree.weight_roles() == 2).any()
     if not (tree.axis_features() >= 0).any() and not constant:
         raise ValueError("refine moves axis thresholds and discrete constant leaves; the tree has neither "

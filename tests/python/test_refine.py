@@ -101,6 +101,7 @@ def test_cli_writes_the_refined_tree_and_refuses_to_overwrite(tmp_path, capsys):
     assert main(args) == 2
     assert "exists; pass --overwrite" in capsys.readouterr().err
     assert main(args + ["--overwrite"]) == 0
+    assert main(args + ["--overwrite", "--feature-moves", "--teacher-episodes", "3"]) == 0
     assert main(["refine", str(source), "--rounds", "0", "--out", str(tmp_path / "x.json")]) == 2
     assert not (tmp_path / "x.json").exists()
     assert main(["refine", str(source), "--threshold-steps", "0.1", "0", "--out", str(tmp_path / "x.json")]) == 2
@@ -440,3 +441,27 @@ def test_refine_with_feature_moves_is_reproducible_and_takes_moves_that_keep_the
            note=notes.append)
     (line,) = [n for n in notes if "change a split's feature" in n]
     assert int(line.split("(")[1].split(" of")[0]) > 0  # among the moves screened
+
+
+def test_the_matching_threshold_separates_adjacent_doubles():
+    low = 1.0
+    high = float(np.nextafter(low, 2.0))
+    agree, t = matching_threshold(np.array([low, high]), np.array([False, True]))
+    assert agree == 2 and low < t <= high  # halfway rounds to `low`: the threshold is `high`
+
+
+def test_a_feature_move_and_a_threshold_move_on_one_split_name_the_same_node():
+    policy = _deep_axis_policy([2, 3, 3], [0.0, 0.0, 0.0], [0, 1, 1, 0])
+    env = make_env(ENV)
+    states = np.asarray([x for s in range(5) for x in _trajectory(env, policy, s)])
+    _, changing = feature_change_moves(policy.tree, states, 1)
+    stepping = [m for m in moves(policy, policy.tree.get_weights(), np.ones(4)) if m.text.startswith("axis split")]
+    assert {m.node for m in changing} <= {m.node for m in stepping}  # so refine never takes both on one split
+
+
+def test_a_tree_with_a_frozen_node_is_refused_by_name():
+    spec = axis_policy(0, 1).tree.to_dict()
+    spec["right"]["learnable"] = False
+    policy = Policy(treevo.Tree.from_dict(spec), make_env(ENV).action_space, ENV)
+    with pytest.raises(ValueError, match=r"node 2 \(pre-order\) is frozen"):
+        refine(policy, None, rounds=1)
