@@ -273,15 +273,18 @@ class ProcessEvaluator(LocalProfiles):
                     "evaluation.backend = 'serial' to see why")
         return out
 
+    def _chunks(self, items: list) -> list[list]:
+        """`items` in a few chunks per worker, in order."""
+        size = max(1, -(-len(items) // (self.workers * self.CHUNKS_PER_WORKER)))
+        return [items[i:i + size] for i in range(0, len(items), size)]
+
     def _play(self, population: np.ndarray, seeds: list[int], tasks: list[int], out: Episodes) -> list[int]:
         """`tasks` on the pool, in a few chunks per worker, recorded in `out`; the tasks
         not reported because a worker died (the pool is then broken)."""
         assert self._executor is not None
-        size = max(1, -(-len(tasks) // (self.workers * self.CHUNKS_PER_WORKER)))
-        chunks = [tasks[i:i + size] for i in range(0, len(tasks), size)]
         try:
             futures = {self._executor.submit(_worker_chunk, self._version, self._spec, population, seeds, chunk):
-                       chunk for chunk in chunks}
+                       chunk for chunk in self._chunks(tasks)}
         except BrokenProcessPool:  # a worker died between generations
             return tasks
         left: list[int] = []
@@ -307,11 +310,9 @@ class ProcessEvaluator(LocalProfiles):
         if self._executor is None:
             raise RuntimeError("the evaluator is closed")
         seeds, spec = list(seeds), tree.to_dict()
-        size = max(1, -(-len(seeds) // (self.workers * self.CHUNKS_PER_WORKER)))
         for _ in range(WorkerDeaths.MAX_ATTEMPTS):
             try:
-                futures = [self._executor.submit(_worker_trajectories, spec, seeds[i:i + size])
-                           for i in range(0, len(seeds), size)]
+                futures = [self._executor.submit(_worker_trajectories, spec, chunk) for chunk in self._chunks(seeds)]
             except BrokenProcessPool:  # a worker died since the last call
                 self._restart()
                 continue

@@ -446,20 +446,21 @@ def _screen(pairing: _Pairing, shapes: list[Tree], options: list[Move], episodes
         stage, episodes = stage + 1, 2 * episodes
 
 
-def _worst(evaluator: Evaluator, policy: Policy, seeds: list[int], focus: float, window: int):
-    """`policy`'s episodes on the seeds, and (index, first labelled step) of each of the worst
-    `focus` share of them by return (where it goes wrong, its actions matter), in seed order:
-    its last `window` states are labelled (0: all)."""
-    played = evaluator.trajectories(policy.tree, seeds)
+def _worst(evaluator: Evaluator, policy: Policy, seeds: list[int], focus: float, window: int,
+           played: list | None = None):
+    """`policy`'s episodes on the seeds (`played`, if they were played already), and (index, first
+    labelled step) of each of the worst `focus` share of them by return (where it goes wrong, its
+    actions matter), in seed order: its last `window` states are labelled (0: all)."""
+    played = evaluator.trajectories(policy.tree, seeds) if played is None else played
     worst = np.argsort([e.raw_return for _, e in played], kind="stable")[:max(1, round(focus * len(played)))]
     return played, [(k, max(0, len(played[k][0]) - window) if window else 0) for k in sorted(worst)]
 
 
-def _teacher_labels(evaluator: Evaluator, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int
-                    ) -> tuple[np.ndarray, np.ndarray, int]:
+def _teacher_labels(evaluator: Evaluator, policy: Policy, teacher: Policy, seeds: list[int], focus: float, window: int,
+                    played: list | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), the teacher's 0-based action in each,
-    and the env steps played."""
-    played, worst = _worst(evaluator, policy, seeds, focus, window)
+    and the env steps of the episodes."""
+    played, worst = _worst(evaluator, policy, seeds, focus, window, played)
     states = [x for k, first in worst for x in played[k][0][first:]]
     act, start = teacher.actor(), teacher.action_space.start
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs),
@@ -474,13 +475,13 @@ def _replayed(env, policy: Policy, seed: int, actions: list, limit: int) -> tupl
     return raw, steps
 
 
-def _rollout_labels(evaluator: Evaluator, env, policy: Policy, seeds: list[int], focus: float, window: int
-                    ) -> tuple[np.ndarray, np.ndarray, int]:
+def _rollout_labels(evaluator: Evaluator, env, policy: Policy, seeds: list[int], focus: float, window: int,
+                    played: list | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
     which the episode returns most when `policy` plays the rest (the env is deterministic given
     its seed and actions: each other action is tried by replaying the episode up to that state):
-    one step of policy improvement by rollouts; the env steps played."""
-    played, worst = _worst(evaluator, policy, seeds, focus, window)
+    one step of policy improvement by rollouts; the env steps of the episodes and the replays."""
+    played, worst = _worst(evaluator, policy, seeds, focus, window, played)
     act, space, limit = policy.actor(), policy.action_space, episode_limit(env, 10**9)
     states, labels, steps = [], [], sum(e.steps for _, e in played)
     for k, first in worst:
@@ -550,20 +551,21 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         for r in range(rounds):
             current = Policy(tree, space, env_id)
             options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
-            if labeller is not None:
+            if labeller is not None or feature_moves:  # the round's label episodes, played once for both
                 label_seeds = training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes)
-                states, labels, steps = (_rollout_labels(evaluator, env, current, label_seeds, split_focus, split_window) if rollout
-                                         else _teacher_labels(evaluator, current, teacher, label_seeds, split_focus,
-                                                              split_window))
-                result.env_steps += steps
+                played = evaluator.trajectories(tree, label_seeds)
+                result.env_steps += sum(e.steps for _, e in played)
+            if labeller is not None:
+                states, labels, steps = (
+                    _rollout_labels(evaluator, env, current, label_seeds, split_focus, split_window, played) if rollout
+                    else _teacher_labels(evaluator, current, teacher, label_seeds, split_focus, split_window, played))
+                result.env_steps += steps - sum(e.steps for _, e in played)  # the replays (the episodes counted above)
                 leaf_actions = {i: a for i, _, a in _constant_leaves(current)}
                 grown_shapes, splitting = split_moves(current, candidate_splits(tree, states, labels, leaf_actions,
                                                                                 split_features))
                 shapes += grown_shapes
                 options += splitting
-            if feature_moves:  # the label episodes' states (played again: the same episodes)
-                played = evaluator.trajectories(tree, training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes))
-                result.env_steps += sum(e.steps for _, e in played)
+            if feature_moves:  # the label episodes' states
                 changing, changed = feature_change_moves(
                     tree, np.asarray([x for states, _ in played for x in states]).reshape(-1, tree.inputs), len(shapes))
                 shapes += changing

@@ -5,7 +5,7 @@ import pytest
 
 import treevo
 from treevo.cli import main
-from treevo.envs import make_env, run_episode
+from treevo.envs import make_env, run_episode, trajectories
 from treevo.policy import Policy
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -401,7 +401,7 @@ def test_a_feature_move_tests_another_feature_and_routes_its_states_as_it_says()
     policy = _deep_axis_policy([2, 3, 3], [0.0, 0.0, 0.0], [0, 1, 1, 0])
     tree = policy.tree
     env = make_env(ENV)
-    states = np.asarray([x for s in range(5) for x in _trajectory(env, policy, s)])
+    states = np.asarray([x for played, _ in trajectories(env, policy, range(5), 500) for x in played])
     shapes, found = feature_change_moves(tree, states, 3)
     assert found and [m.shape for m in found] == list(range(3, 3 + len(found)))
     reached = np.array([tree.leaf_index(x) for x in states])
@@ -420,12 +420,6 @@ def test_a_feature_move_tests_another_feature_and_routes_its_states_as_it_says()
         before = np.isin(reached[here], left_child[node])
         after = np.isin([shape.leaf_index(x) for x in states[here]], left_child[node])
         assert np.sum(after == before) == agree > max(before.sum(), (~before).sum())
-
-
-def _trajectory(env, policy, seed):
-    states = []
-    run_episode(env, policy, seed, 500, trajectory=states)
-    return states
 
 
 def test_refine_with_feature_moves_is_reproducible_and_takes_moves_that_keep_the_layout():
@@ -453,7 +447,7 @@ def test_the_matching_threshold_separates_adjacent_doubles():
 def test_a_feature_move_and_a_threshold_move_on_one_split_name_the_same_node():
     policy = _deep_axis_policy([2, 3, 3], [0.0, 0.0, 0.0], [0, 1, 1, 0])
     env = make_env(ENV)
-    states = np.asarray([x for s in range(5) for x in _trajectory(env, policy, s)])
+    states = np.asarray([x for played, _ in trajectories(env, policy, range(5), 500) for x in played])
     _, changing = feature_change_moves(policy.tree, states, 1)
     stepping = [m for m in moves(policy, policy.tree.get_weights(), np.ones(4)) if m.text.startswith("axis split")]
     assert {m.node for m in changing} <= {m.node for m in stepping}  # so refine never takes both on one split
