@@ -571,6 +571,73 @@ TEST(Growth, AFixedRootLeafGetsALearnableFreshSplit) {
   EXPECT_FALSE(tree.root().right->fn.learnable());
 }
 
+std::span<const double> rows_of(const testing::RowMajorMatrix& m) {
+  return {m.data(), static_cast<std::size_t>(m.size())};
+}
+
+// Growth on states: the new split's threshold moves to the median of the split's
+// value over the states that reach the leaf; nothing else differs from the thesis.
+TEST(Growth, StatesCentreTheNewSplitOnThoseThatReachTheLeaf) {
+  int centred = 0, copies_centred = 0, left_alone = 0;
+  for (const Grown& c : cases()) {
+    SCOPED_TRACE(c.name);
+    Rng obs_rng(std::hash<std::string>{}(c.name) + 1);
+    const testing::RowMajorMatrix states = random_observations(obs_rng, 301, c.before.inputs());
+    Tree thesis = c.before, on_states = c.before;
+    Rng r1(7), r2(7);
+    const GrowthMap thesis_map = thesis.add_node_at(c.leaf, r1);
+    const GrowthMap map = on_states.add_node_at(c.leaf, r2, rows_of(states));
+    ASSERT_EIGEN_EQ(activate_rows(on_states, states), activate_rows(thesis, states));  // the same policy
+
+    std::vector<Eigen::Index> reaching;
+    for (Eigen::Index r = 0; r < states.rows(); ++r)
+      if (c.before.leaf_index(states.row(r).transpose()) == c.leaf) reaching.push_back(r);
+    const Function& split = node(on_states, c.leaf)->fn;
+    const Eigen::VectorXd w = on_states.get_weights(), w_thesis = thesis.get_weights();
+    if (reaching.empty() || !split.learnable() || split.range()) {  // nothing to centre, or kept: the thesis'
+      EXPECT_EQ(map, thesis_map);
+      ASSERT_EIGEN_EQ(w, w_thesis);
+      ++left_alone;
+      continue;
+    }
+    const int threshold = weight_offsets(on_states)[c.leaf] + (split.kind() == FunctionKind::axis ? 0 : split.num_weights() - 1);
+    for (Eigen::Index k = 0; k < w.size(); ++k) {
+      if (k == threshold) continue;
+      ASSERT_EQ(map[k], thesis_map[k]) << k;
+      ASSERT_EQ(w[k], w_thesis[k]) << k;
+    }
+    EXPECT_EQ(map[threshold], -1);
+    // A median: at most half on either side of it (states within rounding of it, ties among
+    // them, go either way).
+    int left = 0, right = 0;
+    for (Eigen::Index r : reaching) {
+      const double value = split.first_output(states.row(r).transpose());
+      left += value < -1e-9;
+      right += value > 1e-9;
+    }
+    const int n = static_cast<int>(reaching.size());
+    EXPECT_LE(2 * left, n) << left << " of " << n << " on the left";
+    EXPECT_LE(2 * right, n) << right << " of " << n << " on the right";
+    ++centred;
+    copies_centred += parent_index(c) >= 0 && split.kind() != FunctionKind::axis;
+  }
+  EXPECT_GT(centred, 300);
+  EXPECT_GT(copies_centred, 100) << "a copied split is where centring matters";
+  EXPECT_GT(left_alone, 50);
+}
+
+TEST(Growth, StatesOfTheWrongShapeOrNotFiniteAreRefusedAndChangeNothing) {
+  const Tree before = random_case_tree(3, 15);
+  for (const std::vector<double>& states : {std::vector<double>(before.inputs() + 1, 0.0),
+                                            std::vector<double>(before.inputs(), std::nan(""))}) {
+    Tree tree = before;
+    Rng rng(1);
+    EXPECT_THROW(tree.add_node(rng, GrowthStrategy::random, states), std::invalid_argument);
+    EXPECT_EQ(tree.num_nodes(), before.num_nodes());
+    ASSERT_EIGEN_EQ(tree.get_weights(), before.get_weights());
+  }
+}
+
 }  // namespace
 }  // namespace treevo
 

@@ -43,3 +43,50 @@ def test_growth_keeps_policy_and_map(tree, growth_seed, obs_seed, data):
     # is copied); an axis split's threshold at every growth (its feature is drawn anew).
     fresh = 1 if tree.split == "axis" else (tree.inputs + 1 if old_nodes == 1 else 0)
     assert (~kept).sum() == fresh
+
+
+@settings(max_examples=250, deadline=None)
+@given(tree=trees(), growth_seed=st.integers(0, 2**64 - 1), obs_seed=st.integers(0, 2**32), data=st.data())
+def test_growth_on_states_keeps_policy_and_halves_the_leafs_states(tree, growth_seed, obs_seed, data):
+    states = np.random.default_rng(obs_seed).standard_normal((data.draw(st.integers(0, 300)), tree.inputs)) * 3
+    leaf = data.draw(st.sampled_from([i for i in range(tree.num_nodes) if i not in internal(tree)]))
+    reaching = states[[tree.leaf_index(s) == leaf for s in states]] if len(states) else states
+    before = tree.activate_batch(states) if len(states) else None
+    thesis = tree.copy()
+    thesis_map = thesis.add_node_at(leaf, growth_seed)
+
+    growth_map = tree.add_node_at(leaf, growth_seed, states=states)
+
+    if before is not None:
+        np.testing.assert_array_equal(tree.activate_batch(states), before)  # bit for bit
+    differs = np.flatnonzero(tree.get_weights() != thesis.get_weights())
+    if len(reaching) == 0:  # nothing to centre on: the thesis' growth
+        np.testing.assert_array_equal(growth_map, thesis_map)
+        assert differs.size == 0
+        return
+    # Only the new split's threshold moved, and the map calls it new; everything else is the thesis'.
+    threshold = np.flatnonzero(growth_map != thesis_map)
+    assert threshold.size <= 1 and (growth_map[threshold] == -1).all()
+    if threshold.size == 0:  # the thesis' split was new already (a root or axis split): its last weight
+        threshold = np.flatnonzero(thesis_map == -1)[-1:]
+    assert set(differs) <= set(threshold)
+    sides = np.array([tree.leaf_index(s) for s in reaching])
+    assert set(sides) <= {leaf + 1, leaf + 2}  # the new split sits where the leaf was
+    # Half on each side; random normal states have no ties, up to a state on the median itself.
+    assert abs(int((sides == leaf + 1).sum()) - int((sides == leaf + 2).sum())) <= 1 + (len(reaching) % 2)
+
+
+def internal(tree):
+    """Pre-order indices of the splits (activation counts are per node; a leaf has no children)."""
+    spec, out, index = tree.to_dict(), [], [0]
+
+    def walk(node):
+        here = index[0]
+        index[0] += 1
+        if "left" in node:
+            out.append(here)
+            walk(node["left"])
+            walk(node["right"])
+
+    walk(spec)
+    return out
