@@ -22,10 +22,10 @@ void check_observation(const Array& obs, int inputs) {
 }
 
 template <class Array>
-py::ssize_t check_batch(const Array& obs, int inputs, const std::string& taker = "activate_batch") {
+py::ssize_t check_batch(const Array& obs, int inputs) {
   if (obs.ndim() != 2 || obs.shape(1) != inputs)
     throw std::invalid_argument("the observations have shape " + std::string(py::str(py::tuple(obs.attr("shape")))) +
-                                ", " + taker + " takes (n, " + std::to_string(inputs) + ")");
+                                ", activate_batch takes (n, " + std::to_string(inputs) + ")");
   return obs.shape(0);
 }
 

@@ -43,13 +43,6 @@ RenderOptions render_options(std::optional<std::vector<std::string>> names, int 
                        action_names.value_or(std::vector<std::string>{})};
 }
 
-// add_node's states as one row-major span, checked to be (n, inputs); empty without any.
-std::span<const double> state_rows(const Tree& tree, const std::optional<Float64Array>& states) {
-  if (!states) return {};
-  check_batch(*states, tree.inputs(), "add_node's states");
-  return {states->data(), static_cast<std::size_t>(states->size())};
-}
-
 template <class Array>
 py::array_t<double> activate(Tree& tree, const Array& obs) {
   check_observation(obs, tree.inputs());
@@ -141,27 +134,23 @@ operating system when None).
 
   cls.def(
       "add_node",
-      [](Tree& t, std::uint64_t seed, const std::string& strategy, const std::optional<Float64Array>& states) {
+      [](Tree& t, std::uint64_t seed, const std::string& strategy) {
         Rng rng(seed);
-        return to_int_array(t.add_node(rng, parse_growth_strategy(strategy), state_rows(t, states)));
+        return to_int_array(t.add_node(rng, parse_growth_strategy(strategy)));
       },
-      "seed"_a, "strategy"_a = "random", "states"_a = py::none(), R"doc(
+      "seed"_a, "strategy"_a = "random", R"doc(
 Grows the tree by two nodes without changing its policy and returns the growth
 map: for every index of the new weight vector, the old index its value came
 from, or -1 where it is new. `strategy` is "random" (the thesis' random walk)
-or "most-activated" (the leaf reached most often). With `states` (n, inputs),
-observations the policy acts in, the new split's threshold is the median of
-its value over those that reach the leaf (half go to each child; the threshold
-is then new, -1), instead of the thesis' copy of the old parent's split.
+or "most-activated" (the leaf reached most often).
 )doc");
   cls.def(
       "add_node_at",
-      [](Tree& t, int leaf, std::uint64_t seed, const std::optional<Float64Array>& states) {
+      [](Tree& t, int leaf, std::uint64_t seed) {
         Rng rng(seed);
-        return to_int_array(t.add_node_at(leaf, rng, state_rows(t, states)));
+        return to_int_array(t.add_node_at(leaf, rng));
       },
-      "leaf"_a, "seed"_a = 0, "states"_a = py::none(),
-      "add_node at the leaf with this pre-order index; `seed` draws a new root split, `states` as for add_node.");
+      "leaf"_a, "seed"_a = 0, "add_node at the leaf with this pre-order index; `seed` draws a new root split.");
   cls.def(
       "pick_random_leaf", [](const Tree& t, std::uint64_t seed) {
         Rng rng(seed);

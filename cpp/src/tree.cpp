@@ -49,31 +49,6 @@ std::unique_ptr<Node> clone(const Node& node) {
   return copy;
 }
 
-// Where a split's threshold sits among its weights: a linear split's bias
-// follows W, an axis split has nothing else.
-int threshold_index(const Function& split) { return split.kind() == FunctionKind::axis ? 0 : split.num_weights() - 1; }
-
-// Shifts a learnable linear or axis split's threshold so that its value's
-// median over `states` is 0: they divide evenly between its sides (the value
-// is >= 0 on the right). Returns whether it did. A split with an output range
-// (a policy file may clamp one) is left alone: clamped, its value stops
-// following the threshold.
-bool center_threshold(Function& split, const std::vector<const double*>& states) {
-  const bool shiftable = split.kind() == FunctionKind::linear || split.kind() == FunctionKind::axis;
-  if (states.empty() || !shiftable || !split.learnable() || split.range()) return false;
-  std::vector<double> values;
-  values.reserve(states.size());
-  for (const double* x : states) values.push_back(split.first_output(x));
-  std::sort(values.begin(), values.end());
-  const std::size_t half = values.size() / 2;
-  const double median = values.size() % 2 ? values[half] : (values[half - 1] + values[half]) / 2;
-  std::vector<double> weights(split.weights().begin(), split.weights().end());
-  // value = w.x + b (linear) or x[f] - t (axis): both move down by `median`.
-  weights[static_cast<std::size_t>(threshold_index(split))] += split.kind() == FunctionKind::axis ? median : -median;
-  split.set_weights(weights);
-  return true;
-}
-
 // N is Node or const Node, so one walk serves readers and writers.
 template <class N, class Visit>
 void preorder(N* node, Visit&& visit) {
@@ -430,21 +405,15 @@ int Tree::most_activated_leaf() const {
   return best;
 }
 
-GrowthMap Tree::add_node(Rng& rng, GrowthStrategy strategy, std::span<const double> states) {
+GrowthMap Tree::add_node(Rng& rng, GrowthStrategy strategy) {
   const int leaf = strategy == GrowthStrategy::random ? pick_random_leaf(rng) : most_activated_leaf();
-  return add_node_at(leaf, rng, states);
+  return add_node_at(leaf, rng);
 }
 
-GrowthMap Tree::add_node_at(int leaf_index, Rng& rng, std::span<const double> states) {
+GrowthMap Tree::add_node_at(int leaf_index, Rng& rng) {
   Node* leaf = node_at(root_.get(), leaf_index);
   if (!leaf->is_leaf())
     throw std::invalid_argument("node " + std::to_string(leaf_index) + " is not a leaf; growth inserts at a leaf");
-  if (states.size() % static_cast<std::size_t>(inputs()) != 0)
-    throw std::invalid_argument("states must be rows of " + std::to_string(inputs()) + " observation values, got " +
-                                std::to_string(states.size()) + " values");
-  if (!std::all_of(states.begin(), states.end(), [](double v) { return std::isfinite(v); }))
-    throw std::invalid_argument("states must be finite");
-  const std::vector<const double*> reaching = states_reaching(states, leaf_index);
   // A grown tree stays within what every reader accepts (treevo/limits.hpp),
   // so whatever training grows can be saved and read back.
   int leaf_depth = 0;
@@ -506,8 +475,6 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng, std::span<const double> st
   }
   slot = std::move(parent);
 
-  const bool balanced = center_threshold(inserted->fn, reaching);
-
   inserted->subtree_nodes = 3;
   inserted->subtree_weights = inserted->fn.num_learnable() + 2 * leaf->fn.num_learnable();
   const int added_weights = inserted->fn.num_learnable() + copy->fn.num_learnable();
@@ -523,20 +490,9 @@ GrowthMap Tree::add_node_at(int leaf_index, Rng& rng, std::span<const double> st
     if (n == copy) source = old_offset.at(leaf);
     else if (n == inserted) source = fresh_split ? -1 : old_offset.at(old_parent);
     else source = old_offset.at(n);
-    const int threshold = n == inserted && balanced ? threshold_index(n->fn) : -1;
-    for (int k = 0; k < n->fn.num_learnable(); ++k) map.push_back(source < 0 || k == threshold ? -1 : source + k);
+    for (int k = 0; k < n->fn.num_learnable(); ++k) map.push_back(source < 0 ? -1 : source + k);
   });
   return map;
-}
-
-std::vector<const double*> Tree::states_reaching(std::span<const double> states, int leaf) const {
-  std::vector<const double*> reaching;
-  const auto n = static_cast<std::size_t>(inputs());
-  for (std::size_t row = 0; row < states.size(); row += n) {
-    const Eigen::Map<const Eigen::VectorXd> obs(states.data() + row, inputs());
-    if (leaf_index(obs) == leaf) reaching.push_back(states.data() + row);
-  }
-  return reaching;
 }
 
 std::vector<std::uint64_t> Tree::activation_counts() const {

@@ -104,19 +104,16 @@ class Tree:
         """
         How often each node was activated, pre-order.
         """
-    def add_node(self, seed: typing.SupportsInt | typing.SupportsIndex, strategy: str = 'random', states: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.int64]:
+    def add_node(self, seed: typing.SupportsInt | typing.SupportsIndex, strategy: str = 'random') -> numpy.typing.NDArray[numpy.int64]:
         """
         Grows the tree by two nodes without changing its policy and returns the growth
         map: for every index of the new weight vector, the old index its value came
         from, or -1 where it is new. `strategy` is "random" (the thesis' random walk)
-        or "most-activated" (the leaf reached most often). With `states` (n, inputs),
-        observations the policy acts in, the new split's threshold is the median of
-        its value over those that reach the leaf (half go to each child; the threshold
-        is then new, -1), instead of the thesis' copy of the old parent's split.
+        or "most-activated" (the leaf reached most often).
         """
-    def add_node_at(self, leaf: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, states: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.int64]:
+    def add_node_at(self, leaf: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.int64]:
         """
-        add_node at the leaf with this pre-order index; `seed` draws a new root split, `states` as for add_node.
+        add_node at the leaf with this pre-order index; `seed` draws a new root split.
         """
     def axis_features(self) -> numpy.typing.NDArray[numpy.int64]:
         """

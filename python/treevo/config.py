@@ -13,8 +13,7 @@ is built, so ``dataclasses.replace`` cannot produce an invalid config either;
     [tree]       leaf, split, box_leaves, nodes, init, keep_zeros
     [optimizer]  kind, popsize, sigma0, step_size, top_directions, normalize_observations, x0_range,
                  restarts, restart_popsize
-    [growth]     strategy, cma, sigma_floor, split_threshold, stagnation_factor, stagnation, stagnation_window,
-                 max_nodes
+    [growth]     strategy, cma, sigma_floor, stagnation_factor, stagnation, stagnation_window, max_nodes
     [budget]     target, generations, evaluations, env_steps, seconds
     [evaluation] backend, workers, address
 
@@ -61,7 +60,6 @@ OptimizerKind = Literal["cma", "ars", "rwg"]
 GrowthStrategy = Literal["random", "most-activated", "none"]
 GrowthCma = Literal["warm", "reset"]
 Stagnation = Literal["best", "median"]
-SplitThreshold = Literal["thesis", "median"]
 Backend = Literal["serial", "process", "ray"]
 
 _INT64_MAX = 2**63 - 1  # TOML integers are 64-bit; a dumped config must stay valid TOML
@@ -353,11 +351,6 @@ class GrowthConfig(_Section):
     sigma_floor: float = _float(0.0, 0.0, strict=False)
     """with cma = "warm": after a growth CMA-ES's step size is at least this times optimizer.sigma0
     (a search that stagnated has often collapsed); 0 keeps it as it was"""
-    split_threshold: str = _choice("thesis", SplitThreshold)
-    """where a new split starts: "thesis" (a copy of the grown leaf's old parent, which sends
-    every state the leaf saw to one child, or a random split at the root) or "median" (its
-    threshold through the median of its value over the states the best policy reaches the leaf
-    in, on the episodes it was chosen on: each child starts with half)"""
     stagnation_factor: float = _float(2.0, 0.0, strict=True)
     """grow after this many generations without improvement per weight of the tree (the thesis: 2)"""
     stagnation: str = _choice("best", Stagnation)

@@ -515,13 +515,9 @@ class Trainer:
             self.tree.reset_activation_counts()
             s.env_steps += self.evaluator.profile(self.tree, s.best_seeds).steps
         seed = int(np.random.default_rng([self.config.seed, _GROWTH_STREAM, s.growths]).integers(2**63))
-        states = self._growth_states()
-        growth_map = self.tree.add_node(seed, strategy=g.strategy, states=states)
+        growth_map = self.tree.add_node(seed, strategy=g.strategy)
         s.growths += 1
-        weights = self.tree.get_weights()
-        if states is not None and s.space.normalize:  # a centred threshold is new: the optimiser's coordinates
-            weights = s.space.from_tree(self.tree, weights)
-        s.optimizer.grow(growth_map, weights)
+        s.optimizer.grow(growth_map, self.tree.get_weights())
         if g.cma == "reset":  # the thesis: a new search and a new best
             s.best, s.best_weights = -math.inf, None
         else:  # the grown tree computes the same policy: its best is the old best
@@ -530,18 +526,6 @@ class Trainer:
         self._count_stagnation_afresh()
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
-
-    def _growth_states(self) -> np.ndarray | None:
-        """With growth.split_threshold = "median": the states the best policy acted in on the
-        episodes it was chosen on, for the new split's threshold. None otherwise, and for a
-        CMA-ES reset, which draws every weight afresh."""
-        s, g = self.state, self.config.growth
-        if g.split_threshold != "median" or (s.optimizer.kind == "cma" and g.cma == "reset"):
-            return None
-        played = self.evaluator.trajectories(self.tree, s.best_seeds)
-        s.env_steps += sum(episode.steps for _, episode in played)
-        states = [x for visited, _ in played for x in visited]
-        return np.array(states, dtype=np.float64) if states else None
 
     def _profile_best(self) -> None:
         """The best policy's activation counts, on the episodes it was selected on, into its files."""

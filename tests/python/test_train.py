@@ -224,40 +224,12 @@ def test_a_run_stops_on_target_when_the_search_that_would_restart_confirms_it(tm
     assert not any(r.get("restarted") for r in rows) and len(rows) < 40
 
 
-@pytest.mark.parametrize("threshold", ["thesis", "median"])
-def test_reset_growth_forgets_the_best(tmp_path, threshold):
-    trainer = Trainer(config("growth.cma=reset", f"growth.split_threshold={threshold}"), tmp_path)
+def test_reset_growth_forgets_the_best(tmp_path):
+    trainer = Trainer(config("growth.cma=reset"), tmp_path)
     try:
         trainer._generation(0.0)
-        steps = trainer.state.env_steps
         trainer._grow()
         assert trainer.state.best == -math.inf and trainer.state.best_weights is None
-        assert trainer.state.env_steps == steps  # every weight is drawn afresh: no states to centre on
-    finally:
-        trainer.evaluator.close()
-
-
-def test_a_median_split_divides_the_best_policys_states_between_its_children(tmp_path):
-    trainer = Trainer(config("growth.split_threshold=median", "growth.max_nodes=15"), tmp_path)
-    try:
-        trainer._generation(0.0)
-        s = trainer.state
-        played = trainer.evaluator.trajectories(trainer.tree, s.best_seeds)
-        states = np.array([x for visited, _ in played for x in visited])
-        for growth in range(3):
-            reached = {trainer.tree.leaf_index(x) for x in states}
-            steps, best = s.env_steps, s.best
-            trainer._grow()
-            assert s.env_steps == steps + sum(e.steps for _, e in played)  # those episodes, counted
-            leaves = np.array([trainer.tree.leaf_index(x) for x in states])
-            # The thesis' copied split sends all of a leaf's states to one child, so growth 2 and 3
-            # would reach no new leaf; a median split reaches one more each time (CartPole's random
-            # walk grows at a leaf the best reaches here).
-            assert len(set(leaves)) == len(reached) + 1, growth
-            if growth == 0:
-                assert abs(int((leaves == 1).sum()) - int((leaves == 2).sum())) <= 1
-            again = trainer.evaluator.evaluate(s.best_weights[None, :], s.best_seeds)
-            assert fitness(again)[0] == best  # the same policy
     finally:
         trainer.evaluator.close()
 

@@ -164,19 +164,6 @@ def test_add_node_at_an_internal_node_is_an_error():
         tree.add_node_at(99)
 
 
-def test_add_node_states_must_be_rows_of_finite_observations():
-    tree = grown_tree(growths=2)
-    weights = tree.get_weights()
-    with pytest.raises(ValueError, match=r"the observations have shape \(5, 3\), add_node's states takes \(n, 8\)"):
-        tree.add_node(0, states=np.zeros((5, 3)))
-    with pytest.raises(ValueError, match="states must be finite"):
-        tree.add_node_at(tree.pick_random_leaf(0), 0, states=np.full((2, 8), np.nan))
-    assert tree.num_nodes == 5 and np.array_equal(tree.get_weights(), weights)  # unchanged
-    # Lists convert; no rows is the thesis' growth.
-    assert np.array_equal(tree.copy().add_node(0, states=np.zeros((0, 8))), tree.copy().add_node(0))
-    tree.add_node(0, states=[[0.5] * 8])
-
-
 def test_activation_counts_and_reset():
     tree = grown_tree(growths=3)
     tree.reset_activation_counts()

@@ -108,18 +108,8 @@ class Tree {
   int most_activated_leaf() const;
   // Algorithm 4 at the leaf with pre-order index `leaf`: the policy is
   // unchanged bit for bit; exactly two nodes are added.
-  //
-  // `states` (row-major, a multiple of inputs() values: observations the policy
-  // acts in) moves the new split's threshold (a linear split's bias, an axis
-  // split's threshold) to the median of its value over the states that reach
-  // the leaf, so that they divide evenly between the two children; the map then
-  // marks the threshold new (-1). Without states, when none reach the leaf, or
-  // for a fixed split or one with an output range,
-  // the split is the thesis' (a copy of the old parent's, which sends every
-  // state to one child, or a random one at the root). Either way the children
-  // compute the same function, so the policy is unchanged.
-  GrowthMap add_node_at(int leaf, Rng& rng, std::span<const double> states = {});
-  GrowthMap add_node(Rng& rng, GrowthStrategy strategy = GrowthStrategy::random, std::span<const double> states = {});
+  GrowthMap add_node_at(int leaf, Rng& rng);
+  GrowthMap add_node(Rng& rng, GrowthStrategy strategy = GrowthStrategy::random);
 
   // Pre-order.
   std::vector<std::uint64_t> activation_counts() const;
@@ -134,8 +124,6 @@ class Tree {
 
  private:
   void allocate_scratch();
-  // The rows of `states` (inputs() values each) that reach the leaf with this pre-order index.
-  std::vector<const double*> states_reaching(std::span<const double> states, int leaf) const;
 
   std::unique_ptr<Node> root_;
   FunctionKind split_ = FunctionKind::linear;
