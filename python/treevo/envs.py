@@ -192,6 +192,16 @@ def trajectories(env: gym.Env, policy: Policy, seeds: list[int], max_steps: int
     return played
 
 
+def replayed_episode(env: gym.Env, policy: Policy, seed: int, actions: list, max_steps: int) -> Episode:
+    """The unshaped episode on `seed` that takes `actions` first, then `policy`'s: the one step
+    loop, with the policy's first actions overridden (an env that is deterministic given its seed
+    and actions replays the policy's own episode up to where `actions` differ from it)."""
+    core, forced = env.unwrapped, iter(actions)
+    ret, steps, raw = _core.play_steps(policy, lambda action: core.step(next(forced, action)),
+                                       reset_episode(env, seed), max_steps)
+    return Episode(ret=ret, steps=steps, raw_return=raw)
+
+
 def _recording(step: Callable, trajectory: list[np.ndarray]) -> Callable:
     def recorded(action):
         result = step(action)

@@ -46,6 +46,10 @@ class Evaluator(Protocol):
         """`tree` (structure and weights) on each seed, unshaped: the states it acted in and the
         episode, in seed order; the same as ``envs.trajectories`` in this process, bit for bit."""
 
+    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
+        """The episode of `tree` on `seed` once per branch (t, b), unshaped: `actions[:t]`, action
+        `b`, then the tree's own; in branch order, the same as ``envs.replayed_episode`` here."""
+
     def close(self) -> None: ...
 
 
@@ -70,6 +74,9 @@ class SerialEvaluator:
 
     def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
         return self._runner.trajectories(tree, seeds)
+
+    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
+        return self._runner.replays(tree, seed, actions, branches)
 
     def close(self) -> None:
         self._runner.close()
@@ -217,6 +224,12 @@ def _worker_trajectories(spec: dict[str, Any], seeds: list[int]) -> list[tuple]:
             for states, e in played]
 
 
+def _worker_replays(spec: dict[str, Any], seed: int, actions: list[int], branches: list[tuple[int, int]]
+                    ) -> list[tuple]:
+    """A chunk of one episode's replays in a pool worker: each one's return, length and raw return."""
+    return [(e.ret, e.steps, e.raw_return) for e in _runner().replays(Tree.from_dict(spec), seed, actions, branches)]
+
+
 class ProcessEvaluator(LocalProfiles):
     """Local worker processes: a ``concurrent.futures.ProcessPoolExecutor``
     whose workers keep their env and tree between generations. A generation's
@@ -307,27 +320,40 @@ class ProcessEvaluator(LocalProfiles):
         """The episodes in a few chunks per worker. If a worker dies, the pool is replaced and
         every chunk plays again, in ``WorkerDeaths.MAX_ATTEMPTS`` attempts at most; an episode
         that raises is an EvaluationError with the worker's traceback (it would raise again)."""
+        seeds, spec = list(seeds), tree.to_dict()
+        chunks = self._gathered([(_worker_trajectories, spec, chunk) for chunk in self._chunks(seeds)],
+                                f"the trajectories of {len(seeds)} seeds")
+        return [(list(states), Episode(ret=ret, steps=steps, raw_return=raw))
+                for chunk in chunks for states, ret, steps, raw in chunk]
+
+    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
+        """The branches in a few chunks per worker; a worker's death and an episode that raises
+        are handled as in ``trajectories``."""
+        spec, actions = tree.to_dict(), list(actions)
+        chunks = self._gathered([(_worker_replays, spec, seed, actions, chunk) for chunk in self._chunks(list(branches))],
+                                f"the {len(branches)} replays of the episode on seed {seed}")
+        return [Episode(ret=ret, steps=steps, raw_return=raw) for chunk in chunks for ret, steps, raw in chunk]
+
+    def _gathered(self, calls: list[tuple], what: str) -> list:
+        """Each call's (function, *arguments) result from the pool, in order. If a worker dies, the
+        pool is replaced and every call runs again, in ``WorkerDeaths.MAX_ATTEMPTS`` attempts at most;
+        an exception in a worker is an EvaluationError with its traceback (it would raise again)."""
         if self._executor is None:
             raise RuntimeError("the evaluator is closed")
-        seeds, spec = list(seeds), tree.to_dict()
         for _ in range(WorkerDeaths.MAX_ATTEMPTS):
             try:
-                futures = [self._executor.submit(_worker_trajectories, spec, chunk) for chunk in self._chunks(seeds)]
+                futures = [self._executor.submit(*call) for call in calls]
             except BrokenProcessPool:  # a worker died since the last call
                 self._restart()
                 continue
             wait(futures)  # every chunk ends before anything is raised, as in evaluate
             try:
-                chunks = [f.result() for f in futures]
+                return [f.result() for f in futures]
             except BrokenProcessPool:
                 self._restart()
-                continue
             except EvaluationError as e:  # an episode raised (it would again), or the env could not be built
                 raise EvaluationError(str(e)) from None
-            return [(list(states), Episode(ret=ret, steps=steps, raw_return=raw))
-                    for chunk in chunks for states, ret, steps, raw in chunk]
-        raise EvaluationError(f"{self._settings.env_id}: the trajectories of {len(seeds)} seeds took down "
-                              f"{WorkerDeaths.MAX_ATTEMPTS} workers in a row")
+        raise EvaluationError(f"{self._settings.env_id}: {what} took down {WorkerDeaths.MAX_ATTEMPTS} workers in a row")
 
     def _restart(self) -> None:
         """A fresh executor in a broken one's place."""

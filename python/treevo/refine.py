@@ -48,8 +48,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._core import Tree, play_steps
-from .envs import episode_limit, make_env, reset_episode, training_seeds
+from ._core import Tree
+from .envs import make_env, training_seeds
 from .evaluation import Evaluator, make_evaluator
 from .policy import Policy, env_id_for
 from .runner import EpisodeSettings
@@ -467,34 +467,30 @@ def _teacher_labels(evaluator: Evaluator, policy: Policy, teacher: Policy, seeds
             np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
 
 
-def _replayed(env, policy: Policy, seed: int, actions: list, limit: int) -> tuple[float, int]:
-    """The raw return and steps of the episode on `seed` that takes `actions` first, then `policy`'s:
-    the one step loop, with the policy's first actions overridden."""
-    core, forced = env.unwrapped, iter(actions)
-    _, steps, raw = play_steps(policy, lambda action: core.step(next(forced, action)), reset_episode(env, seed), limit)
-    return raw, steps
-
-
-def _rollout_labels(evaluator: Evaluator, env, policy: Policy, seeds: list[int], focus: float, window: int,
+def _rollout_labels(evaluator: Evaluator, policy: Policy, seeds: list[int], focus: float, window: int,
                     played: list | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
     which the episode returns most when `policy` plays the rest (the env is deterministic given
-    its seed and actions: each other action is tried by replaying the episode up to that state):
-    one step of policy improvement by rollouts; the env steps of the episodes and the replays."""
+    its seed and actions: each other action is tried by replaying the episode up to that state,
+    on the evaluator's workers): one step of policy improvement by rollouts; the env steps of the
+    episodes and the replays."""
     played, worst = _worst(evaluator, policy, seeds, focus, window, played)
-    act, space, limit = policy.actor(), policy.action_space, episode_limit(env, 10**9)
+    act, space = policy.actor(), policy.action_space
     states, labels, steps = [], [], sum(e.steps for _, e in played)
     for k, first in worst:
         trajectory, episode = played[k]
         taken = [act(x) for x in trajectory]
+        branches = [(t, b) for t in range(first, len(trajectory))
+                    for b in range(space.start, space.start + policy.tree.outputs) if b != taken[t]]
+        replays = iter(evaluator.replays(policy.tree, seeds[k], taken, branches))
         for t in range(first, len(trajectory)):
             best, best_return = taken[t], episode.raw_return
             for b in range(space.start, space.start + policy.tree.outputs):
-                if b != taken[t]:
-                    ret, n = _replayed(env, policy, seeds[k], taken[:t] + [b], limit)
-                    steps += n
-                    if ret > best_return:
-                        best, best_return = b, ret
+                if b != taken[t]:  # in the order of `branches`; the first of equal returns is kept
+                    replay = next(replays)
+                    steps += replay.steps
+                    if replay.raw_return > best_return:
+                        best, best_return = b, replay.raw_return
             states.append(trajectory[t])
             labels.append(best - space.start)
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs), np.array(labels, dtype=np.int64),
@@ -539,8 +535,8 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
     if labeller is not None and not constant:
         raise ValueError(f"{labeller}: split moves split discrete constant leaves; the tree has none")
     # Observation sums ride along (observe=True) for the features' spread.
+    make_env(env_id).close()  # an unknown id is said here, before any worker starts
     evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    env = make_env(env_id)  # for --rollout-splits' replays; an unknown id is said here
     pairing = _Pairing(evaluator)
     result = Refined(Policy(tree.copy(), space, env_id), 0.0)
     try:
@@ -557,7 +553,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 result.env_steps += sum(e.steps for _, e in played)
             if labeller is not None:
                 states, labels, steps = (
-                    _rollout_labels(evaluator, env, current, label_seeds, split_focus, split_window, played) if rollout
+                    _rollout_labels(evaluator, current, label_seeds, split_focus, split_window, played) if rollout
                     else _teacher_labels(evaluator, current, teacher, label_seeds, split_focus, split_window, played))
                 result.env_steps += steps - sum(e.steps for _, e in played)  # the replays (the episodes counted above)
                 leaf_actions = {i: a for i, _, a in _constant_leaves(current)}
@@ -618,5 +614,4 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
     finally:
         result.paired, result.played = pairing.paired, pairing.played
         evaluator.close()
-        env.close()
     return result

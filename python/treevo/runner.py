@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ._core import Tree
-from .envs import Episode, episode_limit, make_env, run_episode, shaping_for, trajectories
+from .envs import Episode, episode_limit, make_env, replayed_episode, run_episode, shaping_for, trajectories
 from .policy import Policy
 
 
@@ -169,15 +169,29 @@ class EpisodeRunner:
                                       f"{traceback.format_exc()}") from e
         return played
 
+    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]
+                ) -> list[Episode]:
+        """The episode on `seed` replayed once per branch (t, b): `actions[:t]`, then action `b`,
+        then `tree`'s own actions (refine's rollout labels); an episode that raises is an
+        EvaluationError that names the env, seed and branch."""
+        policy, played = Policy(tree.copy(), self.env.action_space), []
+        for t, b in branches:
+            try:
+                played.append(replayed_episode(self.env, policy, seed, [*actions[:t], b], self.max_steps))
+            except Exception as e:
+                raise EvaluationError(f"{self.env_id}: the episode on seed {seed} with action {b} at step {t} "
+                                      f"raised:\n{traceback.format_exc()}") from e
+        return played
+
     def close(self) -> None:
         self.env.close()
 
 
 class LocalProfiles:
-    """``profile`` and ``trajectories`` for a backend whose episodes run elsewhere:
+    """``profile``, ``trajectories`` and ``replays`` for a backend whose episodes run elsewhere:
     profiles are rare (a growth, the end of a run) and count on the tree that
     acts, so they run here, in an EpisodeRunner made on first use; so do
-    trajectories, unless the backend plays them itself."""
+    trajectories and replays, unless the backend plays them itself."""
 
     _settings: EpisodeSettings
     _profiler: EpisodeRunner | None = None
@@ -192,6 +206,9 @@ class LocalProfiles:
 
     def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
         return self._local().trajectories(tree, seeds)
+
+    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
+        return self._local().replays(tree, seed, actions, branches)
 
     def _close_profiler(self) -> None:
         if self._profiler is not None:

@@ -84,11 +84,13 @@ def test_compare_refuses_a_growth_question_on_a_config_that_does_not_grow(tmp_pa
 
 
 def test_trajectories_prints_each_way_and_the_ratios():
-    result = subprocess.run([sys.executable, str(BENCHMARKS / "trajectories.py"), "--episodes", "4", "--repeats", "1"],
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "trajectories.py"), "--episodes", "4", "--window", "5",
+                             "--repeats", "1"],
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     assert re.search(r"^LunarLander-v3, window3.json: 4 episodes, \d+ env steps, 2 workers", result.stdout, re.M)
-    for way in ("serial", "pool", "evaluate"):
+    assert re.search(r"^replays: [1-9]\d* of the first episode, \d+ env steps$", result.stdout, re.M), result.stdout
+    for way in ("serial", "pool", "evaluate", "replay-serial", "replay-pool"):
         assert re.search(rf"^  {way}\s+\d+\.\d{{3}} s\s+[\d,]+ steps/s$", result.stdout, re.M), result.stdout
-    for ratio in ("serial / pool", "pool / evaluate"):
+    for ratio in ("serial / pool", "pool / evaluate", "replay-serial / replay-pool"):
         assert re.search(rf"^  {re.escape(ratio)}\s+\d+\.\d\d$", result.stdout, re.M), result.stdout

@@ -12,7 +12,8 @@ import pytest
 
 import treevo
 from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
-                         held_out_seeds, make_env, run_episode, shaping_for, trajectories)
+                         held_out_seeds, make_env, replayed_episode, run_episode, shaping_for,
+                         trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
 from treevo.held_out import evaluate_policy
 from treevo.runner import EpisodeSettings, EvaluationError, fitness
@@ -383,6 +384,48 @@ def test_every_backend_plays_the_trajectories_this_process_plays(env_id):
         assert [e for _, e in got] == [e for _, e in expected], backend
         for (states, _), (want, _) in zip(got, expected):
             np.testing.assert_array_equal(np.asarray(states), np.asarray(want), err_msg=backend)
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
+def test_every_backend_replays_the_branches_this_process_replays(env_id):
+    tree = treevo.Tree(4, 2, seed=3)
+    tree.add_node(0)
+    env = make_env(env_id)
+    policy, seed = treevo.Policy(tree, env.action_space), generation_seeds(2, 0, 1)[0]
+    trajectory = []
+    episode = run_episode(env, policy, seed, 150, trajectory=trajectory)
+    act = policy.actor()
+    taken = [act(x) for x in trajectory]
+    branches = [(t, 1 - taken[t]) for t in range(len(taken))] + [(len(taken) - 1, taken[-1])]
+    expected = [replayed_episode(env, policy, seed, [*taken[:t], b], 150) for t, b in branches]
+    assert expected[-1] == episode  # the policy's own action at the end: its own episode
+    assert len({e.steps for e in expected}) > 1  # other actions, other episodes
+    for backend in ("serial", "process"):
+        evaluator = make_evaluator(backend, EpisodeSettings(env_id, 150), workers=2)
+        try:
+            assert evaluator.replays(tree, seed, taken, branches) == expected, backend
+        finally:
+            evaluator.close()
+
+
+def test_replays_that_raise_or_kill_a_worker_are_reported_or_replayed(monkeypatch, tmp_path):
+    tree, _, seeds = failing_case()
+    branches = [(0, 0), (0, 1), (1, 0)]
+    env, actions = make_env("CartPole-v1"), [1]
+    policy = treevo.Policy(tree, env.action_space)
+    expected = [replayed_episode(env, policy, seeds[1], [*actions[:t], b], 200) for t, b in branches]
+    monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
+    monkeypatch.setenv(failing_env.KILL_ONCE_MARKER, str(tmp_path / "killed"))
+    with failing_pool(tree) as pool:
+        assert pool.replays(tree, seeds[1], actions, branches) == expected
+        assert (tmp_path / "killed").exists() and pool.restarts == 1
+    monkeypatch.delenv(failing_env.KILL_SEED)
+    monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[1]))
+    raised = rf"(?s)^{FAILING.env_id}: the episode on seed {seeds[1]} with action 0 at step 0 raised:.*is cursed"
+    with failing_pool(tree) as pool, pytest.raises(EvaluationError, match=raised):
+        pool.replays(tree, seeds[1], actions, branches)
+    with pytest.raises(EvaluationError, match=raised):
+        SerialEvaluator(FAILING).replays(tree, seeds[1], actions, branches)
 
 
 def test_a_worker_that_cannot_build_its_env_says_why_for_trajectories_too():

@@ -343,11 +343,16 @@ def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus, window)
 
 
 def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_replays():
-    from treevo.refine import _replayed, _rollout_labels
+    from treevo.envs import replayed_episode
+    from treevo.refine import _rollout_labels
     student = axis_policy(1, 1, threshold=0.0)  # always right: the pole falls within a few dozen steps
     env = make_env(ENV)
     seeds = [3, 4, 5]
-    states, labels, steps = _rollout_labels(_serial(), env, student, seeds, 1.0, 5)
+    states, labels, steps = _rollout_labels(_serial(), student, seeds, 1.0, 5)
+
+    def _replayed(env, policy, seed, actions, limit):
+        e = replayed_episode(env, policy, seed, actions, limit)
+        return e.raw_return, e.steps
     assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
     assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
     act, k = student.actor(), 0
