@@ -344,11 +344,20 @@ def test_the_teacher_labels_the_states_of_the_worst_episodes_only(focus, window)
 
 def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_replays():
     from treevo.envs import replayed_episode
+    from treevo.evaluation import ProcessEvaluator
     from treevo.refine import _rollout_labels
+    from treevo.runner import EpisodeSettings
     student = axis_policy(1, 1, threshold=0.0)  # always right: the pole falls within a few dozen steps
     env = make_env(ENV)
     seeds = [3, 4, 5]
     states, labels, steps = _rollout_labels(_serial(), student, seeds, 1.0, 5)
+    pool = ProcessEvaluator(EpisodeSettings(ENV, 10**9), workers=2)
+    try:  # the replays on the workers give the same labels
+        on_pool = _rollout_labels(pool, student, seeds, 1.0, 5)
+    finally:
+        pool.close()
+    np.testing.assert_array_equal(on_pool[0], states)
+    assert on_pool[1].tolist() == labels.tolist() and on_pool[2] == steps
 
     def _replayed(env, policy, seed, actions, limit):
         e = replayed_episode(env, policy, seed, actions, limit)
