@@ -32,6 +32,7 @@ import numpy as np
 from treevo.envs import episode_limit, make_env, replayed_episode, trajectories, training_seeds
 from treevo.evaluation import ProcessEvaluator
 from treevo.policy import Policy
+from treevo.refine import other_actions
 from treevo.runner import EpisodeSettings
 
 DEFAULT_POLICY = (Path(__file__).resolve().parents[1] / "results" / "lunar_lander_axis" / "leaves16" / "continued"
@@ -60,10 +61,9 @@ def main() -> None:
         assert [e for _, e in got] == [e for _, e in expected], "the pool's episodes differ from this process's"
         assert all(np.array_equal(np.asarray(a), np.asarray(b)) for (a, _), (b, _) in zip(got, expected))
         steps = sum(e.steps for _, e in expected)
-        act, start, outputs = policy.actor(), policy.action_space.start, policy.tree.outputs
+        act = policy.actor()
         taken = [act(x) for x in expected[0][0]]
-        branches = [(t, b) for t in range(max(0, len(taken) - args.window), len(taken))
-                    for b in range(start, start + outputs) if b != taken[t]]
+        branches = other_actions(policy, taken, max(0, len(taken) - args.window))
 
         def replay_serial() -> list:
             return [replayed_episode(env, policy, seeds[0], [*taken[:t], b], limit) for t, b in branches]

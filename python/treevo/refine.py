@@ -467,6 +467,14 @@ def _teacher_labels(evaluator: Evaluator, policy: Policy, teacher: Policy, seeds
             np.array([act(x) - start for x in states], dtype=np.int64), sum(e.steps for _, e in played))
 
 
+def other_actions(policy: Policy, taken: list, first: int) -> list[tuple[int, int]]:
+    """The branches (t, b) of an episode whose actions were `taken`: from step `first` on, each
+    action `b` the policy did not take at step t (refine's rollout labels replay each one)."""
+    start = policy.action_space.start
+    return [(t, b) for t in range(first, len(taken)) for b in range(start, start + policy.tree.outputs)
+            if b != taken[t]]
+
+
 def _rollout_labels(evaluator: Evaluator, policy: Policy, seeds: list[int], focus: float, window: int,
                     played: list | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """The states of `policy`'s worst episodes (`_worst`), and in each the 0-based action after
@@ -475,24 +483,19 @@ def _rollout_labels(evaluator: Evaluator, policy: Policy, seeds: list[int], focu
     on the evaluator's workers): one step of policy improvement by rollouts; the env steps of the
     episodes and the replays."""
     played, worst = _worst(evaluator, policy, seeds, focus, window, played)
-    act, space = policy.actor(), policy.action_space
+    act, start = policy.actor(), policy.action_space.start
     states, labels, steps = [], [], sum(e.steps for _, e in played)
     for k, first in worst:
         trajectory, episode = played[k]
         taken = [act(x) for x in trajectory]
-        branches = [(t, b) for t in range(first, len(trajectory))
-                    for b in range(space.start, space.start + policy.tree.outputs) if b != taken[t]]
-        replays = iter(evaluator.replays(policy.tree, seeds[k], taken, branches))
-        for t in range(first, len(trajectory)):
-            best, best_return = taken[t], episode.raw_return
-            for b in range(space.start, space.start + policy.tree.outputs):
-                if b != taken[t]:  # in the order of `branches`; the first of equal returns is kept
-                    replay = next(replays)
-                    steps += replay.steps
-                    if replay.raw_return > best_return:
-                        best, best_return = b, replay.raw_return
-            states.append(trajectory[t])
-            labels.append(best - space.start)
+        best = {t: (taken[t], episode.raw_return) for t in range(first, len(trajectory))}
+        branches = other_actions(policy, taken, first)
+        for (t, b), replay in zip(branches, evaluator.replays(policy.tree, seeds[k], taken, branches)):
+            steps += replay.steps
+            if replay.raw_return > best[t][1]:  # strictly: of equal returns the first is kept
+                best[t] = (b, replay.raw_return)
+        states += trajectory[first:]
+        labels += [best[t][0] - start for t in range(first, len(trajectory))]
     return (np.asarray(states, dtype=np.float64).reshape(-1, policy.tree.inputs), np.array(labels, dtype=np.int64),
             steps)
 

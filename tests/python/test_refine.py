@@ -358,10 +358,6 @@ def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_repla
         pool.close()
     np.testing.assert_array_equal(on_pool[0], states)
     assert on_pool[1].tolist() == labels.tolist() and on_pool[2] == steps
-
-    def _replayed(env, policy, seed, actions, limit):
-        e = replayed_episode(env, policy, seed, actions, limit)
-        return e.raw_return, e.steps
     assert len(states) == 15 and steps > sum(run_episode(env, student, s, 500).steps for s in seeds)
     assert set(labels.tolist()) <= {0, 1} and 0 in labels  # pushing left somewhere at the end lasts longer
     act, k = student.actor(), 0
@@ -369,10 +365,10 @@ def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_repla
         trajectory = []
         episode = run_episode(env, student, s, 500, trajectory=trajectory)
         taken = [act(x) for x in trajectory]
-        assert _replayed(env, student, s, taken, 500) == (episode.raw_return, episode.steps)
-        assert _replayed(env, student, s, taken[:4], 500) == (episode.raw_return, episode.steps)
+        assert replayed_episode(env, student, s, taken, 500) == episode
+        assert replayed_episode(env, student, s, taken[:4], 500) == episode
         for t in range(len(trajectory) - 5, len(trajectory)):  # each label's replay: better where it differs
-            ret, _ = _replayed(env, student, s, taken[:t] + [labels[k]], 500)
+            ret = replayed_episode(env, student, s, taken[:t] + [labels[k]], 500).raw_return
             assert ret > episode.raw_return if labels[k] != taken[t] else ret == episode.raw_return
             k += 1
 
