@@ -23,12 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from treevo import seeds
 from treevo.config import load_config
-from treevo.envs import held_out_seeds
-from treevo.evaluation import make_evaluator
+from treevo.evaluation import opened
 from treevo.policy import Policy
 from treevo.rundir import read_metrics
-from treevo.runner import EpisodeSettings
 from treevo.train import Trainer
 
 
@@ -62,12 +61,9 @@ def score(out: Path, decays: list[float], points: int, episodes: int, offset: in
     grid = np.linspace(int(0.6 * len(trail)), len(trail) - 1, points).astype(int)
     series = {"latest": trail, **{str(d): moving_average(trail, d) for d in decays}}
     rows = np.stack([series[name][g] for g in grid for name in series])
-    evaluator = make_evaluator("process", EpisodeSettings(policy.env_id, 10**9), workers)
-    try:
+    with opened(policy.env_id, workers) as evaluator:
         evaluator.set_tree(policy.tree)
-        returns = evaluator.evaluate(rows, held_out_seeds(offset, episodes)).raw_returns
-    finally:
-        evaluator.close()
+        returns = evaluator.evaluate(rows, seeds.held_out(offset, episodes)).raw_returns
     returns = returns.reshape(len(grid), len(series), episodes)
     centre = [r.get("centre") for r in read_metrics(out / "run")]
     print(f"{'generation':>10} {'train':>6} | " + " | ".join(f"{name:>12}" for name in series)

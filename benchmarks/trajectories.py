@@ -52,7 +52,7 @@ def main() -> None:
     seeds = training_seeds([0, 99], args.episodes)
     env = make_env(policy.env_id)
     limit = episode_limit(env, 10**9)
-    pool = ProcessEvaluator(EpisodeSettings(policy.env_id, 10**9), args.workers)
+    pool = ProcessEvaluator(EpisodeSettings(policy.env_id), args.workers)
     try:
         pool.set_tree(policy.tree)
         pool.evaluate(policy.tree.get_weights()[None, :], seeds[:args.workers])  # the workers' envs built

@@ -3,6 +3,7 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from ._core import ActionSpace, Tree
+from .evaluation import evaluate
 from .policy import Policy
 from . import native_envs as _native_envs  # noqa: F401  registers the treevo/ Gymnasium ids
 
@@ -11,4 +12,4 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0"
 
-__all__ = ["ActionSpace", "Policy", "Tree", "__version__"]
+__all__ = ["ActionSpace", "Policy", "Tree", "__version__", "evaluate"]

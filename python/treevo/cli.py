@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -200,7 +201,7 @@ def _simplify(args: argparse.Namespace) -> int:
     out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
-                      refit_generations=args.refit, keep_biases=args.keep_biases, substitute=args.substitute,
+                      refit_generations=args.refit_generations, keep_biases=args.keep_biases, substitute=args.substitute,
                       order=args.order, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
@@ -226,7 +227,7 @@ def _refine(args: argparse.Namespace) -> int:
     result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
-                    split_features=args.split_features, split_window=args.split_window, rollout=args.rollout_splits,
+                    split_features=args.split_features, split_window=args.split_window, rollout=args.rollout,
                     feature_moves=args.feature_moves,
                     threshold_steps=args.threshold_steps, note=_progress(args),
                     on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
@@ -254,6 +255,20 @@ def _policy_writer_args(p: argparse.ArgumentParser, out_help: str) -> None:
     p.add_argument("--out", help=out_help)
     p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     p.add_argument("--quiet", action="store_true", help="no progress output")
+
+
+def _flags(p: argparse.ArgumentParser) -> dict[str, str]:
+    """Each option's flag by the parameter it passes on (its dest: a library function's parameter name)."""
+    return {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings}
+
+
+def _as_flags(error: Exception, flags: dict[str, str]) -> str:
+    """A library function's ValueError names its parameters first ("rounds: expected ...",
+    "teacher and rollout: ..."); on the command line they are the flags that set them."""
+    found = None if isinstance(error, ConfigError) else re.match(r"(\w+(?: and \w+)*): ", str(error))
+    if found is None or not all(name in flags for name in found.group(1).split(" and ")):
+        return str(error)
+    return " and ".join(flags[name] for name in found.group(1).split(" and ")) + str(error)[found.end(1):]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -300,7 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env", help="environment id (default: the policy's)")
     p.add_argument("--episodes", type=int, default=10, help="episodes each candidate is scored on")
     p.add_argument("--tolerance", type=float, default=5.0, help="how far below the original score it may fall")
-    p.add_argument("--refit", type=int, default=0, metavar="GENERATIONS",
+    p.add_argument("--refit", type=int, default=0, metavar="GENERATIONS", dest="refit_generations",
                    help="CMA-ES generations re-fitting the weights left (0: none)")
     p.add_argument("--keep-biases", action="store_true", help="remove only weights that multiply an input")
     p.add_argument("--substitute", choices=["mean", "zero"], default="mean",
@@ -311,7 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "|weight| x std of its input, in batches (effect; for noisy episodes)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the simplified policy (default POLICY-simplified.json)")
-    p.set_defaults(func=_simplify)
+    p.set_defaults(func=_simplify, flags=_flags(p))
 
     p = sub.add_parser("distill", help="fit an axis-split tree with constant leaves to a policy's actions (DAgger)")
     p.add_argument("teacher", help="the policy to imitate (discrete actions)")
@@ -321,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core; 1: this one)")
     _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
-    p.set_defaults(func=_distill)
+    p.set_defaults(func=_distill, flags=_flags(p))
 
     p = sub.add_parser("refine", help="improve an axis tree's thresholds and leaf actions by a paired local search")
     p.add_argument("policy", help="a policy with axis splits or constant leaves (e.g. from treevo distill)")
@@ -337,7 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="how far a threshold move goes, down and up, in stds of the split's feature")
     p.add_argument("--teacher", help="a policy (e.g. the one the tree was distilled from) whose actions propose "
                                      "splits of constant leaves as further moves")
-    p.add_argument("--rollout-splits", action="store_true",
+    p.add_argument("--rollout-splits", action="store_true", dest="rollout",
                    help="split moves without a teacher: a state's label is the action after which its episode "
                         "returns most, the tree playing the rest (tried by replaying the episode)")
     p.add_argument("--teacher-episodes", type=int, default=100,
@@ -355,7 +370,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")
-    p.set_defaults(func=_refine)
+    p.set_defaults(func=_refine, flags=_flags(p))
 
     p = sub.add_parser("prune", help="remove the branches of a tree that its own episodes never reach")
     p.add_argument("policy", help="a policy file")
@@ -367,7 +382,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "within this of the given tree's")
     p.add_argument("--workers", type=int, default=0, help="processes for --tolerance (0: one per core)")
     _policy_writer_args(p, "the pruned policy (default POLICY-pruned.json)")
-    p.set_defaults(func=_prune)
+    p.set_defaults(func=_prune, flags=_flags(p))
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config")
@@ -381,7 +396,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except (ConfigError, ValueError, OSError) as e:
-        print(f"treevo {args.command}: error: {e}", file=sys.stderr)
+        print(f"treevo {args.command}: error: {_as_flags(e, getattr(args, 'flags', {}))}", file=sys.stderr)
         return EXIT_USAGE
     except EvaluationError as e:
         print(f"treevo {args.command}: error: {e}", file=sys.stderr)

@@ -25,20 +25,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import seeds
 from ._core import ActionSpace, Tree
-from .envs import make_env, training_seeds
-from .evaluation import Evaluator, make_evaluator
+from .evaluation import Evaluator, at_least, opened
 from .policy import Policy, env_id_for
-from .runner import EpisodeSettings
-
-# default_rng([seed, 6, round + 1]): apart from training's streams (train.py) and simplify's (3);
-# round + 1, since numpy's default_rng([a, b, 0]) is default_rng([a, b]), generation 6's episodes.
-_SEED_STREAM = 6
-
-
-def distill_seeds(seed: int, round_: int, episodes: int) -> list[int]:
-    """The episode seeds of one DAgger round: below 2^31, never held-out."""
-    return training_seeds([seed, _SEED_STREAM, round_ + 1], episodes)
 
 
 @dataclass
@@ -127,33 +117,25 @@ def distill(teacher: Policy, env_id: str | None, leaves: int, *, rounds: int = 1
     if teacher.action_space.type != "discrete":
         raise ValueError(f"distill: a constant leaf chooses one action, so the action space must be discrete; "
                          f"the teacher's is {teacher.action_space.type}")
-    if leaves < 2:
-        raise ValueError(f"--leaves: expected at least 2, got {leaves}")
-    if rounds < 1:
-        raise ValueError(f"--rounds: expected at least 1, got {rounds}")
-    if episodes < 1:
-        raise ValueError(f"--episodes: expected at least 1, got {episodes}")
+    at_least(2, leaves=leaves)
+    at_least(1, rounds=rounds, episodes=episodes)
     _classifier_class()  # before any episode: a missing scikit-learn is said at once
-    make_env(env_id).close()  # an unknown id is said here, before any worker starts
-    evaluator = make_evaluator("serial" if workers == 1 else "process", EpisodeSettings(env_id, 10**9), workers)
-    try:
+    with opened(env_id, workers) as evaluator:
         space, outputs = teacher.action_space, teacher.tree.outputs
         label = teacher.actor()
-        states, actions, teacher_score = _play(evaluator, teacher, distill_seeds(seed, 0, episodes), label)
+        states, actions, teacher_score = _play(evaluator, teacher, seeds.draw(seeds.distill(seed, 0), episodes), label)
         history = [Round(0, teacher_score, len(states))]
         note(f"round 0: the teacher scores {teacher_score:.2f}, {len(states)} states")
         best: tuple[float, Tree] | None = None
         for r in range(1, rounds + 1):
             tree = fit_tree(states, actions - space.start, leaves, outputs, seed)
             student = Policy(tree, space, env_id)
-            seen, labels, score = _play(evaluator, student, distill_seeds(seed, r, episodes), label)
+            seen, labels, score = _play(evaluator, student, seeds.draw(seeds.distill(seed, r), episodes), label)
             states, actions = np.concatenate([states, seen]), np.concatenate([actions, labels])
             history.append(Round(tree.num_leaves, score, len(states)))
             note(f"round {r}: a {tree.num_leaves}-leaf tree scores {score:.2f}; {len(states)} states")
             if best is None or score > best[0]:
                 best = (score, tree.copy())
-    finally:
-        evaluator.close()
     score, tree = best
     tree.reset_activation_counts()
     return Distilled(Policy(tree, space, env_id), teacher_score, score, history)

@@ -1,4 +1,4 @@
-"""Environments by Gymnasium id, episode seeds, fitness shaping, and the episode loop (Algorithm 5)."""
+"""Environments by Gymnasium id, fitness shaping, and the episode loop (Algorithm 5); episode seeds are seeds.py's."""
 
 from __future__ import annotations
 
@@ -10,14 +10,9 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from . import _core
+from . import _core, seeds
 from .policy import Policy
-
-# Training episodes use seeds below 2**31, held-out evaluation seeds from
-# 2**31 up (the C++ core's, shared with treevo-eval), so an evaluation never
-# replays an episode the run trained on.
-HELD_OUT_SEED_BASE: int = _core.HELD_OUT_SEED_BASE
-TRAIN_SEED_LIMIT = HELD_OUT_SEED_BASE
+from .seeds import draw as training_seeds  # noqa: F401  train.py's name, until it draws from seeds.py itself
 
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
@@ -100,20 +95,9 @@ def episode_limit(env: gym.Env, max_steps: int) -> int:
     return min(max_steps, registered) if registered else max_steps
 
 
-def training_seeds(stream: list[int], episodes: int) -> list[int]:
-    """`episodes` episode seeds below 2^31 (never held-out) from ``default_rng(stream)``: every
-    training-range draw (generations, confirmations, simplify, distill) goes through here."""
-    return [int(s) for s in np.random.default_rng(stream).integers(0, TRAIN_SEED_LIMIT, size=episodes)]
-
-
 def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]:
-    """The episode seeds shared by every individual of one generation."""
-    return training_seeds([run_seed, generation], episodes)
-
-
-def held_out_seeds(seed: int, episodes: int) -> list[int]:
-    """Seeds for evaluation, disjoint from every training seed: the ones treevo-eval plays."""
-    return _core.held_out_seeds(seed, episodes)
+    """Generation `generation`'s episode seeds (train.py's name for them, until it calls seeds.py)."""
+    return seeds.draw(seeds.generation(run_seed, generation), episodes)
 
 
 def _reuses_its_box2d_world(core: gym.Env) -> bool:

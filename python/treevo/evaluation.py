@@ -23,12 +23,14 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
-from .envs import REWARD_CLIPS, Episode
+from .envs import REWARD_CLIPS, Episode, make_env
 from .native_envs import is_native
+from .policy import Policy, env_id_for
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
                      episode_error, episode_name)
 
-__all__ = ["Evaluator", "NativeEvaluator", "ProcessEvaluator", "SerialEvaluator", "make_evaluator"]
+__all__ = ["Evaluator", "NativeEvaluator", "ProcessEvaluator", "SerialEvaluator", "evaluate", "make_evaluator",
+           "opened"]
 
 
 class Evaluator(Protocol):
@@ -53,12 +55,12 @@ class Evaluator(Protocol):
     def close(self) -> None: ...
 
 
-class SerialEvaluator:
-    """Every episode in this process, one after the other."""
+class SerialEvaluator(LocalProfiles):
+    """Every episode in this process, one after the other, all in LocalProfiles' runner."""
 
     def __init__(self, settings: EpisodeSettings) -> None:
-        self._runner = EpisodeRunner(settings)
-        self._has_tree = False
+        self._settings, self._has_tree = settings, False
+        self._runner = self._local()  # made at once: an env that cannot be built is said here
 
     def set_tree(self, tree: Tree) -> None:
         self._runner.set_structure(tree.to_dict())
@@ -69,17 +71,8 @@ class SerialEvaluator:
             raise RuntimeError("set_tree before evaluate")
         return self._runner.play(np.ascontiguousarray(population, dtype=np.float64), list(seeds))
 
-    def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
-        return self._runner.profile(tree, list(seeds))
-
-    def trajectories(self, tree: Tree, seeds: list[int]) -> list[tuple[list[np.ndarray], Episode]]:
-        return self._runner.trajectories(tree, seeds)
-
-    def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
-        return self._runner.replays(tree, seed, actions, branches)
-
     def close(self) -> None:
-        self._runner.close()
+        self._close_profiler()
 
 
 def runs_natively(settings: EpisodeSettings) -> bool:
@@ -399,3 +392,36 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
             ) from None
         return RayEvaluator(settings, workers, address)
     raise AssertionError(backend)  # checked above
+
+
+def at_least(least: int | float, **values: int | float) -> None:
+    """A ValueError naming the first parameter below `least` (the command line words it as its flag)."""
+    for name, value in values.items():
+        if value < least:
+            raise ValueError(f"{name}: expected at least {least}, got {value}")
+
+
+@contextlib.contextmanager
+def opened(env_id: str, workers: int = 1, *, observe: bool = False, max_steps: int | None = None
+           ) -> Iterator[Evaluator]:
+    """The evaluator of the post-training tools and held-out evaluation, closed on leaving: `workers`
+    processes (1: this one; 0: one per core), natively for a ``treevo/`` id; unshaped episodes under
+    the env's registered time limit (and `max_steps`). An unknown id is said here, before any worker starts."""
+    make_env(env_id).close()
+    settings = EpisodeSettings(env_id, max_steps or EpisodeSettings.max_steps, observe=observe)
+    evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)
+    try:
+        yield evaluator
+    finally:
+        evaluator.close()
+
+
+def evaluate(policy: Policy, seeds: list[int], *, env_id: str | None = None, workers: int = 1,
+             max_steps: int | None = None) -> Episodes:
+    """`policy` once on each seed, as training plays its episodes but unshaped: the returns and lengths,
+    in seed order (1-D arrays). `env_id` defaults to the policy's own; `workers` and `max_steps` as in
+    `opened`. Every backend gives the same numbers."""
+    with opened(env_id_for(policy, env_id), workers, max_steps=max_steps) as evaluator:
+        evaluator.set_tree(policy.tree)
+        played = evaluator.evaluate(policy.tree.get_weights()[None, :], list(seeds))
+    return Episodes(played.returns[0], played.lengths[0], played.raw_returns[0])

@@ -9,10 +9,10 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from .envs import episode_limit, held_out_seeds, make_env, run_episode
-from .evaluation import make_evaluator
+from . import seeds
+from .envs import episode_limit, make_env, run_episode
+from .evaluation import evaluate
 from .policy import Policy, env_id_for
-from .runner import EpisodeSettings
 
 
 @dataclass
@@ -46,29 +46,22 @@ def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 1
                     max_steps: int | None = None, gif: str | None = None, workers: int = 1) -> EvalReport:
     """Raw (unshaped) returns under the env's registered time limit, on `workers`
     processes (1: this one; 0: one per core), as training plays its episodes."""
-    env_id = env_id_for(policy, env_id)
-    seeds = held_out_seeds(seed, episodes)
-    settings = EpisodeSettings(env_id, max_steps or 10**9)
-    evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)
-    try:
-        evaluator.set_tree(policy.tree)
-        played = evaluator.evaluate(policy.tree.get_weights()[None, :], seeds)
-    finally:
-        evaluator.close()
+    env_id, held_out = env_id_for(policy, env_id), seeds.held_out(seed, episodes)
+    played = evaluate(policy, held_out, env_id=env_id, workers=workers, max_steps=max_steps)
     if gif:  # the first held-out episode, replayed on a rendering env
-        _record_gif(policy, env_id, seeds[0], max_steps or 10**9, gif)
+        _record_gif(policy, env_id, held_out[0], max_steps, gif)
     threshold = gym.spec(env_id).reward_threshold
-    return EvalReport(env_id, episodes, played.returns[0], played.lengths[0], threshold)
+    return EvalReport(env_id, episodes, played.returns, played.lengths, threshold)
 
 
 GIF_FRAME_EVERY = 2  # steps per frame: keeps rendering time and file size down
 
 
-def _record_gif(policy: Policy, env_id: str, seed: int, limit: int, path: str) -> None:
+def _record_gif(policy: Policy, env_id: str, seed: int, limit: int | None, path: str) -> None:
     from PIL import Image
 
     env = make_env(env_id, render_mode="rgb_array")
-    limit = episode_limit(env, limit)
+    limit = episode_limit(env, limit or 10**9)
     frames: list[Image.Image] = []
     step = 0
 

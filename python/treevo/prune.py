@@ -24,22 +24,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import seeds
 from ._core import ActionSpace, Tree
-from .envs import training_seeds
-from .evaluation import Evaluator, make_evaluator
+from .evaluation import Evaluator, at_least, opened
 from .policy import Policy, env_id_for
-from .runner import EpisodeSettings
 from .simplify import check_tolerance
 
-# default_rng([seed, 9, 1]): apart from training's ([seed, g], [seed, 2, n]) and the other
-# commands' streams (3, 6, 7, 8); [seed, 9, 0] would be generation 9's ([seed, 9]).
-_SEED_STREAM = (9, 1)
 _BEYOND = 1e300  # a threshold no observation reaches (finite: a policy's weights must be)
-
-
-def prune_seeds(seed: int, episodes: int) -> list[int]:
-    """The episodes whose states decide what is reached: below 2^31, never held-out."""
-    return training_seeds([seed, *_SEED_STREAM], episodes)
 
 
 @dataclass
@@ -117,22 +108,18 @@ def collapsed(tree: Tree) -> np.ndarray:
 def prune(policy: Policy, env_id: str | None, episodes: int = 300, *, seed: int = 0, tolerance: float = 0.0,
           workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Pruned:
     env_id = env_id_for(policy, env_id)
-    if episodes < 1:
-        raise ValueError(f"--episodes: expected at least 1, got {episodes}")
+    at_least(1, episodes=episodes)
     check_tolerance(tolerance)
-    seeds, space = prune_seeds(seed, episodes), policy.action_space
-    settings = EpisodeSettings(env_id, 10**9)
-    profiler = make_evaluator("serial", settings)  # profile plays in this process, counting
-    evaluator = make_evaluator("process", settings, workers) if tolerance > 0 else None
-    try:
-        tree, returns = _exactly(policy.tree, space, profiler, seeds)
+    on, space = seeds.draw(seeds.prune(seed), episodes), policy.action_space
+    with opened(env_id, workers) as evaluator:  # profiles play in this process, counting; --tolerance's rows on workers
+        tree, returns = _exactly(policy.tree, space, evaluator, on)
         original = score = float(returns.mean())
-        while evaluator is not None and (tree.axis_features() >= 0).any():
+        while tolerance > 0 and (tree.axis_features() >= 0).any():
             # Greedy, the cheapest collapse first, then as many of the cheapest at once (1, 2, 4, ...)
             # as keep the score within the tolerance: simplify's rounds, with splits for terms.
             rows = collapsed(tree)
             evaluator.set_tree(tree)
-            single = evaluator.evaluate(rows, seeds).raw_returns.mean(axis=1)
+            single = evaluator.evaluate(rows, on).raw_returns.mean(axis=1)
             order = np.argsort(-single, kind="stable")
             sizes = [k for k in (2 ** j for j in range(32)) if k <= order.size]
             thresholds = np.flatnonzero(tree.axis_features() >= 0)  # row r moves thresholds[r]
@@ -140,22 +127,18 @@ def prune(policy: Policy, env_id: str | None, episodes: int = 300, *, seed: int 
             for row, k in zip(combined, sizes):
                 chosen = order[:k]
                 row[thresholds[chosen]] = rows[chosen, thresholds[chosen]]
-            scores = evaluator.evaluate(combined, seeds).raw_returns.mean(axis=1)
+            scores = evaluator.evaluate(combined, on).raw_returns.mean(axis=1)
             passing = [j for j, s_ in enumerate(scores) if s_ >= original - tolerance]
             if not passing:
                 break
             j = max(passing, key=lambda j: sizes[j])
             tree = tree.copy()
             tree.set_weights(combined[j])
-            tree, returns = _exactly(tree, space, profiler, seeds)
+            tree, returns = _exactly(tree, space, evaluator, on)
             score = float(returns.mean())
             note(f"collapsed {sizes[j]} split{'s' * (sizes[j] > 1)}: {tree.num_leaves} "
                  f"lea{'ves' if tree.num_leaves > 1 else 'f'} left, score {score:.2f} "
                  f"(floor {original - tolerance:.2f})")
-    finally:
-        profiler.close()
-        if evaluator is not None:
-            evaluator.close()
     tree.reset_activation_counts()
     return Pruned(Policy(tree, space, env_id), original, score, episodes, policy.tree.num_nodes,
                   policy.tree.num_leaves)

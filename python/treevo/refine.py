@@ -48,27 +48,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import seeds
 from ._core import Tree
-from .envs import make_env, training_seeds
-from .evaluation import Evaluator, make_evaluator
+from .evaluation import Evaluator, at_least, opened
 from .policy import Policy, env_id_for
-from .runner import EpisodeSettings
 from .search_space import observation_moments
 
-# default_rng([seed, 7, round + 1, stage + 1]) for each stage of a round, and
-# default_rng([seed, 7, round + 1]) for the order of its screen's ties:
-# apart from training's ([seed, g], [seed, 2, n]), simplify's (3) and distill's (6) streams.
-_SEED_STREAM = 7
-# default_rng([seed, 8, round + 1]): the episodes whose states a teacher labels for split moves.
-_TEACHER_STREAM = 8
 _MIN_SPLIT_GAIN = 2  # states a split must bring into agreement with the teacher
 THRESHOLD_STEPS = (0.1, 0.3)  # each way, in units of the tested feature's std
 _SIGNIFICANCE = 1.5  # standard errors a verified gain must exceed
-
-
-def refine_seeds(seed: int, round_: int, stage: int, episodes: int) -> list[int]:
-    """The seeds of a round's stage (the screen's halvings, then verify, then check): below 2^31."""
-    return training_seeds([seed, _SEED_STREAM, round_ + 1, stage + 1], episodes)
 
 
 @dataclass(frozen=True)
@@ -507,18 +495,17 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
            note: Callable[[str], None] = lambda _: None, on_round: Callable[[Policy], None] = lambda _: None) -> Refined:
     """`on_round` gets the tree after every round that changed it (to save it as it goes)."""
     env_id = env_id_for(policy, env_id)
-    for name, value, least in (("--rounds", rounds, 1), ("--screen", screen, 2), ("--verify", verify, 2),
-                               ("--candidates", candidates, 1), ("--teacher-episodes", teacher_episodes, 1),
-                               ("--split-features", split_features, 1), ("--split-window", split_window, 0)):
-        if value < least:
-            raise ValueError(f"{name}: expected at least {least}, got {value}")
+    at_least(1, rounds=rounds)
+    at_least(2, screen=screen, verify=verify)
+    at_least(1, candidates=candidates, teacher_episodes=teacher_episodes, split_features=split_features)
+    at_least(0, split_window=split_window)
     step_sizes = tuple(float(x) for x in threshold_steps)
     if not step_sizes or len(set(step_sizes)) < len(step_sizes) or not all(math.isfinite(x) and x > 0
                                                                             for x in step_sizes):
-        raise ValueError(f"--threshold-steps: expected distinct positive numbers (in feature stds), got "
+        raise ValueError(f"threshold_steps: expected distinct positive numbers (in feature stds), got "
                          f"{list(threshold_steps)}")
     if not 0.0 < split_focus <= 1.0:
-        raise ValueError(f"--split-focus: expected a share in (0, 1], got {split_focus}")
+        raise ValueError(f"split_focus: expected a share in (0, 1], got {split_focus}")
     tree, space = policy.tree.copy(), policy.action_space
     tree.reset_activation_counts()  # the teacher's episodes count where the tree acts; nothing saved should
     frozen = [i for i, (d, _) in enumerate(_preorder(tree.to_dict())) if d.get("learnable", True) is False]
@@ -530,28 +517,26 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
         raise ValueError("refine moves axis thresholds and discrete constant leaves; the tree has neither "
                          "(train with tree.split = \"axis\" and tree.leaf = \"constant\", or treevo distill)")
     if teacher is not None and rollout:
-        raise ValueError("--teacher and --rollout-splits: split moves take their labels from one of them, not both")
+        raise ValueError("teacher and rollout: split moves take their labels from one of them, not both")
     if teacher is not None and (teacher.action_space != space or teacher.observation_dim != policy.observation_dim):
-        raise ValueError(f"--teacher: expected a policy of the same observations ({policy.observation_dim}) and "
+        raise ValueError(f"teacher: expected a policy of the same observations ({policy.observation_dim}) and "
                          f"actions ({space!r}), got {teacher.observation_dim} and {teacher.action_space!r}")
-    labeller = "--teacher" if teacher is not None else "--rollout-splits" if rollout else None
+    labeller = "teacher" if teacher is not None else "rollout" if rollout else None
     if labeller is not None and not constant:
         raise ValueError(f"{labeller}: split moves split discrete constant leaves; the tree has none")
-    # Observation sums ride along (observe=True) for the features' spread.
-    make_env(env_id).close()  # an unknown id is said here, before any worker starts
-    evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    pairing = _Pairing(evaluator)
     result = Refined(Policy(tree.copy(), space, env_id), 0.0)
-    try:
+    # Observation sums ride along (observe=True) for the features' spread.
+    with opened(env_id, workers, observe=True) as evaluator:
+        pairing = _Pairing(evaluator)
         evaluator.set_tree(tree)
-        start = evaluator.evaluate(tree.get_weights()[None, :], refine_seeds(seed, 0, 0, screen))
+        start = evaluator.evaluate(tree.get_weights()[None, :], seeds.draw(seeds.refine_stage(seed, 0, 0), screen))
         _, stds = observation_moments(start.observation_sums())
         result.start, result.env_steps = float(start.raw_returns.mean()), start.steps
         for r in range(rounds):
             current = Policy(tree, space, env_id)
             options, shapes = moves(current, tree.get_weights(), stds, step_sizes), [tree]
             if labeller is not None or feature_moves:  # the round's label episodes, played once for both
-                label_seeds = training_seeds([seed, _TEACHER_STREAM, r + 1], teacher_episodes)
+                label_seeds = seeds.draw(seeds.refine_labels(seed, r), teacher_episodes)
                 played = evaluator.trajectories(tree, label_seeds)
                 result.env_steps += sum(e.steps for _, e in played)
             if labeller is not None:
@@ -570,8 +555,8 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 shapes += changing
                 options += changed
             top, base, steps, stage = _screen(pairing, shapes, options, screen, candidates,
-                                              lambda stage, n: refine_seeds(seed, r, stage, n),
-                                              np.random.default_rng([seed, _SEED_STREAM, r + 1]),
+                                              lambda stage, n: seeds.draw(seeds.refine_stage(seed, r, stage), n),
+                                              np.random.default_rng(seeds.refine_ties(seed, r)),
                                               lambda line: note(f"round {r + 1}/{rounds}: {line}"))
             result.env_steps += steps
             if labeller is not None:
@@ -583,7 +568,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                      f"best screened moves change a split's feature ({sum(m.feature is not None for m in options)} "
                      f"of {len(options)} moves)")
             verified, se, _, steps = pairing.gains(shapes, [(options[j].shape, options[j].weights) for j in top],
-                                                   refine_seeds(seed, r, stage + 1, verify))
+                                                   seeds.draw(seeds.refine_stage(seed, r, stage + 1), verify))
             result.env_steps += steps
             passed: list[Move] = []
             for k in np.argsort(-verified, kind="stable"):
@@ -596,7 +581,7 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                      f"(best verified {verified.max():+.2f})")
                 continue
             tries = [applied(tree, passed)] + ([applied(tree, passed[:1])] if len(passed) > 1 else [])
-            check = refine_seeds(seed, r, stage + 2, verify)
+            check = seeds.draw(seeds.refine_stage(seed, r, stage + 2), verify)
             gain, _, check_base, steps = pairing.gains([tree, *tries],
                                                        [(k + 1, t.get_weights()) for k, t in enumerate(tries)], check)
             result.env_steps += steps
@@ -614,7 +599,5 @@ def refine(policy: Policy, env_id: str | None, *, rounds: int = 20, screen: int 
                 result.policy = Policy(tree.copy(), space, env_id)
                 result.policy.tree.reset_activation_counts()
                 on_round(result.policy)
-    finally:
-        result.paired, result.played = pairing.paired, pairing.played
-        evaluator.close()
+    result.paired, result.played = pairing.paired, pairing.played
     return result

@@ -26,14 +26,15 @@ class EpisodeSettings:
     """What a worker needs to build its environment once."""
 
     env_id: str
-    max_steps: int
+    max_steps: int = 10**9  # beyond any registered time limit, which then applies (envs.episode_limit)
     shaping: str = "none"
     observe: bool = False  # record each episode's observation sums (for a normaliser)
 
 
 @dataclass
 class Episodes:
-    """A generation's episodes: row i is individual i, column k seed k."""
+    """A generation's episodes: row i is individual i, column k seed k (one policy's, from
+    `evaluation.evaluate`: one row, as 1-D arrays)."""
 
     returns: np.ndarray  # float64, the (shaped) return of each episode
     lengths: np.ndarray  # int64, the env steps of each episode

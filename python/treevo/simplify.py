@@ -24,19 +24,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import seeds
 from ._core import Tree
-from .envs import training_seeds
-from .evaluation import Evaluator, make_evaluator
+from .evaluation import at_least, opened
 from .policy import Policy, env_id_for
-from .runner import EpisodeSettings
 from .search_space import observation_moments
-
-_SEED_STREAM = 3  # default_rng([seed, 3, 0]): apart from a run's generations ([seed, g]) and confirmations ([seed, 2, n])
-
-
-def simplify_seeds(seed: int, episodes: int) -> list[int]:
-    """The episode seeds a simplification scores on: below 2^31, like training's, never held-out."""
-    return training_seeds([seed, _SEED_STREAM, 0], episodes)
 
 
 @dataclass
@@ -52,16 +44,6 @@ class Simplified:
     def text(self) -> str:
         return (f"input terms {self.terms_before} -> {self.terms_after}, nonzero weights {self.nonzero_before} -> "
                 f"{self.nonzero_after}; score {self.original:.2f} -> {self.score:.2f}")
-
-
-class _Scorer:
-    """Mean raw return of weight vectors (rows) on fixed seeds."""
-
-    def __init__(self, evaluator: Evaluator, seeds: list[int]) -> None:
-        self.evaluator, self.seeds = evaluator, seeds
-
-    def __call__(self, rows: np.ndarray) -> np.ndarray:
-        return self.evaluator.evaluate(np.atleast_2d(rows), self.seeds).raw_returns.mean(axis=1)
 
 
 Remover = Callable[[np.ndarray, list[np.ndarray]], np.ndarray]
@@ -188,43 +170,39 @@ def _effects(tree: Tree, weights: np.ndarray, stds: np.ndarray) -> np.ndarray:
 def check_tolerance(tolerance: float) -> None:
     """The score a simplification may lose: a finite number >= 0 (simplify's, prune's)."""
     if not (np.isfinite(tolerance) and tolerance >= 0):
-        raise ValueError(f"--tolerance: expected a finite number >= 0, got {tolerance}")
+        raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance}")
 
 
 def simplify(policy: Policy, env_id: str | None, episodes: int, tolerance: float, *, seed: int = 0,
              refit_generations: int = 0, keep_biases: bool = False, substitute: str = "mean",
              order: str = "score", workers: int = 0, note: Callable[[str], None] = lambda _: None) -> Simplified:
     env_id = env_id_for(policy, env_id)
-    if episodes < 1:
-        raise ValueError(f"--episodes: expected at least 1, got {episodes}")
+    at_least(1, episodes=episodes)
     check_tolerance(tolerance)
-    if refit_generations < 0:
-        raise ValueError(f"--refit: expected generations >= 0, got {refit_generations}")
+    at_least(0, refit_generations=refit_generations)
     if substitute not in SUBSTITUTES:
-        raise ValueError(f"--substitute: expected one of {', '.join(SUBSTITUTES)}, got {substitute!r}")
+        raise ValueError(f"substitute: expected one of {', '.join(SUBSTITUTES)}, got {substitute!r}")
     if order not in ORDERS:
-        raise ValueError(f"--order: expected one of {', '.join(ORDERS)}, got {order!r}")
-    tree = policy.tree
+        raise ValueError(f"order: expected one of {', '.join(ORDERS)}, got {order!r}")
+    tree, on = policy.tree, seeds.draw(seeds.simplify(seed), episodes)
     # Observation sums ride along (observe=True) for the means a removed term is replaced by.
-    evaluator = make_evaluator("process", EpisodeSettings(env_id, 10**9, observe=True), workers)
-    try:
+    with opened(env_id, workers, observe=True) as evaluator:
         evaluator.set_tree(tree)
-        seeds = simplify_seeds(seed, episodes)
         weights, roles = tree.get_weights(), tree.weight_roles()
-        played = evaluator.evaluate(weights[None, :], seeds)
+        played = evaluator.evaluate(weights[None, :], on)
         original = float(played.raw_returns.mean())
         floor = original - tolerance
         means, stds = observation_moments(played.observation_sums())
         without = substituting(tree, means) if substitute == "mean" else _without
-        score = _Scorer(evaluator, seeds)
+        def score(rows: np.ndarray) -> np.ndarray:  # the mean raw return of each row of weights
+            return evaluator.evaluate(np.atleast_2d(rows), on).raw_returns.mean(axis=1)
+
         if order == "effect":
             w, current = remove_by_effect(weights, _effects(tree, weights, stds), floor, score, note, without)
         else:
             w, current = remove_terms(weights, roles == 0 if keep_biases else roles <= 1, floor, score, note,
                                       without)
         w, current = refit(w, current, refit_generations, seed, score, note)
-    finally:
-        evaluator.close()
     simplified = Policy.from_dict(policy.to_dict())
     simplified.tree.set_weights(w)
     simplified.tree.reset_activation_counts()

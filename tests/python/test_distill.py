@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 import treevo
 from treevo.cli import main
-from treevo.distill import distill, distill_seeds, tree_from_classifier
+from treevo import seeds
+from treevo.distill import distill, tree_from_classifier
 from treevo.envs import make_env, run_episode
 from treevo.policy import Policy
 
@@ -71,7 +72,7 @@ def test_a_small_tree_imitates_a_balancing_policy():
     # The score is the kept tree's own: it replays on the seeds of the round it played.
     best = max(range(1, 4), key=lambda r: result.rounds[r].score)
     env = make_env(ENV)
-    replay = np.mean([run_episode(env, result.policy, s, 500).raw_return for s in distill_seeds(0, best, 10)])
+    replay = np.mean([run_episode(env, result.policy, s, 500).raw_return for s in seeds.draw(seeds.distill(0, best), 10)])
     assert replay == result.score
     assert [r.leaves for r in result.rounds] == [0, 4, 4, 4]
     states = [r.states for r in result.rounds]
@@ -107,9 +108,9 @@ def test_the_trajectory_holds_every_observation_acted_on():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"leaves": 1}, "--leaves: expected at least 2, got 1"),
-    ({"rounds": 0}, "--rounds: expected at least 1, got 0"),
-    ({"episodes": 0}, "--episodes: expected at least 1, got 0"),
+    ({"leaves": 1}, "leaves: expected at least 2, got 1"),
+    ({"rounds": 0}, "rounds: expected at least 1, got 0"),
+    ({"episodes": 0}, "episodes: expected at least 1, got 0"),
     ({"workers": -1}, r"workers: expected at least 0 \(0: one per core\), got -1"),
 ])
 def test_bad_arguments_are_named(kwargs, message):

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 import treevo
-from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
-                         held_out_seeds, make_env, replayed_episode, run_episode, shaping_for,
-                         trajectories)
+from treevo import seeds
+from treevo.envs import (OBSERVATION_NAMES, episode_limit, generation_seeds, make_env, replayed_episode, run_episode,
+                         shaping_for, trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
 from treevo.held_out import evaluate_policy
 from treevo.runner import EpisodeSettings, EvaluationError, fitness
@@ -23,11 +23,6 @@ SETTINGS = EpisodeSettings("CartPole-v1", 200)
 
 def population(tree, n=5, seed=0):
     return np.random.default_rng(seed).uniform(-1, 1, (n, tree.num_weights))
-
-
-def test_held_out_seeds_never_meet_training_seeds():
-    train = {s for g in range(200) for s in generation_seeds(0, g, 3)}
-    assert max(train) < TRAIN_SEED_LIMIT <= min(held_out_seeds(0, 100)) == HELD_OUT_SEED_BASE
 
 
 def test_episode_limit_never_exceeds_the_registered_limit():
@@ -355,16 +350,28 @@ def test_held_out_evaluation_of_a_native_id_equals_the_step_by_step_episodes():
     policy = treevo.Policy(tree, make_env(env_id).action_space, env_id=env_id)
     report = evaluate_policy(policy, episodes=4, seed=2, max_steps=120)
     env = make_env(env_id)
-    played = [run_episode(env, policy, s, 120) for s in held_out_seeds(2, 4)]
+    played = [run_episode(env, policy, s, 120) for s in seeds.held_out(2, 4)]
     np.testing.assert_array_equal(report.returns, [e.raw_return for e in played])
     np.testing.assert_array_equal(report.lengths, [e.steps for e in played])
     assert len(set(report.returns)) == 4
 
 
-def test_held_out_seeds_follow_the_base_and_reject_seeds_past_64_bits():
-    assert held_out_seeds(5, 2) == [2**31 + 5, 2**31 + 6]
-    with pytest.raises(ValueError, match="is too large"):
-        held_out_seeds(2**64 - 2**31, 1)
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
+def test_evaluate_scores_a_policy_as_its_episodes_play_on_every_backend(env_id):
+    tree = treevo.Tree(4, 2, seed=3)
+    tree.add_node(0)
+    env = make_env(env_id)
+    policy, on = treevo.Policy(tree, env.action_space, env_id=env_id), generation_seeds(2, 0, 6)
+    played = [run_episode(env, policy, s, 500) for s in on]
+    assert len({e.steps for e in played}) > 1
+    for workers in (1, 2):  # 1: this process (serial), 2: a pool; natively for treevo/ either way
+        got = treevo.evaluate(policy, on, workers=workers)
+        np.testing.assert_array_equal(got.returns, [e.ret for e in played])
+        np.testing.assert_array_equal(got.lengths, [e.steps for e in played])
+    short = treevo.evaluate(treevo.Policy(tree, env.action_space), on[:2], env_id=env_id, max_steps=7)
+    np.testing.assert_array_equal(short.lengths, [min(7, e.steps) for e in played[:2]])
+    with pytest.raises(ValueError, match="cannot make environment 'Nope-v0'"):
+        treevo.evaluate(policy, on, env_id="Nope-v0", workers=2)
 
 
 @pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])

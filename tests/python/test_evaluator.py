@@ -23,7 +23,7 @@ import pytest
 from native_episodes import GYM_SEEDS_ARE_NATIVE_SEEDS, SEEDING_MISMATCH, python_rollouts
 
 from treevo import Policy, _core
-from treevo.envs import held_out_seeds
+from treevo.seeds import held_out as held_out_seeds
 from treevo.held_out import evaluate_policy
 
 REPO = Path(__file__).resolve().parents[2]

@@ -9,7 +9,8 @@ import treevo
 from treevo.cli import main
 from treevo.envs import make_env, run_episode
 from treevo.policy import Policy
-from treevo.prune import prune, prune_seeds
+from treevo import seeds
+from treevo.prune import prune
 
 ENV = "treevo/CartPole-v1"  # native: episodes take microseconds
 
@@ -53,9 +54,9 @@ def test_the_pruned_tree_plays_its_episodes_alike_and_keeps_only_reached_splits_
                                                                                                     episodes):
     policy = policy_of(random_tree(np.random.default_rng(seed), depth))
     result = prune(policy, None, episodes, seed=seed)
-    seeds = prune_seeds(seed, episodes)
-    before, _ = returns_and_counts(policy, seeds)
-    after, counted = returns_and_counts(result.policy, seeds)
+    on = seeds.draw(seeds.prune(seed), episodes)
+    before, _ = returns_and_counts(policy, on)
+    after, counted = returns_and_counts(result.policy, on)
     assert after == before and result.score == pytest.approx(np.mean(before))
     assert result.policy.tree.num_nodes <= policy.tree.num_nodes
     space = policy.action_space
@@ -110,7 +111,7 @@ def test_a_tolerance_collapses_the_splits_that_cost_least_and_the_result_scores_
     assert exact.policy.tree.num_leaves == 4 and loose.policy.tree.num_leaves == 2
     assert loose.policy.tree.rules() == policy_of(axis(2, 0.0, leaf([0, 1]), leaf([1, 0]))).tree.rules()
     assert loose.original == exact.score and loose.score >= loose.original - 1.0
-    replayed, _ = returns_and_counts(loose.policy, prune_seeds(0, 50))
+    replayed, _ = returns_and_counts(loose.policy, seeds.draw(seeds.prune(0), 50))
     assert np.mean(replayed) == pytest.approx(loose.score)
     assert "score " in loose.text() and "before and after" in exact.text()
 
@@ -124,11 +125,11 @@ def test_a_tolerance_never_costs_more_than_it_allows_nor_keeps_more_leaves_than_
     loose = prune(policy, None, 4, seed=seed, tolerance=tolerance, workers=1)
     assert loose.score >= loose.original - tolerance and loose.original == exact.score
     assert loose.policy.tree.num_leaves <= exact.policy.tree.num_leaves
-    replayed, _ = returns_and_counts(loose.policy, prune_seeds(seed, 4))
+    replayed, _ = returns_and_counts(loose.policy, seeds.draw(seeds.prune(seed), 4))
     assert np.mean(replayed) == pytest.approx(loose.score)
 
 
 @pytest.mark.parametrize("tolerance", [-1.0, float("nan"), float("inf")])
 def test_a_bad_tolerance_is_named(tolerance):
-    with pytest.raises(ValueError, match="--tolerance: expected a finite number >= 0"):
+    with pytest.raises(ValueError, match="tolerance: expected a finite number >= 0"):
         prune(policy_of(leaf([1, 0])), None, 5, tolerance=tolerance)

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from treevo.refine import (THRESHOLD_STEPS, Split, applied, best_split, feature_change_moves, grown, matching_threshold,
-                           moves, refine, refine_seeds)
+                           moves, refine)
 
 ENV = "treevo/CartPole-v1"  # native: a round's episodes take milliseconds
 
@@ -73,17 +73,17 @@ def test_a_tree_with_nothing_to_move_is_refused_by_name():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"rounds": 0}, "--rounds: expected at least 1, got 0"),
-    ({"screen": 1}, "--screen: expected at least 2, got 1"),
-    ({"verify": 1}, "--verify: expected at least 2, got 1"),
-    ({"candidates": 0}, "--candidates: expected at least 1, got 0"),
-    ({"split_focus": 0.0}, r"--split-focus: expected a share in \(0, 1\], got 0.0"),
-    ({"teacher_episodes": 0}, "--teacher-episodes: expected at least 1, got 0"),
-    ({"split_window": -1}, "--split-window: expected at least 0, got -1"),
+    ({"rounds": 0}, "rounds: expected at least 1, got 0"),
+    ({"screen": 1}, "screen: expected at least 2, got 1"),
+    ({"verify": 1}, "verify: expected at least 2, got 1"),
+    ({"candidates": 0}, "candidates: expected at least 1, got 0"),
+    ({"split_focus": 0.0}, r"split_focus: expected a share in \(0, 1\], got 0.0"),
+    ({"teacher_episodes": 0}, "teacher_episodes: expected at least 1, got 0"),
+    ({"split_window": -1}, "split_window: expected at least 0, got -1"),
     ({"threshold_steps": (0.1, -0.1)},
-     r"--threshold-steps: expected distinct positive numbers \(in feature stds\), got \[0.1, -0.1\]"),
-    ({"threshold_steps": ()}, r"--threshold-steps: expected distinct positive numbers"),
-    ({"threshold_steps": (0.1, 0.1)}, r"--threshold-steps: expected distinct positive numbers"),
+     r"threshold_steps: expected distinct positive numbers \(in feature stds\), got \[0.1, -0.1\]"),
+    ({"threshold_steps": ()}, r"threshold_steps: expected distinct positive numbers"),
+    ({"threshold_steps": (0.1, 0.1)}, r"threshold_steps: expected distinct positive numbers"),
 ])
 def test_bad_arguments_are_named(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -102,10 +102,15 @@ def test_cli_writes_the_refined_tree_and_refuses_to_overwrite(tmp_path, capsys):
     assert "exists; pass --overwrite" in capsys.readouterr().err
     assert main(args + ["--overwrite"]) == 0
     assert main(args + ["--overwrite", "--feature-moves", "--teacher-episodes", "3"]) == 0
+    capsys.readouterr()
+    # The library names its parameters; the command line words them as the flags that set them.
     assert main(["refine", str(source), "--rounds", "0", "--out", str(tmp_path / "x.json")]) == 2
+    assert "treevo refine: error: --rounds: expected at least 1, got 0\n" == capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
     assert main(["refine", str(source), "--threshold-steps", "0.1", "0", "--out", str(tmp_path / "x.json")]) == 2
     assert "--threshold-steps: expected distinct positive numbers" in capsys.readouterr().err
+    assert main(["refine", str(source), "--teacher", str(source), "--rollout-splits", "--out", str(tmp_path / "y")]) == 2
+    assert "error: --teacher and --rollout-splits: split moves take their labels" in capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
 
 
@@ -160,7 +165,7 @@ class _EveryEpisode:
     def __init__(self):
         from treevo.evaluation import SerialEvaluator
         from treevo.runner import EpisodeSettings
-        self.inner, self.asked = SerialEvaluator(EpisodeSettings(ENV, 10**9)), 0
+        self.inner, self.asked = SerialEvaluator(EpisodeSettings(ENV)), 0
 
     def set_tree(self, tree):
         self.inner.set_tree(tree)
@@ -176,7 +181,7 @@ class _EveryEpisode:
 def _serial():
     from treevo.evaluation import SerialEvaluator
     from treevo.runner import EpisodeSettings
-    return SerialEvaluator(EpisodeSettings(ENV, 10**9))
+    return SerialEvaluator(EpisodeSettings(ENV))
 
 
 def _deep_axis_policy(features, thresholds, actions) -> Policy:
@@ -306,7 +311,7 @@ def _box_policy_without_constant_leaves() -> Policy:
 
 def test_a_teacher_of_other_actions_or_without_leaves_to_split_is_refused_by_name():
     other = Policy(treevo.Tree(5, 2, leaf="constant", seed=0), make_env(ENV).action_space, ENV)  # 5 inputs
-    with pytest.raises(ValueError, match="--teacher: expected a policy of the same observations"):
+    with pytest.raises(ValueError, match="teacher: expected a policy of the same observations"):
         refine(axis_policy(0, 0), None, teacher=other)
     box = _box_policy_without_constant_leaves()
     with pytest.raises(ValueError, match="split moves split discrete constant leaves; the tree has none"):
@@ -351,7 +356,7 @@ def test_a_replayed_episode_is_the_episode_and_rollout_labels_are_the_best_repla
     env = make_env(ENV)
     seeds = [3, 4, 5]
     states, labels, steps = _rollout_labels(_serial(), student, seeds, 1.0, 5)
-    pool = ProcessEvaluator(EpisodeSettings(ENV, 10**9), workers=2)
+    pool = ProcessEvaluator(EpisodeSettings(ENV), workers=2)
     try:  # the replays on the workers give the same labels
         on_pool = _rollout_labels(pool, student, seeds, 1.0, 5)
     finally:
@@ -384,10 +389,10 @@ def test_rollout_splits_propose_split_moves_without_a_teacher():
     assert "(4 of 5 moves)" in line  # one split per feature of the leaf, beside the leaf's own action move
     assert with_rollouts.env_steps > refine(student, None, **kwargs).env_steps  # the replays are counted
     assert with_rollouts.policy.tree.to_dict() == refine(student, None, rollout=True, **kwargs).policy.tree.to_dict()
-    with pytest.raises(ValueError, match="--teacher and --rollout-splits: split moves take their labels from one"):
+    with pytest.raises(ValueError, match="teacher and rollout: split moves take their labels from one"):
         refine(student, None, rollout=True, teacher=axis_policy(1, 0))
     box = _box_policy_without_constant_leaves()
-    with pytest.raises(ValueError, match="--rollout-splits: split moves split discrete constant leaves"):
+    with pytest.raises(ValueError, match="rollout: split moves split discrete constant leaves"):
         refine(box, None, rollout=True)
 
 

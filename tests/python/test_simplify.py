@@ -9,7 +9,9 @@ from hypothesis import strategies as st
 import treevo
 from treevo.cli import main
 from treevo.search_space import observation_moments
-from treevo.simplify import _effects, simplify, simplify_seeds, substituting
+from treevo import seeds
+from treevo.evaluation import opened
+from treevo.simplify import _effects, simplify, substituting
 
 ENV = "treevo/CartPole-v1"  # native: a simplification's many episodes take milliseconds
 
@@ -118,15 +120,13 @@ def balancing_policy(noise_terms: float) -> treevo.Policy:
 
 
 def _played(policy: treevo.Policy, episodes: int):
-    ev = treevo.evaluation.make_evaluator("serial", treevo.runner.EpisodeSettings(ENV, 10**9, observe=True))
-    ev.set_tree(policy.tree)
-    return ev.evaluate(policy.tree.get_weights()[None, :], simplify_seeds(0, episodes))
+    with opened(ENV, observe=True) as ev:
+        ev.set_tree(policy.tree)
+        return ev.evaluate(policy.tree.get_weights()[None, :], seeds.draw(seeds.simplify(0), episodes))
 
 
 def score(policy: treevo.Policy, episodes: int, seed: int = 0) -> float:
-    ev = treevo.evaluation.make_evaluator("serial", treevo.runner.EpisodeSettings(ENV, 10**9))
-    ev.set_tree(policy.tree)
-    return float(ev.evaluate(policy.tree.get_weights()[None, :], simplify_seeds(seed, episodes)).raw_returns.mean())
+    return float(treevo.evaluate(policy, seeds.draw(seeds.simplify(seed), episodes)).raw_returns.mean())
 
 
 @pytest.mark.parametrize("substitute", ["mean", "zero"])
@@ -190,3 +190,5 @@ def test_cli_simplify_writes_a_smaller_policy_and_refuses_to_overwrite(tmp_path,
     assert "exists; pass --overwrite" in capsys.readouterr().err
     assert main(["simplify", str(source), "--tolerance", "-1", "--overwrite", "--quiet"]) == 2
     assert "--tolerance: expected a finite number >= 0, got -1.0" in capsys.readouterr().err
+    assert main(["simplify", str(source), "--refit", "-1", "--overwrite", "--quiet"]) == 2
+    assert "treevo simplify: error: --refit: expected at least 0, got -1\n" == capsys.readouterr().err
