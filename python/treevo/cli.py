@@ -15,42 +15,19 @@ EXIT_USAGE = 2
 EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that raises)
 
 
-def _run_files() -> tuple[str, ...]:
-    """Any of these marks a folder as holding a run."""
-    from .rundir import CHECKPOINT, CONFIG, METRICS
-
-    return (CONFIG, METRICS, CHECKPOINT)
-
-
-def _clear_run(run_dir: Path) -> None:
-    """Delete the files a run writes (rundir.py's layout), and nothing else the folder holds."""
-    for name in (*_run_files(), "activations.json"):
-        (run_dir / name).unlink(missing_ok=True)
-    written = {
-        "policies": lambda f: f.name == "best.json" or (f.name.startswith("nodes-") and f.suffix == ".json"),
-        "plots": lambda f: f.name in ("score.png", "population_means.png", "tree_size.png"),
-    }
-    for folder, is_written in written.items():
-        sub = run_dir / folder
-        if not sub.is_dir():
-            continue
-        for file in sub.iterdir():
-            if file.is_file() and is_written(file):
-                file.unlink()
-        if not any(sub.iterdir()):
-            sub.rmdir()
-
-
 def _prepare_out(run_dir: Path, overwrite: bool) -> None:
     """Refuse a folder that holds a run (training into it would append to its
     metrics and replace its policies), unless asked to clear it first."""
-    found = [name for name in _run_files() if (run_dir / name).exists()]
+    from .rundir import RunDir
+
+    run = RunDir(run_dir)
+    found = run.holds_run()
     if found and not overwrite:
         raise ValueError(f"{run_dir}: --out expected a new or empty run folder, got one that holds a run "
                          f"({', '.join(found)}); continue it with --resume {run_dir}, or pass --overwrite to "
                          f"replace it")
     if found:
-        _clear_run(run_dir)
+        run.clear()
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -113,18 +90,19 @@ def _eval(args: argparse.Namespace) -> int:
 
 def _plot(args: argparse.Namespace) -> int:
     from .plots import plot_run
+    from .rundir import TREE_PNG, RunDir
 
-    for path in plot_run(args.run, args.out):
+    run = RunDir(args.run)
+    out = Path(args.out) if args.out else run.plots
+    for path in plot_run(args.run, out):
         print(path)
-    best = Path(args.run) / "policies" / "best.json"
-    if best.exists():  # the run's best policy, drawn
+    if run.best_policy.exists():  # the run's best policy, drawn
         from .picture import draw_png
         from .policy import Policy
 
-        policy = Policy.load(best)
+        policy = Policy.load(run.best_policy)
         try:
-            print(draw_png(policy.tree, Path(args.out or Path(args.run) / "plots") / "tree.png", _names(policy),
-                           **_action_labels(policy)))
+            print(draw_png(policy.tree, out / TREE_PNG, _names(policy), **_action_labels(policy)))
         except ValueError as e:  # the plots are written; say why the picture is not
             print(f"treevo plot: no tree.png: {e}", file=sys.stderr)
     return 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 from pathlib import Path
 
@@ -11,16 +12,17 @@ matplotlib.use("Agg")  # files only: no display needed
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .rundir import read_metrics
+from .atomic import atomic_write_bytes
+from .rundir import MEANS_PNG, METRICS, SCORE_PNG, SIZE_PNG, RunDir, read_metrics
 
 
 def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> list[Path]:
-    """Write score.png, population_means.png and tree_size.png; returns their paths."""
+    """Write score.png, population_means.png and tree_size.png (into RUN/plots by default); returns their paths."""
     run = Path(run)
     rows = read_metrics(run)
     if not rows:
-        raise ValueError(f"{run}: no metrics.jsonl rows to plot (is this a run folder?)")
-    out_dir = Path(out) if out else run / "plots"
+        raise ValueError(f"{run}: no {METRICS} rows to plot (is this a run folder?)")
+    out_dir = Path(out) if out else RunDir(run).plots
     out_dir.mkdir(parents=True, exist_ok=True)
     gen = np.array([r["generation"] for r in rows])
     growth_at = [r["generation"] for r in rows if r.get("grew")]
@@ -43,7 +45,7 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
            "(dotted: growth, labelled with the new node count)")
     ax.legend(loc="lower right")
     ax.grid(alpha=0.3)
-    written.append(_save(fig, out_dir / "score.png"))
+    written.append(_save(fig, out_dir / SCORE_PNG))
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     means = np.array([r["mean"] for r in rows])
@@ -51,7 +53,7 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
     ax.set(xlabel="populations (log scale)", ylabel="population mean fitness",
            title=f"{run.name}: histogram of population means")
     ax.grid(alpha=0.3)
-    written.append(_save(fig, out_dir / "population_means.png"))
+    written.append(_save(fig, out_dir / MEANS_PNG))
 
     fig, ax = plt.subplots(figsize=(9, 3.5))
     ax.step(gen, [r["nodes"] for r in rows], where="post", label="nodes")
@@ -59,7 +61,7 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
     steps_ax = ax.secondary_xaxis("top", functions=_interp(gen, np.array([r["env_steps"] for r in rows])))
     steps_ax.set_xlabel("env steps")
     ax.grid(alpha=0.3)
-    written.append(_save(fig, out_dir / "tree_size.png"))
+    written.append(_save(fig, out_dir / SIZE_PNG))
     return written
 
 
@@ -72,8 +74,8 @@ def _interp(x: np.ndarray, y: np.ndarray):
 
 def _save(fig, path: Path) -> Path:
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=110)
     plt.close(fig)
-    os.replace(tmp, path)  # atomic, like every run file
+    atomic_write_bytes(path, png.getvalue())
     return path

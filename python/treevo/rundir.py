@@ -1,7 +1,8 @@
-"""A run's folder: resolved config, per-generation metrics, policies, checkpoints.
+"""A run's folder, defined here once: every name a run writes, and the code that writes them.
 
     runs/<name>-<time>/
-      config.toml          the resolved config (re-runnable with `treevo train`)
+      config.toml          the resolved config (re-runnable with `treevo train`), headed by the
+                           treevo version and commit that ran it
       metrics.jsonl        one JSON object per generation
       policies/best.json   the best policy so far; policies/nodes-NN.json per tree size
       checkpoint.pkl       everything `treevo train --resume` needs
@@ -21,6 +22,8 @@ import json
 import math
 import os
 import pickle
+import re
+import subprocess
 import time
 from pathlib import Path
 from typing import Any
@@ -30,6 +33,32 @@ from .atomic import atomic_write_bytes, atomic_write_text
 METRICS = "metrics.jsonl"
 CHECKPOINT = "checkpoint.pkl"
 CONFIG = "config.toml"
+ACTIVATIONS = "activations.json"
+POLICIES = "policies"
+PLOTS = "plots"
+BEST = "best.json"
+RUN_MARKERS = (CONFIG, METRICS, CHECKPOINT)  # any of these marks a folder as holding a run
+SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG = "score.png", "population_means.png", "tree_size.png", "tree.png"
+PLOT_FILES = (SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG)
+_SIZE_POLICY = re.compile(r"nodes-\d+\.json")
+
+
+def provenance() -> str:
+    """Which treevo made a run: its version and commit (the one its wheel was built from, or,
+    run from a source tree, the checkout's own), when either is known."""
+    from . import __version__
+
+    package = Path(__file__).resolve().parent
+    built = package / "_build_commit.txt"  # written by the build (bindings/CMakeLists.txt)
+    if built.exists():
+        commit = built.read_text(encoding="utf-8").strip()
+    else:
+        try:
+            commit = subprocess.run(["git", "-C", str(package), "describe", "--always", "--dirty", "--abbrev=12"],
+                                    capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+        except (OSError, subprocess.SubprocessError):  # no git, or not a checkout
+            commit = ""
+    return f"treevo {__version__}" + (f", commit {commit}" if commit else "")
 
 
 def new_run_dir(root: str | os.PathLike[str], name: str) -> Path:
@@ -66,11 +95,37 @@ def read_metrics(run: str | os.PathLike[str]) -> list[dict[str, Any]]:
 class RunDir:
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
-        self.policies = self.path / "policies"
+        self.policies = self.path / POLICIES
+        self.plots = self.path / PLOTS
+        self.best_policy = self.policies / BEST
         self._metrics = None
 
+    def size_policy(self, nodes: int) -> Path:
+        """The best policy of a tree with `nodes` nodes."""
+        return self.policies / f"nodes-{nodes:02d}.json"
+
+    def holds_run(self) -> list[str]:
+        """The run files the folder holds (empty: no run here)."""
+        return [name for name in RUN_MARKERS if (self.path / name).exists()]
+
+    def clear(self) -> None:
+        """Delete every file a run and `treevo plot` write, and nothing else the folder holds.
+        A symlink is removed as a link, never followed out of the folder."""
+        for name in (*RUN_MARKERS, ACTIVATIONS):
+            (self.path / name).unlink(missing_ok=True)
+        written = {self.policies: lambda name: name == BEST or _SIZE_POLICY.fullmatch(name),
+                   self.plots: lambda name: name in PLOT_FILES}
+        for folder, is_written in written.items():
+            if folder.is_symlink() or not folder.is_dir():
+                continue
+            for file in folder.iterdir():
+                if is_written(file.name) and (file.is_symlink() or file.is_file()):
+                    file.unlink()
+            if not any(folder.iterdir()):
+                folder.rmdir()
+
     def write_config(self, text: str) -> None:
-        atomic_write_text(self.path / CONFIG, text)
+        atomic_write_text(self.path / CONFIG, f"# written by {provenance()}\n{text}")
 
     def append_metrics(self, row: dict[str, Any]) -> None:
         if self._metrics is None:
@@ -99,8 +154,8 @@ class RunDir:
             raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e}); "
                              "it is truncated or from another treevo version") from None
 
-    def write_json(self, name: str, data: Any) -> None:
-        atomic_write_text(self.path / name, json.dumps(data, indent=1) + "\n")
+    def write_activations(self, data: Any) -> None:
+        atomic_write_text(self.path / ACTIVATIONS, json.dumps(data, indent=1) + "\n")
 
     def close(self) -> None:
         if self._metrics is not None:

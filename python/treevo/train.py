@@ -411,7 +411,7 @@ class Trainer:
         elif final and s.restart_best is not None and s.restart_best[0] > score:
             score, s.overall_policy, s.overall_seeds = s.restart_best
             s.overall_best = score
-            Policy.from_dict(s.overall_policy).save(self.run.policies / "best.json")
+            Policy.from_dict(s.overall_policy).save(self.run.best_policy)
         elif weights is not None:
             self._keep_confirmed(weights, score, seeds)
         return score
@@ -535,14 +535,14 @@ class Trainer:
         best = Policy.from_dict(s.overall_policy)
         best.tree.reset_activation_counts()
         s.env_steps += self.evaluator.profile(best.tree, s.overall_seeds).steps
-        best.save(self.run.policies / "best.json")
-        self.run.write_json("activations.json", {"nodes": best.tree.num_nodes,
+        best.save(self.run.best_policy)
+        self.run.write_activations({"nodes": best.tree.num_nodes,
                                                  "counts": best.tree.activation_counts().tolist()})
 
     # -- files ------------------------------------------------------------------------------
     def _save_size_best(self) -> None:
         self.tree.reset_activation_counts()
-        self.policy.save(self.run.policies / f"nodes-{self.tree.num_nodes:02d}.json")
+        self.policy.save(self.run.size_policy(self.tree.num_nodes))
 
     def _save_best(self, weights: np.ndarray, fitness: float, seeds: list[int]) -> None:
         s = self.state
@@ -551,7 +551,7 @@ class Trainer:
         if fitness > s.overall_best:
             s.overall_best, s.overall_seeds = fitness, seeds
             s.overall_policy = self.policy.to_dict()
-            self.policy.save(self.run.policies / "best.json")
+            self.policy.save(self.run.best_policy)
 
     def _checkpoint(self, started: float) -> None:
         self.state.elapsed_s = time.monotonic() - started
