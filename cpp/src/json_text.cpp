@@ -1,8 +1,11 @@
 #include "treevo/json_text.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <unordered_set>
+#include <vector>
 
 #include "treevo/limits.hpp"
 #include "treevo/spec_reader.hpp"
@@ -33,6 +36,68 @@ std::size_t utf8_sequence(std::string_view text, std::size_t i) {
   for (std::size_t k = 2; k < n; ++k)
     if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
   return n;
+}
+
+unsigned hex4(std::string_view s) {
+  unsigned value = 0;
+  for (const char c : s) {
+    const int digit = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                    : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+    if (digit < 0) return 0x110000;  // not a \u escape: the parser refuses it
+    value = value * 16 + static_cast<unsigned>(digit);
+  }
+  return value;
+}
+
+// A key as the parsers see it, for comparing keys: its code points, escapes
+// decoded (so "a\u0062" and "ab" are one key to Python's reader and to
+// treevo-eval's). Malformed escapes are kept as written; the parser refuses them.
+std::u32string decoded(std::string_view raw) {
+  std::u32string out;
+  for (std::size_t i = 0; i < raw.size();) {
+    const unsigned char c = static_cast<unsigned char>(raw[i]);
+    if (c == '\\' && i + 1 < raw.size()) {
+      const char e = raw[i + 1];
+      if (e == 'u' && i + 6 <= raw.size()) {
+        char32_t unit = hex4(raw.substr(i + 2, 4));
+        i += 6;
+        if (unit >= 0xD800 && unit < 0xDC00 && i + 6 <= raw.size() && raw[i] == '\\' && raw[i + 1] == 'u') {
+          const char32_t low = hex4(raw.substr(i + 2, 4));
+          if (low >= 0xDC00 && low < 0xE000) unit = 0x10000 + ((unit - 0xD800) << 10) + (low - 0xDC00), i += 6;
+        }
+        out += unit;
+        continue;
+      }
+      const std::string_view from = "bfnrt", to = "\b\f\n\r\t";
+      const std::size_t k = from.find(e);
+      out += k == std::string_view::npos ? static_cast<char32_t>(e) : static_cast<char32_t>(to[k]);
+      i += 2;
+      continue;
+    }
+    // Well-formed UTF-8 (check_json_text checked it first): fold it into one code point.
+    const std::size_t n = std::max<std::size_t>(utf8_sequence(raw, i), 1);
+    char32_t point = n == 1 ? c : c & (0xFF >> (n + 1));
+    for (std::size_t k = 1; k < n; ++k) point = (point << 6) | (static_cast<unsigned char>(raw[i + k]) & 0x3F);
+    out += point;
+    i += n;
+  }
+  return out;
+}
+
+// One object or array the scan is inside.
+struct Level {
+  bool object = false;
+  std::size_t index = 0;                  // an array's element the scan is in
+  std::string_view key;                   // an object's member the scan is in, as written
+  std::unordered_set<std::u32string> keys;  // an object's keys so far
+};
+
+// The field path of the innermost object, as the policy reader names fields.
+std::string path_of(const std::vector<Level>& levels) {
+  std::string path;
+  for (std::size_t d = 0; d + 1 < levels.size(); ++d)
+    path = levels[d].object ? join_path(path, excerpt(levels[d].key)) : join_path(path, levels[d].index);
+  return path;
 }
 
 }  // namespace
@@ -84,12 +149,12 @@ void check_json_text(std::string_view text) {
     i += n;
   }
 
-  // Depth of objects and arrays outside strings; the top-level member (or
-  // element) the scan is under names the field.
-  int depth = 0;
-  bool top_is_array = false;
-  std::size_t top_index = 0;
-  std::string_view top_key, last_string;
+  // Objects and arrays outside strings: their depth, and each object's keys,
+  // since Python's reader keeps a duplicated key's last value and
+  // treevo-eval's its first, so a file with one would be two policies. The
+  // top-level member (or element) the scan is under names a nesting error.
+  std::vector<Level> levels;
+  std::string_view last_string;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '"') {
@@ -97,16 +162,23 @@ void check_json_text(std::string_view text) {
       while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
       last_string = text.substr(start, std::min(i, text.size()) - start);
     } else if (c == ':') {
-      if (depth == 1) top_key = last_string;
+      if (levels.empty() || !levels.back().object) continue;  // not JSON: the parser says so
+      Level& level = levels.back();
+      if (!level.keys.insert(decoded(last_string)).second)
+        throw SpecError(path_of(levels), "expected each key once in an object, got \"" + excerpt(last_string) +
+                                             "\" twice");
+      level.key = last_string;
     } else if (c == ',') {
-      if (depth == 1) ++top_index;
+      if (!levels.empty() && !levels.back().object) ++levels.back().index;
     } else if (c == '{' || c == '[') {
-      if (depth == 0) top_is_array = c == '[';
-      if (++depth > kMaxNesting)
-        throw SpecError(top_is_array ? "[" + std::to_string(top_index) + "]" : excerpt(top_key),
+      if (levels.size() == static_cast<std::size_t>(kMaxNesting)) {
+        const Level& top = levels.front();
+        throw SpecError(top.object ? excerpt(top.key) : "[" + std::to_string(top.index) + "]",
                         std::string(nesting_problem()));
+      }
+      levels.push_back(Level{.object = c == '{'});
     } else if (c == '}' || c == ']') {
-      if (depth > 0) --depth;
+      if (!levels.empty()) levels.pop_back();
     }
   }
 }

@@ -64,6 +64,24 @@ TEST(JsonText, RejectsDeeperNestingNamingTheTopLevelField) {
   EXPECT_EQ(problem(R"({"a": "\"{{{", "b\"": )" + nested(kMaxNesting) + "}"), "b\\\": " + message);
 }
 
+TEST(JsonText, RejectsAKeyTwiceNamingTheObjectItIsIn) {
+  const std::string twice = "expected each key once in an object, got ";
+  EXPECT_EQ(problem(R"({"format": "x", "format": "y"})"), twice + "\"format\" twice");
+  EXPECT_EQ(problem(R"({"tree": {"left": {"weights": [1], "weights": [-1]}}})"),
+            "tree.left: " + twice + "\"weights\" twice");
+  EXPECT_EQ(problem(R"({"a": [{}, {"b": 1, "b": 2}]})"), "a[1]: " + twice + "\"b\" twice");
+  // Compared as the parsers decode them: an escape is the character it stands for.
+  EXPECT_EQ(problem(R"({"ab": 1, "a\u0062": 2})"), twice + "\"a\\u0062\" twice");
+  EXPECT_EQ(problem("{\"\xF0\x9F\x8C\xB2\": 1, \"\\ud83c\\udf32\": 2}"), twice + "\"\\ud83c\\udf32\" twice");
+  EXPECT_EQ(problem(R"({"q\"": 1, "q\u0022": 2})"), twice + "\"q\\u0022\" twice");
+}
+
+TEST(JsonText, AcceptsTheSameKeyInDifferentObjects) {
+  EXPECT_EQ(problem(R"({"left": {"weights": [1]}, "right": {"weights": [1]}, "weights": [[{"weights": 0}]]})"),
+            "accepted");
+  EXPECT_EQ(problem(R"({"a": 1, "A": 2, "a ": 3, "\"a": 4, "b": "a", "c": ["a", "a"]})"), "accepted");
+}
+
 TEST(Excerpt, KeepsShortPrintableTextAndEscapesTheRest) {
   EXPECT_EQ(excerpt("abc"), "abc");
   EXPECT_EQ(excerpt(std::string("a\0b", 3)), "a\\x00b");  // a NUL neither ends nor vanishes

@@ -149,6 +149,16 @@ def build() -> list[tuple[Case, bytes | int]]:
         (Case("axis_in_a_version_1_file", ("version: axis splits need version 2, got 1",)), _axis_root(version=1)),
         (Case("axis_as_a_leaf", ("tree.right.function: an axis function only splits",)),
          _with(["tree", "right"], {"function": "axis", "inputs": 4, "outputs": 1, "feature": 0, "weights": [0.0]})),
+        # A key twice: Python's parser keeps the last value, nlohmann the first, so each reader
+        # would act on another policy (the second weights negated; another tree; a bogus format first).
+        (Case("weights_twice", ('tree: expected each key once in an object, got "weights" twice',)),
+         _replace_first(b'"weights": [', b'"weights": [' + ", ".join(
+             str(-w) for w in _base()["tree"]["weights"]).encode() + b'], "weights": [')),
+        (Case("tree_twice", ('expected each key once in an object, got "tree" twice',)),
+         _replace_first(b'"tree": {', b'"tree": {"function": "constant", "inputs": 4, "outputs": 2, '
+                        b'"weights": [1, 0]}, "tree": {')),
+        (Case("format_twice_escaped", ('expected each key once in an object, got "form\\u0061t" twice',)),
+         _replace_first(b'{"format": ', b'{"format": "bogus", "form\\u0061t": ')),
         # Sizes: a (sparse) file just over the limit is refused by its size, unread.
         (Case("file_over_64_MiB", (f"expected a policy file of at most {MAX_FILE_BYTES} bytes, got {MAX_FILE_BYTES + 1}",)),
          MAX_FILE_BYTES + 1),

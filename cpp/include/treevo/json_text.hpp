@@ -13,8 +13,12 @@ namespace treevo {
 // byte order mark, ..."), bytes that are not UTF-8 ("expected UTF-8 text, got
 // byte 0xff at line 3, column 7"), or objects and arrays nested deeper than
 // kMaxNesting (named by the top-level field they are under: "tree: expected
-// at most 264 nested levels of objects and arrays, got more"). Iterative: any
-// depth is scanned in constant stack. Everything else is the parser's to judge.
+// at most 264 nested levels of objects and arrays, got more"), or an object
+// with a key twice, compared as decoded ("tree.left: expected each key once in
+// an object, got \"weights\" twice"): JSON parsers differ on which value such
+// a key keeps, so the readers would read two policies from one file.
+// Iterative: any depth is scanned in constant stack. Everything else is the
+// parser's to judge.
 void check_json_text(std::string_view text);
 
 // Input echoed in a message: at most `max_chars` characters, control
