@@ -32,14 +32,14 @@ def _prepare_out(run_dir: Path, overwrite: bool) -> None:
 
 def _train(args: argparse.Namespace) -> int:
     from .progress import Progress
-    from .rundir import CONFIG, new_run_dir
+    from .rundir import CONFIG, RunDir, new_run_dir
     from .train import train
 
     if args.overwrite and (args.resume or not args.out):
         raise ValueError("--overwrite: expected with --out DIR (a new run into an existing folder), "
                          + ("got --resume" if args.resume else "got no --out"))
     if args.resume:
-        run_dir = Path(args.resume)
+        run_dir, created = Path(args.resume), False
         config_path = run_dir / CONFIG
         if not config_path.exists():
             raise ValueError(f"{run_dir}: not a run folder (no {CONFIG})")
@@ -50,16 +50,18 @@ def _train(args: argparse.Namespace) -> int:
         overrides = list(args.set) + ([f"seed={args.seed}"] if args.seed is not None else [])
         config = load_config(args.config, overrides)
         run_dir = Path(args.out) if args.out else new_run_dir("runs", config.name)
-        if args.out:
-            _prepare_out(run_dir, args.overwrite)
+        created = not args.out or not run_dir.exists()
         run_dir.mkdir(parents=True, exist_ok=True)
     progress = Progress(quiet=args.quiet)
-    progress.note(f"run folder: {run_dir}")
     try:
-        summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+        with RunDir(run_dir).locked():  # before looking inside: two runs must not both find it empty
+            if args.out:
+                _prepare_out(run_dir, args.overwrite)
+            progress.note(f"run folder: {run_dir}")
+            summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
     except BaseException:
-        if not args.resume and not any(run_dir.iterdir()):
-            run_dir.rmdir()  # a run that failed before writing anything leaves no empty folder behind
+        if created and not any(run_dir.iterdir()):
+            run_dir.rmdir()  # a run that failed before writing anything leaves no folder it made behind
         raise
     print(f"{summary.run_dir}: stopped on {summary.stop_reason} after {summary.generations} generations, "
           f"{summary.evaluations} evaluations, {summary.env_steps:,} env steps, {summary.elapsed_s:.0f} s; "

@@ -18,6 +18,8 @@ the trainer) is written as null.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import math
 import os
@@ -25,6 +27,7 @@ import pickle
 import re
 import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -99,6 +102,22 @@ class RunDir:
         self.plots = self.path / PLOTS
         self.best_policy = self.policies / BEST
         self._metrics = None
+
+    @contextlib.contextmanager
+    def locked(self) -> Iterator[None]:
+        """Hold the folder for one run: a second `treevo train` into it, or a `--resume` of a run
+        still going, is refused rather than interleaving two runs' files. The lock (flock on the
+        folder itself) goes with the process, however it ends."""
+        fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY)  # not inherited by workers
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise ValueError(f"{self.path}: expected a run folder no other process is training in, got one "
+                                 "that another treevo train holds; wait for it to stop, or use another --out") from None
+            yield
+        finally:
+            os.close(fd)
 
     def size_policy(self, nodes: int) -> Path:
         """The best policy of a tree with `nodes` nodes."""

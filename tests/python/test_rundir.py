@@ -62,3 +62,32 @@ def test_config_toml_names_the_treevo_that_ran_it_and_still_loads(tmp_path):
     assert first == f"# written by {provenance()}"
     assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit [0-9a-f]+(-dirty)?)?", first)
     assert load_config(out / "config.toml").env.id == "CartPole-v1"
+
+
+def test_a_second_train_into_a_folder_in_use_is_refused_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    with RunDir(out).locked():  # as a treevo train in another process holds it
+        assert train(out) == 2
+        assert list(out.iterdir()) == []
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{out}: expected a run folder no other process is training in" in err
+
+
+def test_a_resume_of_a_run_still_going_is_refused(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert train(out) == 0
+    rows = (out / "metrics.jsonl").read_text()
+    with RunDir(out).locked():
+        assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 2
+    assert "another treevo train holds" in capsys.readouterr().err
+    assert (out / "metrics.jsonl").read_text() == rows
+    assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 0  # once it is free
+
+
+def test_a_failed_run_keeps_the_empty_folder_the_user_made(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    assert train(out, "--set", f"tree.init={tmp_path / 'missing.json'}") == 2
+    assert out.is_dir() and list(out.iterdir()) == []
+    assert "missing.json" in capsys.readouterr().err
