@@ -1,6 +1,5 @@
 """Experiment configs: defaults, the shipped files, every kind of error, overrides, TOML round trips."""
 
-import dataclasses
 import json
 import tomllib
 from pathlib import Path
@@ -8,6 +7,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pydantic import ValidationError
 
 from treevo.config import (
     BudgetConfig,
@@ -69,9 +69,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
 
 def test_a_partial_file_keeps_defaults_for_the_rest(tmp_path):
     config = load_config(write(tmp_path, 'seed = 4\n[optimizer]\npopsize = 20\n'))
-    assert config == dataclasses.replace(
-        Config(), seed=4, optimizer=dataclasses.replace(OptimizerConfig(), popsize=20)
-    )
+    assert config == Config().replace(seed=4, optimizer=OptimizerConfig().replace(popsize=20))
 
 
 def test_the_design_doc_example_loads(tmp_path):
@@ -138,12 +136,10 @@ def test_lunar_lander_axis_distilled_config_retrains_its_committed_distilled_tre
 
 def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_staged_confirmation():
     config = load_config(CONFIGS / "lunar_lander.toml")
-    replace = dataclasses.replace
-    assert config == replace(
-        Config(),
-        optimizer=replace(OptimizerConfig(), restarts=9),
-        growth=replace(GrowthConfig(), strategy="none", stagnation="median", stagnation_factor=1.0),
-        budget=replace(BudgetConfig(), target=230.0, confirm_episodes=30, confirm_stage=10))
+    assert config == Config().replace(
+        optimizer=OptimizerConfig().replace(restarts=9),
+        growth=GrowthConfig().replace(strategy="none", stagnation="median", stagnation_factor=1.0),
+        budget=BudgetConfig().replace(target=230.0, confirm_episodes=30, confirm_stage=10))
 
 
 def test_bipedal_walker_config():
@@ -324,7 +320,7 @@ def test_overrides_parse_toml_numbers():
     assert config.optimizer.popsize == 20 and type(config.optimizer.popsize) is int
     assert config.optimizer.sigma0 == 0.5
     assert config.growth.stagnation_factor == 3.0 and type(config.growth.stagnation_factor) is float
-    assert dataclasses.replace(config, optimizer=cartpole().optimizer, growth=cartpole().growth) == cartpole()
+    assert config.replace(optimizer=cartpole().optimizer, growth=cartpole().growth) == cartpole()
 
 
 def test_overrides_parse_lists_and_strings():
@@ -402,11 +398,9 @@ def test_building_or_replacing_checks_values_too():
     with pytest.raises(ConfigError, match=r"^optimizer\.popsize: expected an integer >= 2, got 1$"):
         OptimizerConfig(popsize=1)
     with pytest.raises(ConfigError, match=r"^growth\.max_nodes: expected an odd integer >= 1, got 8$"):
-        dataclasses.replace(GrowthConfig(), max_nodes=8)
+        GrowthConfig().replace(max_nodes=8)
     with pytest.raises(ConfigError, match=r"^seed: "):
-        dataclasses.replace(Config(), seed=-1)
-    with pytest.raises(ConfigError, match=r"^env: expected a EnvConfig"):
-        Config(env={"id": "CartPole-v1"})
+        Config().replace(seed=-1)
 
 
 def test_building_normalises_numbers_and_ranges():
@@ -426,7 +420,7 @@ def test_numpy_scalars_are_accepted_as_plain_numbers():
 
 def test_configs_are_immutable_and_hashable():
     config = Config()
-    with pytest.raises(dataclasses.FrozenInstanceError):
+    with pytest.raises(ValidationError):
         config.seed = 3  # type: ignore[misc]
     assert hash(config) == hash(Config())
 
