@@ -8,7 +8,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from .config import ConfigError, dump_config, load_config
+from .config import Config, ConfigError, dump_config, load_config, reference_markdown
 from .runner import EvaluationError
 
 EXIT_USAGE = 2
@@ -244,7 +244,14 @@ def _prune(args: argparse.Namespace) -> int:
 
 
 def _config(args: argparse.Namespace) -> int:
-    print(dump_config(load_config(args.config, args.set)), end="")
+    if args.schema:
+        print(json.dumps(Config.model_json_schema(), indent=2))
+    elif args.reference:
+        print(reference_markdown(), end="")
+    elif args.config is None:
+        raise ValueError("config: expected a config file (or --schema, --reference)")
+    else:
+        print(dump_config(load_config(args.config, args.set)), end="")
     return 0
 
 
@@ -370,7 +377,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_prune)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
-    p.add_argument("config")
+    p.add_argument("config", nargs="?")
+    p.add_argument("--schema", action="store_true", help="print the JSON schema of every config instead")
+    p.add_argument("--reference", action="store_true", help="print docs/config.md, the key reference, instead")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     p.set_defaults(func=_config)
     return parser

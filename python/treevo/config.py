@@ -21,7 +21,7 @@ import tomllib
 
 import tomli_w
 from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PlainSerializer, ValidationError,
-                      model_validator)
+                      WithJsonSchema, model_validator)
 from pydantic.fields import FieldInfo
 
 __all__ = [
@@ -66,7 +66,8 @@ Text = Annotated[str, _check(lambda s: s.encode("utf-8") is not None)]  # a lone
 Name = Annotated[Text, Field(min_length=1)]
 Interval = Annotated[tuple[float, float], _check(lambda pair: pair[0] < pair[1])]
 Target = Annotated[float | None, BeforeValidator(lambda v: None if isinstance(v, str) and v == "none" else v),
-                   PlainSerializer(lambda v: "none" if v is None else v)]  # TOML has no null
+                   PlainSerializer(lambda v: "none" if v is None else v),  # TOML has no null
+                   WithJsonSchema({"anyOf": [{"type": "number"}, {"const": "none"}, {"type": "null"}]})]
 
 
 class _Model(BaseModel):
@@ -102,138 +103,127 @@ class _Model(BaseModel):
 
 
 class EnvConfig(_Model):
-    """[env]: which environment, and how a fitness evaluation plays it."""
+    """Which environment, and how a fitness evaluation plays it."""
 
     id: Name = Field("LunarLander-v3", description="Gymnasium environment id (any registered one), or a native C++ "
-                     "env `treevo/...` (e.g. `treevo/CartPole-v1`), whose episodes run in C++ on every backend")
+        "env `treevo/...` (e.g. `treevo/CartPole-v1`), whose episodes run in C++ on every backend")
     max_steps: Int = Field(1000, ge=1, description="step limit per episode: an episode is cut off after this many "
-                           "steps, or at the env's own registered limit if that is lower")
+        "steps, or at the env's own registered limit if that is lower")
     episodes: Int = Field(3, ge=1, description="episodes per fitness evaluation: fitness is the mean return over "
-                          "them; every individual of a generation plays the same episode seeds, new each generation")
+        "them; every individual of a generation plays the same episode seeds, new each generation")
     shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only "
-                                                        "(never in `treevo eval`): \"none\" (fitness is the plain "
-                                                        "episode return), \"bipedal\" (no -100 for a fall), \"clip\" "
-                                                        "(each reward clipped to [-1, 1], in native episodes too)")
+        '(never in `treevo eval`): "none" (fitness is the plain episode return), "bipedal" (no -100 for a fall), '
+        '"clip" (each reward clipped to [-1, 1], in native episodes too)')
 
 
 class TreeConfig(_Model):
-    """[tree]: the functions the tree is built from, and the tree it starts as."""
+    """The functions the tree is built from, and the tree it starts as."""
 
-    leaf: Literal["constant", "linear", "perceptron"] = Field("perceptron", description="leaf function: \"constant\" "
-                                                              "(a fixed action), \"linear\" (W·x + b) or "
-                                                              "\"perceptron\" (logistic(W·x + b), the thesis)")
-    split: Literal["linear", "axis"] = Field("linear", description="split that growth makes: \"linear\" (a "
-                                             "hyperplane, W·x + b >= 0, the thesis) or \"axis\" (one observation "
-                                             "feature against a learned threshold, x[i] >= t, the feature drawn at "
-                                             "random when the split is made, so `treevo show` prints rules such as "
-                                             "`if angle >= 0.12:`)")
-    box_leaves: Literal["centred", "unit"] = Field("centred", description="for box actions, where a linear or constant "
-                                                   "leaf's output lands: \"centred\" (0 is the box's centre and [-1, 1] "
-                                                   "spans it) or \"unit\" ([0, 1] spans it, the thesis); perceptron "
-                                                   "leaves are always unit")
+    leaf: Literal["constant", "linear", "perceptron"] = Field("perceptron", description='leaf function: "constant" '
+        '(a fixed action), "linear" (W·x + b) or "perceptron" (logistic(W·x + b), the thesis)')
+    split: Literal["linear", "axis"] = Field("linear", description='split that growth makes: "linear" (a hyperplane, '
+        'W·x + b >= 0, the thesis) or "axis" (one observation feature against a learned threshold, x[i] >= t, the '
+        "feature drawn at random when the split is made, so `treevo show` prints rules such as `if angle >= 0.12:`)")
+    box_leaves: Literal["centred", "unit"] = Field("centred", description="for box actions, where a linear or "
+        "constant leaf's output lands: \"centred\" (0 is the box's centre and [-1, 1] spans it) or \"unit\" ([0, 1] "
+        "spans it, the thesis); perceptron leaves are always unit")
     nodes: Odd = Field(1, ge=1, description="nodes of the initial tree: 1 (a single leaf, the thesis) or more, grown "
-                       "at random leaves before training with every weight drawn from optimizer.x0_range (with "
-                       "growth.strategy = \"none\", a tree of fixed size); at most growth.max_nodes, 1 with tree.init")
+        "at random leaves before training with every weight drawn from optimizer.x0_range (with growth.strategy = "
+        '"none", a tree of fixed size); at most growth.max_nodes, 1 with tree.init')
     init: Text = Field("", description="a policy file to start from, to continue a trained policy: its tree and "
-                       "weights, the optimiser starting at its weights, checked against the env and the config. Empty: "
-                       "a new tree, weights drawn from optimizer.x0_range. With optimizer.normalize_observations the "
-                       "policy first plays one generation's episodes (popsize × env.episodes), whose observations "
-                       "start the normaliser, so the search starts at the policy itself")
-    keep_zeros: bool = Field(False, description="with tree.init and growth.strategy = \"none\": the input terms "
-                             "(weights and biases) that are 0 in the init policy stay 0, so a `treevo simplify` "
-                             "result is re-trained on the terms it kept")
+        "weights, the optimiser starting at its weights, checked against the env and the config. Empty: a new tree, "
+        "weights drawn from optimizer.x0_range. With optimizer.normalize_observations the policy first plays one "
+        "generation's episodes (popsize × env.episodes), whose observations start the normaliser, so the search "
+        "starts at the policy itself")
+    keep_zeros: bool = Field(False, description='with tree.init and growth.strategy = "none": the input terms '
+        "(weights and biases) that are 0 in the init policy stay 0, so a `treevo simplify` result is re-trained on "
+        "the terms it kept")
 
 
 class OptimizerConfig(_Model):
-    """[optimizer]: the black-box search over the tree's flat weight vector."""
+    """The black-box search over the tree's flat weight vector."""
 
-    kind: Literal["cma", "ars", "rwg"] = Field("cma", description="\"cma\" (CMA-ES, through the cma package), \"ars\" "
-                                               "(augmented random search: antithetic pairs, so an even popsize) or "
-                                               "\"rwg\" (random weight guessing, the thesis' Algorithm 1)")
+    kind: Literal["cma", "ars", "rwg"] = Field("cma", description='"cma" (CMA-ES, through the cma package), "ars" '
+        '(augmented random search: antithetic pairs, so an even popsize) or "rwg" (random weight guessing, the '
+        "thesis' Algorithm 1)")
     popsize: Int = Field(15, ge=2, description="individuals evaluated per generation (ARS: even, two per direction)")
     sigma0: float = Field(0.3, gt=0, description="CMA-ES's initial step size, in weight units (the thesis: 0.3); "
-                          "ARS: the noise of its directions")
+        "ARS: the noise of its directions")
     step_size: float = Field(0.02, gt=0, description="ARS only: the learning rate of its update")
     top_directions: Int = Field(0, ge=0, description="ARS only: the directions whose pairs make the update, the best "
-                                "first; 0 = all (popsize / 2)")
-    normalize_observations: bool = Field(False, description="splits and leaves read the observation normalised by the "
-                                         "running mean and std of every observation the population acted on, updated "
-                                         "between generations; the normaliser is folded into the saved policy's "
-                                         "weights, so it stays a plain tree that treevo-eval runs")
+        "first; 0 = all (popsize / 2)")
+    normalize_observations: bool = Field(False, description="splits and leaves read the observation normalised by "
+        "the running mean and std of every observation the population acted on, updated between generations; the "
+        "normaliser is folded into the saved policy's weights, so it stays a plain tree that treevo-eval runs")
     x0_range: Interval = Field((-1.0, 1.0), description="[low, high]: initial weights are drawn uniformly from this "
-                               "range (the thesis: [-1, 1])")
+        "range (the thesis: [-1, 1])")
     restarts: Int = Field(0, ge=0, description="IPOP: times a search that stagnated (growth.stagnation_factor, "
-                          "growth.stagnation) and cannot grow (growth.strategy = \"none\", or growth.max_nodes "
-                          "reached) starts over from the initial tree at fresh weights, with a fresh normaliser and "
-                          "optimiser. With budget.confirm_mean the search that ends is confirmed first: on target the "
-                          "run stops with it, else the final best.json is the best such search or the last one, "
-                          "whichever scored more; 0 = no restarts")
+        'growth.stagnation) and cannot grow (growth.strategy = "none", or growth.max_nodes reached) starts over from '
+        "the initial tree at fresh weights, with a fresh normaliser and optimiser. With budget.confirm_mean the "
+        "search that ends is confirmed first: on target the run stops with it, else the final best.json is the best "
+        "such search or the last one, whichever scored more; 0 = no restarts")
     restart_popsize: float = Field(2.0, ge=1, description="each restart multiplies popsize by this (IPOP's 2; ARS: "
-                                   "rounded up to an even number)")
+        "rounded up to an even number)")
 
 
 class GrowthConfig(_Model):
-    """[growth]: when and where the tree grows."""
+    """When and where the tree grows."""
 
     strategy: Literal["random", "most-activated", "none"] = Field("random", description="the leaf a growth splits: "
-                                                                  "\"random\" (a random walk from the root, the "
-                                                                  "thesis), \"most-activated\" (where the best policy "
-                                                                  "acts most, on its episodes) or \"none\" (never grow)")
+        '"random" (a random walk from the root, the thesis), "most-activated" (where the best policy acts most, on '
+        'its episodes) or "none" (never grow)')
     cma: Literal["warm", "reset"] = Field("warm", description="on growth, carry the CMA-ES distribution over through "
-                                          "the growth map (\"warm\": the best fitness right after a growth is the one "
-                                          "before it) or start a new search and a new best (\"reset\", the thesis)")
+        'the growth map ("warm": the best fitness right after a growth is the one before it) or start a new search '
+        'and a new best ("reset", the thesis)')
     sigma_floor: float = Field(0.0, ge=0, description="with cma = \"warm\": after a growth CMA-ES's step size is at "
-                               "least this times optimizer.sigma0 (a search that stagnated has often collapsed); "
-                               "0 keeps it as it was")
+        "least this times optimizer.sigma0 (a search that stagnated has often collapsed); 0 keeps it as it was")
     stagnation_factor: float = Field(2.0, gt=0, description="grow (or restart) after this many generations without "
-                                     "improvement per weight of the tree (the thesis: 2)")
-    stagnation: Literal["best", "median"] = Field("best", description="what must improve: \"best\", the best fitness "
-                                                  "so far (the thesis; a noisy maximum that luck keeps raising, so a "
-                                                  "stuck search may never stagnate by it), or \"median\", the "
-                                                  "population's median fitness averaged over the last "
-                                                  "stagnation_window generations, which luck hardly moves")
-    stagnation_window: Int = Field(10, ge=1, description="with stagnation = \"median\": generations it is averaged over")
+        "improvement per weight of the tree (the thesis: 2)")
+    stagnation: Literal["best", "median"] = Field("best", description='what must improve: "best", the best fitness '
+        "so far (the thesis; a noisy maximum that luck keeps raising, so a stuck search may never stagnate by it), "
+        "or \"median\", the population's median fitness averaged over the last stagnation_window generations, which "
+        "luck hardly moves")
+    stagnation_window: Int = Field(10, ge=1, description='with stagnation = "median": generations it is averaged over')
     max_nodes: Odd = Field(15, ge=1, description="no growth beyond this many nodes; odd, as a full binary tree has "
-                           "2k + 1 nodes")
+        "2k + 1 nodes")
 
 
 class BudgetConfig(_Model):
-    """[budget]: a run stops on a confirmed target, or at whichever limit comes first."""
+    """A run stops on a confirmed target, or at whichever limit comes first."""
 
     target: Target = Field(200.0, description="stop once a best reaches this fitness and passes its confirmation; "
-                           "\"none\" = no target (None in Python)")
+        '"none" = no target (None in Python)')
     generations: Int = Field(1000, ge=1, description="generations in total, over all tree sizes and restarts")
     evaluations: Int = Field(0, ge=0, description="fitness evaluations in total; 0 = unlimited")
     env_steps: Int = Field(20_000_000, ge=0, description="environment steps in total; 0 = unlimited")
     seconds: float = Field(3600.0, ge=0, description="wall-clock seconds; 0 = unlimited")
     confirm_episodes: Int = Field(10, ge=0, description="fresh episodes a best that reached the target must reach it "
-                                  "on too (a few lucky episodes are not a solution), else that more accurate score "
-                                  "becomes its fitness; 0 = stop on the first best that reaches the target")
+        "on too (a few lucky episodes are not a solution), else that more accurate score becomes its fitness; 0 = "
+        "stop on the first best that reaches the target")
     confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: after each stage but the "
-                               "last, a candidate whose mean so far is below the target drops out, so a clearly short "
-                               "policy costs one stage and a pass needs the target at every stage; 0 = one stage")
+        "last, a candidate whose mean so far is below the target drops out, so a clearly short policy costs one "
+        "stage and a pass needs the target at every stage; 0 = one stage")
     confirm_mean: bool = Field(True, description="the optimiser's mean (CMA-ES's mean, ARS's theta: its estimate of "
-                               "the optimum, where the best sample is partly luck) plays every generation's episodes "
-                               "too (`centre` in metrics.jsonl) and is confirmed when it reaches the target; a "
-                               "confirmation plays both and keeps the better. rwg has no mean")
+        "the optimum, where the best sample is partly luck) plays every generation's episodes too (`centre` in "
+        "metrics.jsonl) and is confirmed when it reaches the target; a confirmation plays both and keeps the better. "
+        "rwg has no mean")
     confirm_best: bool = Field(True, description="the confirmation plays the best sample; false = only the "
-                               "optimiser's mean triggers and plays one (needs confirm_mean): a best of many noisy "
-                               "samples, tested every generation, passes now and then by luck")
+        "optimiser's mean triggers and plays one (needs confirm_mean): a best of many noisy samples, tested every "
+        "generation, passes now and then by luck")
     mean_average: float = Field(0.0, ge=0, lt=1, description="with confirm_mean, the mean that plays is an "
-                                "exponential moving average of the optimiser's mean (in tree weights) over "
-                                "generations, with this decay per generation (Polyak averaging: step-to-step noise "
-                                "averages out; a growth or restart starts it afresh); 0 = the latest mean")
+        "exponential moving average of the optimiser's mean (in tree weights) over generations, with this decay per "
+        "generation (Polyak averaging: step-to-step noise averages out; a growth or restart starts it afresh); 0 = "
+        "the latest mean")
 
 
 class EvaluationConfig(_Model):
-    """[evaluation]: where fitness evaluations run; every backend gives the identical run for a seed."""
+    """Where fitness evaluations run; every backend gives the identical run for a seed."""
 
-    backend: Literal["serial", "process", "ray"] = Field("process", description="\"serial\" (in this process), "
-                                                         "\"process\" (a local process pool) or \"ray\" (persistent "
-                                                         "Ray actors; `pip install .[ray]`); a `treevo/` env runs the "
-                                                         "whole population in C++ threads on every backend")
-    workers: Int = Field(0, ge=0, le=1024, description="parallel workers (processes, Ray actors or C++ threads); "
-                         "0 = one per core")
+    backend: Literal["serial", "process", "ray"] = Field("process", description='"serial" (in this process), '
+        '"process" (a local process pool) or "ray" (persistent Ray actors; `pip install .[ray]`); a `treevo/` env '
+        "runs the whole population in C++ threads on every backend")
+    workers: Int = Field(0, ge=0, le=1024, description="parallel workers (processes, Ray actors or C++ threads); 0 = "
+        "one per core")
     address: Text = Field("", description="with backend = \"ray\": an existing cluster's address; \"\" = a local Ray")
 
 
@@ -241,9 +231,9 @@ class Config(_Model):
     """A whole experiment: the top-level keys, then one table per section."""
 
     name: Name = Field("lunar_lander", description="label of the experiment; names its run folders "
-                       "(runs/NAME-YYYYmmdd-HHMMSS)")
+        "(runs/NAME-YYYYmmdd-HHMMSS)")
     seed: Int = Field(0, ge=0, le=_SEED_MAX, description="master seed: every random choice of a run derives from it, "
-                      "so the same seed gives the same run")
+        "so the same seed gives the same run")
     env: EnvConfig = EnvConfig()
     tree: TreeConfig = TreeConfig()
     optimizer: OptimizerConfig = OptimizerConfig()

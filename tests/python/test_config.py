@@ -23,10 +23,14 @@ from treevo.config import (
     config_to_dict,
     dump_config,
     load_config,
+    reference_markdown,
 )
+from treevo.cli import main
 from treevo.policy import Policy
 
-CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+REPO = Path(__file__).resolve().parents[2]
+CONFIGS = REPO / "configs"
+COMMITTED = sorted(CONFIGS.glob("*.toml")) + sorted(REPO.glob("results/**/config.toml"))
 
 
 def write(tmp_path, text, name="x.toml"):
@@ -113,6 +117,12 @@ def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
     assert shipped == ["bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml",
                        "lunar_lander.toml", "lunar_lander_axis.toml", "lunar_lander_axis_distilled.toml"]
+
+
+@pytest.mark.parametrize("path", COMMITTED, ids=[str(p.relative_to(REPO)) for p in COMMITTED])
+def test_every_committed_config_loads_and_round_trips(path):
+    config = load_config(path)
+    assert config_from_dict(tomllib.loads(dump_config(config)), "dump") == config
 
 
 def test_lunar_lander_axis_config_grows_readable_trees():
@@ -401,6 +411,8 @@ def test_building_or_replacing_checks_values_too():
         GrowthConfig().replace(max_nodes=8)
     with pytest.raises(ConfigError, match=r"^seed: "):
         Config().replace(seed=-1)
+    with pytest.raises(ConfigError, match=r"^budget\.generations: expected an integer >= 1, got 0$"):
+        Config(budget={"generations": 0})
 
 
 def test_building_normalises_numbers_and_ranges():
@@ -549,3 +561,59 @@ def test_any_valid_config_round_trips_through_toml_and_dict(config):
     assert config_from_dict(config_to_dict(config), "dict") == config
     assert apply_overrides(config, []) == config
 
+
+
+# Any parsed TOML or JSON, valid or not: wrong types, unknown keys, tables where values go.
+values = st.recursive(st.none() | st.booleans() | st.integers() | st.floats() | st.text(),
+                      lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(), inner, max_size=2),
+                      max_leaves=4)
+SECTIONS = {k: v for k, v in config_to_dict(Config()).items() if isinstance(v, dict)}
+KEYS = st.sampled_from([k for keys in SECTIONS.values() for k in keys] + ["name", "seed", "zzz"])
+data = st.dictionaries(st.sampled_from([*SECTIONS, "name", "seed", "zzz"]),
+                       st.dictionaries(KEYS, values, max_size=3) | values, max_size=4)
+
+
+@settings(max_examples=300, deadline=None)
+@given(data)
+def test_any_bad_data_is_a_config_error_in_treevos_words(data):
+    try:
+        config_from_dict(data, "src")
+    except ConfigError as e:
+        assert str(e).startswith("src: ") and "pydantic" not in str(e) and "validation error" not in str(e)
+        assert e.key is not None and str(e).startswith(f"src: {e.key}: ")
+
+
+# --- the schema and the generated reference ---------------------------------------
+
+
+def test_the_schema_command_prints_every_key_with_its_description(capsys):
+    assert main(["config", "--schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    top = {k for k, v in config_to_dict(Config()).items() if k not in SECTIONS}
+    assert {k for k, p in schema["properties"].items() if p.get("description")} == top
+    for section, keys in SECTIONS.items():
+        model = schema["$defs"][schema["properties"][section]["$ref"].rsplit("/", 1)[1]]
+        assert model["additionalProperties"] is False
+        assert {k for k, p in model["properties"].items() if p.get("description")} == set(keys)
+    assert schema["$defs"]["EnvConfig"]["properties"]["shaping"]["enum"] == ["none", "bipedal", "clip"]
+    assert {"const": "none"} in schema["$defs"]["BudgetConfig"]["properties"]["target"]["anyOf"]
+
+
+def test_the_reference_lists_every_key_with_what_it_takes_and_its_default():
+    text = reference_markdown()
+    for section, keys in SECTIONS.items():
+        assert f"## [{section}]" in text and all(f"| `{k}` | " in text for k in keys)
+    assert "| `popsize` | an integer >= 2 | `15` | individuals evaluated per generation" in text
+    assert '| `target` | a finite number, or "none" for no target | `200.0` |' in text
+    assert '| `strategy` | one of "random", "most-activated", "none" | `"random"` |' in text
+    assert "| `x0_range` | two finite numbers [low, high] with low < high | `[-1.0, 1.0]` |" in text
+
+
+def test_docs_config_md_is_the_generated_reference():
+    assert (REPO / "docs" / "config.md").read_text(encoding="utf-8") == reference_markdown(), (
+        "docs/config.md is stale: regenerate it with `treevo config --reference > docs/config.md`")
+
+
+def test_config_without_a_file_is_a_usage_error(capsys):
+    assert main(["config"]) == 2
+    assert "expected a config file" in capsys.readouterr().err
