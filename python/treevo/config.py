@@ -86,12 +86,10 @@ class _Model(BaseModel):
     @classmethod
     def _plain(cls, data: Any) -> Any:
         """numpy scalars (from a sweep script) as Python numbers, arrays (lists) as tuples."""
-        def plain(v: Any) -> Any:
+        def plain(v: Any) -> Any:  # (np.float32 is a float to pydantic already; np.bool_ is no Integral)
             if isinstance(v, (list, tuple)):
                 return tuple(plain(x) for x in v)
-            if isinstance(v, numbers.Integral) and not isinstance(v, bool):
-                return int(v)
-            return float(v) if isinstance(v, numbers.Real) and not isinstance(v, (bool, float)) else v
+            return int(v) if isinstance(v, numbers.Integral) and not isinstance(v, bool) else v
         return {k: plain(v) for k, v in data.items()} if isinstance(data, Mapping) else data
 
     def replace(self, **changes: Any) -> Self:
@@ -105,15 +103,14 @@ class _Model(BaseModel):
 class EnvConfig(_Model):
     """Which environment, and how a fitness evaluation plays it."""
 
-    id: Name = Field("LunarLander-v3", description="Gymnasium environment id (any registered one), or a native C++ "
-        "env `treevo/...` (e.g. `treevo/CartPole-v1`), whose episodes run in C++ on every backend")
-    max_steps: Int = Field(1000, ge=1, description="step limit per episode: an episode is cut off after this many "
-        "steps, or at the env's own registered limit if that is lower")
-    episodes: Int = Field(3, ge=1, description="episodes per fitness evaluation: fitness is the mean return over "
-        "them; every individual of a generation plays the same episode seeds, new each generation")
-    shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only "
-        '(never in `treevo eval`): "none" (fitness is the plain episode return), "bipedal" (no -100 for a fall), '
-        '"clip" (each reward clipped to [-1, 1], in native episodes too)')
+    id: Name = Field("LunarLander-v3", description="Gymnasium environment id, or a native C++ env `treevo/...` "
+        "(e.g. `treevo/CartPole-v1`), whose episodes run in C++ on every backend")
+    max_steps: Int = Field(1000, ge=1, description="step limit per episode (or the env's own limit, if lower)")
+    episodes: Int = Field(3, ge=1, description="episodes per fitness evaluation, whose mean return is the fitness; "
+        "all individuals of a generation play the same episode seeds, new each generation")
+    shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only (never "
+        'in `treevo eval`): "none" (the plain episode return), "bipedal" (no -100 for a fall), "clip" (each reward '
+        "clipped to [-1, 1], in native episodes too)")
 
 
 class TreeConfig(_Model):
@@ -121,110 +118,98 @@ class TreeConfig(_Model):
 
     leaf: Literal["constant", "linear", "perceptron"] = Field("perceptron", description='leaf function: "constant" '
         '(a fixed action), "linear" (W·x + b) or "perceptron" (logistic(W·x + b), the thesis)')
-    split: Literal["linear", "axis"] = Field("linear", description='split that growth makes: "linear" (a hyperplane, '
-        'W·x + b >= 0, the thesis) or "axis" (one observation feature against a learned threshold, x[i] >= t, the '
-        "feature drawn at random when the split is made, so `treevo show` prints rules such as `if angle >= 0.12:`)")
-    box_leaves: Literal["centred", "unit"] = Field("centred", description="for box actions, where a linear or "
-        "constant leaf's output lands: \"centred\" (0 is the box's centre and [-1, 1] spans it) or \"unit\" ([0, 1] "
-        "spans it, the thesis); perceptron leaves are always unit")
-    nodes: Odd = Field(1, ge=1, description="nodes of the initial tree: 1 (a single leaf, the thesis) or more, grown "
-        "at random leaves before training with every weight drawn from optimizer.x0_range (with growth.strategy = "
-        '"none", a tree of fixed size); at most growth.max_nodes, 1 with tree.init')
-    init: Text = Field("", description="a policy file to start from, to continue a trained policy: its tree and "
-        "weights, the optimiser starting at its weights, checked against the env and the config. Empty: a new tree, "
-        "weights drawn from optimizer.x0_range. With optimizer.normalize_observations the policy first plays one "
-        "generation's episodes (popsize × env.episodes), whose observations start the normaliser, so the search "
-        "starts at the policy itself")
-    keep_zeros: bool = Field(False, description='with tree.init and growth.strategy = "none": the input terms '
-        "(weights and biases) that are 0 in the init policy stay 0, so a `treevo simplify` result is re-trained on "
-        "the terms it kept")
+    split: Literal["linear", "axis"] = Field("linear", description='split that growth makes: "linear" (W·x + b >= 0, '
+        'the thesis) or "axis" (one feature against a learned threshold, x[i] >= t, the feature drawn at random; '
+        "`treevo show` prints rules such as `if angle >= 0.12:`)")
+    box_leaves: Literal["centred", "unit"] = Field("centred", description="box actions: where a linear or constant "
+        'leaf\'s output lands: "centred" (0 is the box\'s centre, [-1, 1] spans it) or "unit" ([0, 1] spans it, the '
+        "thesis); perceptron leaves are always unit")
+    nodes: Odd = Field(1, ge=1, description="nodes of the initial tree: 1 (a leaf, the thesis) or more, grown at "
+        "random leaves before training, weights drawn from optimizer.x0_range (with growth.strategy = \"none\": a "
+        "tree of fixed size); at most growth.max_nodes, and 1 with tree.init")
+    init: Text = Field("", description="a policy file to continue from: its tree, and the optimiser starts at its "
+        'weights (checked against the env and the config); "" = a new tree. With optimizer.normalize_observations it '
+        "first plays one generation's episodes to start the normaliser, so the search starts at the policy itself")
+    keep_zeros: bool = Field(False, description="with tree.init and growth.strategy = \"none\": the input weights and "
+        "biases that are 0 in the init policy stay 0, to re-train a `treevo simplify` result on the terms it kept")
 
 
 class OptimizerConfig(_Model):
     """The black-box search over the tree's flat weight vector."""
 
-    kind: Literal["cma", "ars", "rwg"] = Field("cma", description='"cma" (CMA-ES, through the cma package), "ars" '
-        '(augmented random search: antithetic pairs, so an even popsize) or "rwg" (random weight guessing, the '
-        "thesis' Algorithm 1)")
+    kind: Literal["cma", "ars", "rwg"] = Field("cma", description='"cma" (CMA-ES, the cma package), "ars" (augmented '
+        'random search, antithetic pairs) or "rwg" (random weight guessing, the thesis\' Algorithm 1)')
     popsize: Int = Field(15, ge=2, description="individuals evaluated per generation (ARS: even, two per direction)")
-    sigma0: float = Field(0.3, gt=0, description="CMA-ES's initial step size, in weight units (the thesis: 0.3); "
+    sigma0: float = Field(0.3, gt=0, description="CMA-ES's initial step size in weight units (the thesis: 0.3); "
         "ARS: the noise of its directions")
     step_size: float = Field(0.02, gt=0, description="ARS only: the learning rate of its update")
-    top_directions: Int = Field(0, ge=0, description="ARS only: the directions whose pairs make the update, the best "
-        "first; 0 = all (popsize / 2)")
-    normalize_observations: bool = Field(False, description="splits and leaves read the observation normalised by "
-        "the running mean and std of every observation the population acted on, updated between generations; the "
-        "normaliser is folded into the saved policy's weights, so it stays a plain tree that treevo-eval runs")
-    x0_range: Interval = Field((-1.0, 1.0), description="[low, high]: initial weights are drawn uniformly from this "
-        "range (the thesis: [-1, 1])")
-    restarts: Int = Field(0, ge=0, description="IPOP: times a search that stagnated (growth.stagnation_factor, "
-        'growth.stagnation) and cannot grow (growth.strategy = "none", or growth.max_nodes reached) starts over from '
-        "the initial tree at fresh weights, with a fresh normaliser and optimiser. With budget.confirm_mean the "
-        "search that ends is confirmed first: on target the run stops with it, else the final best.json is the best "
-        "such search or the last one, whichever scored more; 0 = no restarts")
-    restart_popsize: float = Field(2.0, ge=1, description="each restart multiplies popsize by this (IPOP's 2; ARS: "
-        "rounded up to an even number)")
+    top_directions: Int = Field(0, ge=0, description="ARS only: directions (best first) whose pairs make the update; "
+        "0 = all (popsize / 2)")
+    normalize_observations: bool = Field(False, description="the tree reads observations normalised by the running "
+        "mean and std of all the population acted on, updated between generations; the saved policy has the "
+        "normaliser folded into its weights, a plain tree that treevo-eval runs")
+    x0_range: Interval = Field((-1.0, 1.0), description="[low, high]: initial weights are drawn uniformly from it "
+        "(the thesis: [-1, 1])")
+    restarts: Int = Field(0, ge=0, description="IPOP: times a search that stagnated (by the growth rule) and cannot "
+        'grow (growth.strategy = "none", or at growth.max_nodes) starts over from the initial tree with fresh weights, '
+        "normaliser and optimiser; with budget.confirm_mean the ended search is confirmed first (on target the run "
+        "stops with it); 0 = none")
+    restart_popsize: float = Field(2.0, ge=1, description="each restart multiplies popsize by this (ARS: rounded up "
+        "to an even number)")
 
 
 class GrowthConfig(_Model):
     """When and where the tree grows."""
 
     strategy: Literal["random", "most-activated", "none"] = Field("random", description="the leaf a growth splits: "
-        '"random" (a random walk from the root, the thesis), "most-activated" (where the best policy acts most, on '
-        'its episodes) or "none" (never grow)')
-    cma: Literal["warm", "reset"] = Field("warm", description="on growth, carry the CMA-ES distribution over through "
-        'the growth map ("warm": the best fitness right after a growth is the one before it) or start a new search '
-        'and a new best ("reset", the thesis)')
-    sigma_floor: float = Field(0.0, ge=0, description="with cma = \"warm\": after a growth CMA-ES's step size is at "
-        "least this times optimizer.sigma0 (a search that stagnated has often collapsed); 0 keeps it as it was")
+        '"random" (a walk from the root, the thesis), "most-activated" (where the best policy acts most) or "none" '
+        "(never grow)")
+    cma: Literal["warm", "reset"] = Field("warm", description='on growth, carry the CMA-ES distribution over through '
+        'the growth map ("warm": the best right after a growth is the best before it) or start a new search and a '
+        'new best ("reset", the thesis)')
+    sigma_floor: float = Field(0.0, ge=0, description='with cma = "warm": after a growth, CMA-ES\'s step size is at '
+        "least this times optimizer.sigma0 (a stagnated search has often collapsed); 0 = as it was")
     stagnation_factor: float = Field(2.0, gt=0, description="grow (or restart) after this many generations without "
         "improvement per weight of the tree (the thesis: 2)")
-    stagnation: Literal["best", "median"] = Field("best", description='what must improve: "best", the best fitness '
-        "so far (the thesis; a noisy maximum that luck keeps raising, so a stuck search may never stagnate by it), "
-        "or \"median\", the population's median fitness averaged over the last stagnation_window generations, which "
-        "luck hardly moves")
+    stagnation: Literal["best", "median"] = Field("best", description='what must improve: "best", the best fitness so '
+        'far (the thesis; a noisy maximum that luck keeps raising), or "median", the population\'s median fitness '
+        "averaged over stagnation_window generations, which luck hardly moves")
     stagnation_window: Int = Field(10, ge=1, description='with stagnation = "median": generations it is averaged over')
-    max_nodes: Odd = Field(15, ge=1, description="no growth beyond this many nodes; odd, as a full binary tree has "
-        "2k + 1 nodes")
+    max_nodes: Odd = Field(15, ge=1, description="no growth beyond this many nodes (a full binary tree has 2k + 1)")
 
 
 class BudgetConfig(_Model):
     """A run stops on a confirmed target, or at whichever limit comes first."""
 
-    target: Target = Field(200.0, description="stop once a best reaches this fitness and passes its confirmation; "
+    target: Target = Field(200.0, description='stop once a best reaches this fitness and passes its confirmation; '
         '"none" = no target (None in Python)')
     generations: Int = Field(1000, ge=1, description="generations in total, over all tree sizes and restarts")
     evaluations: Int = Field(0, ge=0, description="fitness evaluations in total; 0 = unlimited")
     env_steps: Int = Field(20_000_000, ge=0, description="environment steps in total; 0 = unlimited")
     seconds: float = Field(3600.0, ge=0, description="wall-clock seconds; 0 = unlimited")
     confirm_episodes: Int = Field(10, ge=0, description="fresh episodes a best that reached the target must reach it "
-        "on too (a few lucky episodes are not a solution), else that more accurate score becomes its fitness; 0 = "
-        "stop on the first best that reaches the target")
-    confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: after each stage but the "
-        "last, a candidate whose mean so far is below the target drops out, so a clearly short policy costs one "
-        "stage and a pass needs the target at every stage; 0 = one stage")
+        "on too, else that score becomes its fitness (a few lucky episodes are no solution); 0 = no confirmation")
+    confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: a candidate whose mean so "
+        "far is below the target drops out after each stage, so a pass needs the target at every stage; 0 = one stage")
     confirm_mean: bool = Field(True, description="the optimiser's mean (CMA-ES's mean, ARS's theta: its estimate of "
-        "the optimum, where the best sample is partly luck) plays every generation's episodes too (`centre` in "
-        "metrics.jsonl) and is confirmed when it reaches the target; a confirmation plays both and keeps the better. "
-        "rwg has no mean")
-    confirm_best: bool = Field(True, description="the confirmation plays the best sample; false = only the "
-        "optimiser's mean triggers and plays one (needs confirm_mean): a best of many noisy samples, tested every "
-        "generation, passes now and then by luck")
-    mean_average: float = Field(0.0, ge=0, lt=1, description="with confirm_mean, the mean that plays is an "
-        "exponential moving average of the optimiser's mean (in tree weights) over generations, with this decay per "
-        "generation (Polyak averaging: step-to-step noise averages out; a growth or restart starts it afresh); 0 = "
-        "the latest mean")
+        "the optimum, where a best sample is partly luck) plays each generation's episodes too (`centre` in "
+        "metrics.jsonl) and is confirmed on target; a confirmation plays both and keeps the better (rwg: no mean)")
+    confirm_best: bool = Field(True, description="the best sample triggers and plays confirmations; false = only the "
+        "optimiser's mean does (needs confirm_mean): a best of many noisy samples passes now and then by luck")
+    mean_average: float = Field(0.0, ge=0, lt=1, description="with confirm_mean: the mean that plays is an "
+        "exponential moving average of the optimiser's mean (in tree weights) with this decay per generation "
+        "(Polyak averaging; a growth or restart starts it afresh); 0 = the latest mean")
 
 
 class EvaluationConfig(_Model):
     """Where fitness evaluations run; every backend gives the identical run for a seed."""
 
-    backend: Literal["serial", "process", "ray"] = Field("process", description='"serial" (in this process), '
-        '"process" (a local process pool) or "ray" (persistent Ray actors; `pip install .[ray]`); a `treevo/` env '
-        "runs the whole population in C++ threads on every backend")
-    workers: Int = Field(0, ge=0, le=1024, description="parallel workers (processes, Ray actors or C++ threads); 0 = "
-        "one per core")
-    address: Text = Field("", description="with backend = \"ray\": an existing cluster's address; \"\" = a local Ray")
+    backend: Literal["serial", "process", "ray"] = Field("process", description='"serial" (this process), "process" '
+        '(a local process pool) or "ray" (Ray actors; `pip install .[ray]`); a `treevo/` env runs the population in '
+        "C++ threads on every backend")
+    workers: Int = Field(0, ge=0, le=1024, description="parallel workers (processes, Ray actors or C++ threads); "
+        "0 = one per core")
+    address: Text = Field("", description='with backend = "ray": an existing cluster\'s address; "" = a local Ray')
 
 
 class Config(_Model):
@@ -260,11 +245,6 @@ class Config(_Model):
             raise ConfigError(f"tree.nodes: a tree.init policy brings its own tree; expected 1, got {tree.nodes}",
                               key="tree.nodes")
         return self
-
-    @classmethod
-    def default(cls) -> Config:
-        """The config with every key at its default (the thesis' LunarLander experiment)."""
-        return cls()
 
 
 _SECTIONS: dict[str, type[_Model]] = {k: f.annotation for k, f in Config.model_fields.items()  # type: ignore[misc]
@@ -386,47 +366,30 @@ def dump_config(config: Config) -> str:
     return tomli_w.dumps(config_to_dict(config))
 
 
-def _parse_override(text: str) -> tuple[str | None, str, Any]:
-    """``section.key=value`` (or top-level ``name=value``) as (section or None, key, value)."""
-    source = f"--set {text}"
-    key, sep, raw = text.partition("=")
-    key, raw = key.strip(), raw.strip()
-    if not sep or not key:
-        raise ConfigError("expected section.key=value, e.g. optimizer.popsize=20", source=source)
-    parts = key.split(".")
-    if len(parts) == 1 and key in _SECTIONS:
-        example = f"{key}.{next(iter(_SECTIONS[key].model_fields))}=..."
-        raise ConfigError(f"{key}: is a section; set one of its keys, e.g. {example}", source=source, key=key)
-    if len(parts) > 1 and parts[0] not in _SECTIONS:
-        raise _unknown(parts[0], None, True).at(source)
-    section, name = (None, key) if len(parts) == 1 else (parts[0], ".".join(parts[1:]))
-    fields = _SECTIONS[section].model_fields if section else {k: Config.model_fields[k] for k in _TOP_KEYS}
-    if name not in fields:
-        raise _unknown(name, section, False).at(source)
-    try:
-        parsed = tomllib.loads(f"v = {raw}")
-        value = parsed["v"] if parsed.keys() == {"v"} else raw  # "1\nx = 2" is one value, not two keys
-    except tomllib.TOMLDecodeError:
-        value = raw  # a bare word: --set env.id=CartPole-v1
-    annotation = fields[name].annotation
-    if (annotation is str or get_origin(annotation) is Literal) and not isinstance(value, str):
-        value = raw  # a string key takes the text as is: --set name=2024
-    return section, name, value
-
-
 def apply_overrides(config: Config, overrides: Sequence[str]) -> Config:
-    """``config`` with each ``section.key=value`` applied in order (a later one wins), each checked."""
+    """``config`` with each ``section.key=value`` (or top-level ``key=value``) applied in order, each checked."""
     if isinstance(overrides, str):
         raise TypeError("overrides is a sequence of 'section.key=value' strings, not one string")
     for text in overrides:
-        section, key, value = _parse_override(text)
+        source = f"--set {text}"
+        key, sep, raw = (part.strip() for part in text.partition("="))
+        if not sep or not key:
+            raise ConfigError("expected section.key=value, e.g. optimizer.popsize=20", source=source)
+        if key in _SECTIONS:
+            example = f"{key}.{next(iter(_SECTIONS[key].model_fields))}=..."
+            raise ConfigError(f"{key}: is a section; set one of its keys, e.g. {example}", source=source, key=key)
         try:
-            if section is None:
-                config = config.replace(**{key: value})
-            else:
-                config = config.replace(**{section: getattr(config, section).replace(**{key: value})})
-        except ConfigError as e:
-            raise e.at(f"--set {text}") from None
+            parsed = tomllib.loads(f"v = {raw}")
+            value = parsed["v"] if parsed.keys() == {"v"} else raw  # "1\nx = 2" is one value, not two keys
+        except tomllib.TOMLDecodeError:
+            value = raw  # a bare word: --set env.id=CartPole-v1
+        section, dot, name = key.partition(".")
+        f = (_SECTIONS[section].model_fields if section in _SECTIONS else Config.model_fields).get(name or section)
+        if f and (f.annotation is str or get_origin(f.annotation) is Literal) and not isinstance(value, str):
+            value = raw  # a string key takes the text as is: --set name=2024
+        data = config_to_dict(config)  # unknown keys and sections are then found as in a file
+        data[section] = {**(data[section] if section in _SECTIONS else {}), name: value} if dot else value
+        config = config_from_dict(data, source)
     return config
 
 
@@ -460,6 +423,6 @@ def reference_markdown() -> str:
         values = defaults[section] if section else defaults
         lines += ["", f"## [{section}]" if section else "## Top-level keys", "", (cls.__doc__ or "").strip(), "",
                   "| key | takes | default | meaning |", "| --- | --- | --- | --- |"]
-        lines += [f"| `{key}` | {_expected(f)} | `{_show(values[key])}` | {(f.description or '').replace('|', '&#124;')} |"
+        lines += [f"| `{key}` | {_expected(f)} | `{_show(values[key])}` | {f.description} |"
                   for key, f in cls.model_fields.items() if key not in _SECTIONS]
     return "\n".join(lines) + "\n"

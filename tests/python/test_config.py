@@ -51,7 +51,7 @@ def error_for(tmp_path, text, overrides=()):
 
 def test_empty_file_gives_the_documented_defaults(tmp_path):
     config = load_config(write(tmp_path, ""))
-    assert config == Config.default() == Config()
+    assert config == Config()
     assert config_to_dict(config) == {
         "name": "lunar_lander",
         "seed": 0,
