@@ -419,7 +419,8 @@ def reference_markdown() -> str:
              "One TOML file per experiment (`configs/`); every key has a default, so a file only says what differs, "
              "and an unknown key is an error. `treevo train CONFIG --set section.key=value` overrides a key, "
              "`treevo config CONFIG` prints the config as resolved, `treevo config --schema` its JSON schema."]
-    for section, cls in [(None, Config), *_SECTIONS.items()]:
+    tables: list[tuple[str | None, type[_Model]]] = [(None, Config), *_SECTIONS.items()]
+    for section, cls in tables:
         values = defaults[section] if section else defaults
         lines += ["", f"## [{section}]" if section else "## Top-level keys", "", (cls.__doc__ or "").strip(), "",
                   "| key | takes | default | meaning |", "| --- | --- | --- | --- |"]
