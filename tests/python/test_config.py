@@ -77,7 +77,7 @@ def test_a_partial_file_keeps_defaults_for_the_rest(tmp_path):
 
 
 def test_the_design_doc_example_loads(tmp_path):
-    # docs/design.md's "Configs" block, with its int `seconds = 3600` and `20_000_000`.
+    # Every default spelled out, with an int `seconds = 3600` and `20_000_000`.
     text = """
 name = "lunar_lander"
 seed = 0
