@@ -35,8 +35,7 @@ from treevo.policy import Policy
 from treevo.refine import other_actions
 from treevo.runner import EpisodeSettings
 
-DEFAULT_POLICY = (Path(__file__).resolve().parents[1] / "results" / "lunar_lander_axis" / "leaves16" / "continued"
-                  / "window" / "window3.json")
+DEFAULT_POLICY = Path(__file__).resolve().parents[1] / "results" / "lunar_lander" / "axis_refined" / "window3.json"
 
 
 def main() -> None:
