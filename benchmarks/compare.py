@@ -1,7 +1,7 @@
 """Config variants side by side on the same seeds: how often and how fast each reaches the target.
 
     python benchmarks/compare.py --question warm-vs-reset --config configs/cartpole_swingup.toml \
-        --seeds 0 1 2 ... --evaluations 60000 [--held-out 100] [--set KEY=VALUE ...] --out results/growth/NAME
+        --seeds 0 1 2 ... --evaluations 60000 [--held-out 100] [--set KEY=VALUE ...] --out runs/compare/NAME
     python benchmarks/compare.py --variant reset growth.cma=reset --variant warm growth.cma=warm ...
 
 A question names a preset list of variants (`QUESTIONS`); `--variant NAME OVERRIDE...` gives
@@ -14,6 +14,7 @@ on how busy the machine is; --seconds is only a safety net) is censored. With --
 policy each run stopped with plays N held-out episodes. Writes runs under OUT/runs and a
 summary to OUT.md and OUT.json; a run folder that holds a finished run of the same config is read,
 not run again, so an interrupted comparison can be completed (one of another config is an error).
+A comparison worth keeping is committed as its OUT.md and OUT.json in results/<task>/<question>/.
 """
 
 from __future__ import annotations

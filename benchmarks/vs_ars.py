@@ -1,7 +1,7 @@
 """BipedalWalker: the default config against ARS on a one-leaf linear tree, same seeds, side by side.
 
     python benchmarks/vs_ars.py [--seeds 0 1 2] [--modes default ars] [--seconds 900] [--episodes 100]
-                                [--out results/vs_ars]
+                                [--out runs/vs_ars]
 
 For each seed, trains `configs/bipedal_walker.toml` as it is ("default") and
 the same config as plain ARS ("ars": optimizer.kind = "ars" on one linear
@@ -13,6 +13,7 @@ held-out episodes of Gymnasium's own BipedalWalker-v3 (the config trains on tree
 Prints and writes (OUT.md, OUT.json) per run: wall time and env steps at the stop,
 held-out mean ± std, min, share of episodes >= 300; and per mode: the success rate (held-out mean >= 300) and the medians.
 A run folder that already holds a finished run is read, not run again.
+The committed run is results/bipedal_walker/vs_ars/ (OUT.md, OUT.json, each run's best policy).
 """
 
 from __future__ import annotations
@@ -68,7 +69,7 @@ def main() -> None:
     parser.add_argument("--modes", nargs="+", choices=sorted(MODES), default=list(MODES))
     parser.add_argument("--seconds", type=float, default=900.0, help="wall-time budget per run")
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
-    parser.add_argument("--out", default="results/vs_ars")
+    parser.add_argument("--out", default="runs/vs_ars")
     args = parser.parse_args()
     out = Path(args.out)
     rows = [run_once(mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in args.modes]

@@ -3,7 +3,7 @@
 # UBSan. Not part of CI (tests/run_all.sh): run it by hand after changing the
 # readers. Installs Debian's clang if it is missing, builds into
 # build/fuzz/, seeds the corpus from tests/golden/*.json (or, without that
-# folder, from a policy the treevo Python package writes, or results/*/policy.json),
+# folder, from a policy the treevo Python package writes, or results/*/*/policy.json),
 # and runs RUNS executions (default 1,000,000). Extra arguments go to libFuzzer.
 #   tests/fuzz/run.sh                  # 1,000,000 runs
 #   RUNS=100000 tests/fuzz/run.sh -jobs=1
@@ -35,7 +35,7 @@ if [ -d tests/golden ]; then
   seeds=(tests/golden/*.json)
 else
   shopt -s nullglob
-  seeds=(results/*/policy.json)
+  seeds=(results/*/*/policy.json)
   if ((${#seeds[@]} == 0)) && python3 -c "import treevo" 2>/dev/null; then
     python3 -c "
 import gymnasium as gym, treevo
