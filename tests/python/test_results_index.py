@@ -1,4 +1,5 @@
-"""results/ is an index and one folder per task and method: the index names what is there, and what is there loads.
+"""results/ is an index and one folder per task and method: the index names what is there, and what is there loads
+(that every path and link a page names exists is test_docs.py's).
 
 No episodes are played: these checks read files only.
 """
@@ -25,30 +26,9 @@ def index_links() -> list[str]:
     return re.findall(r"\]\(([^)#]+)\)", INDEX.read_text())
 
 
-def anchor(heading: str) -> str:
-    """GitHub's anchor for a markdown heading."""
-    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
-
-
 def is_policy(path: Path) -> bool:
     # A comparison writes NAME.md and NAME.json side by side; every other .json in results/ is a policy.
     return path.suffix == ".json" and not path.with_suffix(".md").exists()
-
-
-@pytest.mark.parametrize("page", [INDEX, *sorted(RESULTS.glob("*/*/README.md")), ROOT / "docs" / "experiments.md"],
-                         ids=lambda p: str(p.relative_to(ROOT)))
-def test_every_path_and_link_a_page_names_exists(page):
-    text = page.read_text()
-    named = [m.rstrip(".,") for m in re.findall(r"(?<![\w/.])results/[\w./-]+", text)]
-    assert [p for p in named if not (ROOT / p).exists()] == [], f"{page} names results/ paths that do not exist"
-    for target, fragment in re.findall(r"\]\(([^)#\s]+)(?:#([^)\s]+))?\)", text):
-        if target.startswith("http"):
-            continue
-        path = (page.parent / target).resolve()
-        assert path.exists(), f"{page}: link to {target}, which does not exist"
-        if fragment:
-            headings = re.findall(r"^#+ (.+)$", path.read_text(), flags=re.M)
-            assert fragment in {anchor(h) for h in headings}, f"{page}: no heading #{fragment} in {target}"
 
 
 def test_every_method_folder_is_in_the_index_with_a_readme():
