@@ -119,7 +119,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
            "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
-           "best": state.overall_best}
+           "best": state.overall.score}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out)["mean"]
     return run

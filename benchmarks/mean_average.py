@@ -40,7 +40,7 @@ def record(config_path: str, seed: int, env_steps: int, out: Path) -> None:
     class Recording(Trainer):
         def _generation(self, started: float) -> dict:
             row = super()._generation(started)
-            trail.append(self._centre_weights()[0].copy())
+            trail.append(self._mean_weights().copy())
             return row
 
     Recording(config, out / "run").run_loop()

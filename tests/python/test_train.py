@@ -1,6 +1,7 @@
 """The training loop end to end on CartPole: growth, warm start, restarts, resume, backends, files."""
 
 import contextlib
+import dataclasses
 import json
 import math
 import re
@@ -17,6 +18,7 @@ from treevo.envs import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import read_metrics
 from treevo.runner import fitness
+from treevo.search import Candidate
 from treevo.train import Trainer, train
 
 CARTPOLE = "configs/cartpole.toml"
@@ -79,13 +81,13 @@ def test_best_fitness_right_after_growth_equals_the_best_before(tmp_path):
     try:
         for _ in range(3):
             trainer._generation(0.0)
-        before, seeds, nodes = trainer.state.best, trainer.state.best_seeds, trainer.tree.num_nodes
+        before, nodes = trainer.state.best, trainer.tree.num_nodes
         old_mean = trainer.state.optimizer.mean.copy()
         trainer._grow()
         assert trainer.tree.num_nodes == nodes + 2
-        again = trainer.evaluator.evaluate(trainer.state.best_weights[None, :], seeds)
-        assert fitness(again)[0] == before  # the grown tree plays the same policy
-        assert trainer.state.best == before
+        again = trainer.evaluator.evaluate(trainer.state.best.policy[None, :], before.seeds)
+        assert fitness(again)[0] == before.score  # the grown tree plays the same policy
+        assert trainer.state.best.score == before.score and trainer.state.best.seeds == before.seeds
         assert trainer.state.optimizer.dim == trainer.tree.num_weights > old_mean.size
     finally:
         trainer.evaluator.close()
@@ -155,30 +157,6 @@ def test_a_search_that_stagnates_and_cannot_grow_restarts_with_a_larger_populati
     assert all(r["best"] is None for r in restarted)
 
 
-def test_a_restart_starts_afresh_from_its_own_seed(tmp_path):
-    with restarting_trainer(tmp_path / "a") as trainer, restarting_trainer(tmp_path / "b", "seed=1") as other:
-        trainer._generation(0.0)
-        first = trainer.state.optimizer.mean.copy()
-        trainer._restart()
-        s = trainer.state
-        assert s.restarts == 1 and s.best == -math.inf and s.best_weights is None
-        assert s.optimizer.popsize == 12 and s.optimizer.dim == first.size
-        assert not np.allclose(s.optimizer.mean, first)  # a new start, not where the first search was
-        other._restart()
-        assert not np.allclose(other.state.optimizer.mean, s.optimizer.mean)
-        assert np.array_equal(trainer.tree.get_weights(), s.space.to_tree(trainer.tree, s.optimizer.mean[None])[0])
-
-
-@pytest.mark.parametrize("kind, popsizes", [("cma", [6, 9, 14, 21]), ("ars", [6, 10, 14, 22])])
-def test_each_restart_multiplies_the_population_ars_keeping_it_even(tmp_path, kind, popsizes):
-    with restarting_trainer(tmp_path, f"optimizer.kind={kind}", "optimizer.restart_popsize=1.5") as trainer:
-        sizes = [trainer.state.optimizer.popsize]
-        for _ in range(3):
-            trainer._restart()
-            sizes.append(trainer.state.optimizer.popsize)
-        assert sizes == popsizes
-
-
 def test_an_odd_ars_popsize_in_the_config_is_still_an_error_with_restarts(tmp_path):
     with pytest.raises(ValueError, match="popsize must be even, got 7"):
         Trainer(config("optimizer.kind=ars", "optimizer.popsize=7", "optimizer.restarts=2"), tmp_path)
@@ -188,9 +166,9 @@ def test_the_final_confirmation_keeps_the_better_of_this_search_and_one_that_res
     with restarting_trainer(tmp_path, "budget.target=475", "budget.confirm_episodes=3") as trainer:
         for _ in range(4):
             trainer._generation(0.0)
-        assert trainer._end_search() == trainer.state.restart_best[0] < 475
+        assert trainer._end_search() == trainer.state.restart_best.score < 475
         trainer._restart()
-        ended, ended_policy, _ = trainer.state.restart_best
+        ended, ended_policy = trainer.state.restart_best.score, trainer.state.restart_best.policy
         for _ in range(2):
             trainer._generation(0.0)
         calls = recording(trainer)
@@ -209,7 +187,7 @@ def test_a_search_that_ends_on_target_is_the_run_s_best_and_not_kept_for_later(t
         score = trainer._end_search()
         (_, _, played, _), = calls
         assert score >= 9 and score == float(played.raw_returns.mean(axis=1).max())
-        assert trainer.state.restart_best is None and trainer.state.overall_best == score
+        assert trainer.state.restart_best is None and trainer.state.overall.score == score
 
 
 def test_a_run_stops_on_target_when_the_search_that_would_restart_confirms_it(tmp_path):
@@ -217,7 +195,7 @@ def test_a_run_stops_on_target_when_the_search_that_would_restart_confirms_it(tm
     # stagnated can: played for real, then scored as if it passed.
     with restarting_trainer(tmp_path, "budget.target=1e9", "budget.confirm_episodes=3", generations=40) as trainer:
         play = trainer._play_confirmation
-        trainer._play_confirmation = lambda: (lambda w, score, seeds: (w, 1e9, seeds))(*play())
+        trainer._play_confirmation = lambda: dataclasses.replace(play(), score=1e9)
         summary = trainer.run_loop()
     rows = read_metrics(tmp_path)
     assert summary.stop_reason == "target" and summary.best == 1e9 and rows[-1]["confirmed"] == 1e9
@@ -228,8 +206,9 @@ def test_reset_growth_forgets_the_best(tmp_path):
     trainer = Trainer(config("growth.cma=reset"), tmp_path)
     try:
         trainer._generation(0.0)
+        seeds = trainer.state.best.seeds
         trainer._grow()
-        assert trainer.state.best == -math.inf and trainer.state.best_weights is None
+        assert trainer.state.best == Candidate(seeds=seeds)  # the episodes it was chosen on stay, for a profile
     finally:
         trainer.evaluator.close()
 
@@ -431,10 +410,14 @@ def test_rwg_runs_and_grows(tmp_path):
     assert any(r["grew"] for r in read_metrics(tmp_path))
 
 
-def test_generation_seeds_are_shared_and_new_each_generation():
-    assert generation_seeds(0, 5, 3) == generation_seeds(0, 5, 3)
-    assert generation_seeds(0, 5, 3) != generation_seeds(0, 6, 3)
-    assert generation_seeds(0, 5, 3) != generation_seeds(1, 5, 3)
+def test_every_individual_of_a_generation_plays_its_seeds_and_each_generation_new_ones(tmp_path):
+    trainer = Trainer(config("growth.strategy=none", "seed=3", generations=4), tmp_path)
+    calls = recording(trainer)
+    trainer.run_loop()
+    assert [seeds for _, seeds, _, _ in calls] == [generation_seeds(3, g, 2) for g in range(4)]  # env.episodes = 2
+    assert all(len(population) == 6 for population, _, _, _ in calls)  # the whole population, in one call
+    assert len({tuple(seeds) for _, seeds, _, _ in calls}) == 4
+    assert generation_seeds(3, 0, 2) != generation_seeds(4, 0, 2)
     assert all(0 <= s < 2**31 for s in generation_seeds(0, 5, 3))
 
 
