@@ -42,8 +42,8 @@ class Stagnation:
     recent_medians: tuple[float, ...] = ()
     median_record: float = -math.inf
 
-    def count(self, new_best: bool, median: float, growth: Any) -> None:
-        improved = new_best
+    def count(self, new_best: bool, median: float, config: Config) -> None:
+        improved, growth = new_best, config.growth
         if growth.stagnation == "median":  # the average of the last window's medians set a record
             self.recent_medians = (*self.recent_medians, median)[-growth.stagnation_window:]
             average = float(np.mean(self.recent_medians))
@@ -59,7 +59,7 @@ class TrainState:
     tree: dict[str, Any]  # structure and current weights
     optimizer: Optimizer
     space: SearchSpace  # what the optimiser's points mean as tree weights
-    best: Candidate = field(default_factory=Candidate)  # the current search's (reset by a reset growth)
+    best: Candidate = field(default_factory=Candidate)  # the current search's (a reset growth forgets it)
     overall: Candidate = field(default_factory=Candidate)  # the run's: policies/best.json
     restart_best: Candidate | None = None  # the best confirmed search that restarted
     stagnation: Stagnation = field(default_factory=Stagnation)  # of the current search
@@ -258,7 +258,7 @@ class Trainer:
         if new_best:
             s.best = Candidate(float(f[top]), population[top].copy(), seeds)
             self._save_best(s.best)
-        s.stagnation.count(new_best, float(np.median(f)), self.config.growth)
+        s.stagnation.count(new_best, float(np.median(f)), self.config)
         s.generation += 1
         s.elapsed_s = time.monotonic() - started
         return _row(s, self.tree, f, float(f_all[-1]) if centre else None)

@@ -16,7 +16,7 @@ import treevo.evaluation
 from treevo.config import ConfigError, load_config
 from treevo.envs import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
-from treevo.rundir import read_metrics
+from treevo.rundir import RunDir, read_metrics
 from treevo.runner import fitness
 from treevo.search import Candidate
 from treevo.train import Trainer, train
@@ -250,6 +250,16 @@ def test_axis_splits_grow_and_survive_a_resume_from_a_single_leaf(tmp_path):
     assert set(split_kinds(grown)) == {"axis"}
     if split_kinds(spec["tree"]):
         assert spec["version"] == 2 and set(split_kinds(spec["tree"])) == {"axis"}
+
+
+def test_a_checkpoint_of_the_old_field_names_is_refused_as_from_another_version(tmp_path):
+    train(config(generations=2), tmp_path)
+    run = RunDir(tmp_path)
+    state = run.load_checkpoint()
+    state.best = state.best.score  # as TrainState held it before the Candidate records
+    run.save_checkpoint(state)
+    with pytest.raises(ValueError, match=re.escape(f"{tmp_path / 'checkpoint.pkl'}: not a readable checkpoint")):
+        Trainer(load_config(tmp_path / "config.toml", ["budget.generations=4"]), tmp_path, resume=True)
 
 
 def test_resume_after_a_crash_drops_the_rows_past_the_checkpoint(tmp_path):
