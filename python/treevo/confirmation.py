@@ -7,6 +7,7 @@ guides the search); with `confirm_stage`, in stages, a candidate below the targe
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
 from .config import Config
