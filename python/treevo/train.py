@@ -127,9 +127,8 @@ def _profile(evaluator: Evaluator, run: RunDir, best: Candidate) -> int:
     policy = Policy.from_dict(best.policy)
     policy.tree.reset_activation_counts()
     steps = evaluator.profile(policy.tree, best.seeds).steps
-    policy.save(run.policies / "best.json")
-    run.write_json("activations.json", {"nodes": policy.tree.num_nodes,
-                                        "counts": policy.tree.activation_counts().tolist()})
+    policy.save(run.best_policy)
+    run.write_activations({"nodes": policy.tree.num_nodes, "counts": policy.tree.activation_counts().tolist()})
     return steps
 
 
@@ -284,7 +283,7 @@ class Trainer:
             s.best = replace(s.best, score=confirmed.score)
         elif final and s.restart_best is not None and s.restart_best.score > confirmed.score:
             s.overall = s.restart_best
-            Policy.from_dict(s.overall.policy).save(self.run.policies / "best.json")
+            Policy.from_dict(s.overall.policy).save(self.run.best_policy)
             return s.overall.score
         elif confirmed.policy is not None:
             self._save_best(confirmed, confirmed=True)
@@ -348,7 +347,7 @@ class Trainer:
 
     def _save_size_best(self) -> None:
         self.tree.reset_activation_counts()
-        self.policy.save(self.run.policies / f"nodes-{self.tree.num_nodes:02d}.json")
+        self.policy.save(self.run.size_policy(self.tree.num_nodes))
 
     def _save_best(self, best: Candidate, confirmed: bool = False) -> None:
         """`best` as its size's best, and as the run's if it beats it (or if `confirmed`, whatever came before)."""
@@ -356,7 +355,7 @@ class Trainer:
         self._save_size_best()
         if best.score > (-math.inf if confirmed else self.state.overall.score):
             self.state.overall = replace(best, policy=self.policy.to_dict())
-            self.policy.save(self.run.policies / "best.json")
+            self.policy.save(self.run.best_policy)
 
     def _checkpoint(self, started: float) -> None:
         self.state.elapsed_s = time.monotonic() - started
