@@ -160,12 +160,10 @@ class _HeldInterrupt:
 
 
 class Trainer:
-    """Runs one experiment into a run folder: ``run_loop()`` returns a Summary. ``self.tree`` is the
-    current structure, with the weights of ``state.best`` (or those the search started from)."""
+    """One experiment into a run folder (``run_loop``); ``self.tree`` holds ``state.best``'s weights, or the start's."""
 
     def __init__(self, config: Config, run_dir: Path, *, resume: bool = False, progress: Progress | None = None):
-        # Everything is checked before any file is touched: a command that fails leaves the run folder as it was.
-        self.config = config
+        self.config = config  # all is checked before a file is touched: a failed start leaves the folder as it was
         self.run = RunDir(run_dir)
         self.progress = progress or Progress(quiet=True)
         self._shape = inputs, outputs, action_space = env_shape(config.env.id)  # what a restart builds for
