@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from treevo.atomic import atomic_write_text
-from treevo.config import dump_config, load_config
+from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -107,7 +107,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
     state = finished_state(run_dir)
-    if state is not None and (run_dir / "config.toml").read_text() != dump_config(config):
+    if state is not None and load_config(run_dir / "config.toml") != config:
         # A finished run of other settings would pass for this variant's result.
         raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
