@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -375,9 +376,14 @@ def main(argv: list[str] | None = None) -> int:
     except EvaluationError as e:
         print(f"treevo {args.command}: error: {e}", file=sys.stderr)
         return EXIT_FAILURE
-    except KeyboardInterrupt:
-        print(f"\ntreevo {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        signum = getattr(e, "signum", signal.SIGINT)  # train.Stopped names its signal
+        try:  # after a SIGHUP the terminal may be gone
+            print(f"\ntreevo {args.command}: " + ("interrupted" if signum == signal.SIGINT
+                                                  else f"stopped by {signal.Signals(signum).name}"), file=sys.stderr)
+        except OSError:
+            pass
+        return 128 + signum
 
 
 if __name__ == "__main__":

@@ -132,31 +132,49 @@ def _profile(evaluator: Evaluator, run: RunDir, best: Candidate) -> int:
     return steps
 
 
+class Stopped(KeyboardInterrupt):
+    """A run stopped by a signal (Ctrl-C's SIGINT, SIGTERM from a scheduler or `timeout`, SIGHUP from a
+    closed terminal), after checkpointing the generation under way unless the signal came twice."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
 class _HeldInterrupt:
-    """Holds a first Ctrl-C (SIGINT) until the generation under way is complete.
+    """Holds a first stopping signal until the generation under way is complete.
 
     A state cannot be checkpointed mid-generation, and a snapshot each generation costs more than a fast
     native generation; so the loop finishes the generation, appends its row, checkpoints, then raises
-    KeyboardInterrupt. A second Ctrl-C raises at once. Only in the main thread, over Python's own handler.
+    Stopped. A second signal raises at once. Only in the main thread, and only over Python's own
+    handlers (a handler someone else installed is left alone).
     """
 
-    requested = False
+    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    signum: int | None = None
+
+    @property
+    def requested(self) -> bool:
+        return self.signum is not None
 
     def __enter__(self) -> _HeldInterrupt:
-        self._installed = (threading.current_thread() is threading.main_thread()
-                           and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
-        if self._installed:
-            signal.signal(signal.SIGINT, self._handle)
+        self._previous: dict[int, Any] = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in self.SIGNALS:
+                handler = signal.getsignal(sig)
+                if handler in (signal.default_int_handler, signal.SIG_DFL):
+                    self._previous[sig] = handler
+                    signal.signal(sig, self._handle)
         return self
 
     def _handle(self, signum: int, frame: Any) -> None:
         if self.requested:
-            raise KeyboardInterrupt
-        self.requested = True
+            raise Stopped(signum)
+        self.signum = signum
 
     def __exit__(self, *exc: object) -> None:
-        if self._installed:
-            signal.signal(signal.SIGINT, signal.default_int_handler)
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
 
 
 class Trainer:
@@ -228,7 +246,7 @@ class Trainer:
                 if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0 or interrupt.requested:
                     self._checkpoint(started)
                 if interrupt.requested and s.stop_reason is None:
-                    raise KeyboardInterrupt
+                    raise Stopped(interrupt.signum)
         return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps, s.elapsed_s,
                        s.overall.score, self.tree.num_nodes)
 

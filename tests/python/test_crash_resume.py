@@ -1,4 +1,4 @@
-"""A training run killed (SIGKILL) or interrupted (Ctrl-C) mid-way, then resumed,
+"""A training run killed (SIGKILL) or stopped (Ctrl-C, SIGTERM, SIGHUP) mid-way, then resumed,
 ends exactly as an uninterrupted one: the same metrics rows and policies."""
 
 from __future__ import annotations
@@ -114,3 +114,21 @@ def test_ctrl_c_checkpoints_the_last_generation_and_resume_continues_it(tmp_path
     reference = uninterrupted("pooled", POOLED)
     assert _rows(run) == _rows(reference)
     assert _policies(run) == _policies(reference)
+
+
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGHUP])
+def test_sigterm_and_sighup_checkpoint_the_last_generation_like_ctrl_c(tmp_path, uninterrupted, stop):
+    # What a batch scheduler, `timeout` or a closed terminal sends: to the trainer alone.
+    run = tmp_path / "stopped"
+    process = _treevo(*POOLED, "--out", str(run))
+    _wait_for_rows(process, run, 5)
+    process.send_signal(stop)
+    code, err = _finish(process)
+    assert code == 128 + stop, err
+    assert err.strip().splitlines() == [f"treevo train: stopped by {signal.Signals(stop).name}"]
+    rows = read_metrics(run)
+    assert 5 <= len(rows) < 60 and RunDir(run).load_checkpoint().generation == len(rows)
+
+    _train("--resume", str(run))
+    reference = uninterrupted("pooled", POOLED)
+    assert _rows(run) == _rows(reference) and _policies(run) == _policies(reference)
