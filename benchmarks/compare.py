@@ -1,7 +1,7 @@
 """Config variants side by side on the same seeds: how often and how fast each reaches the target.
 
     python benchmarks/compare.py --question warm-vs-reset --config configs/cartpole_swingup.toml \
-        --seeds 0 1 2 ... --evaluations 60000 [--held-out 100] [--set KEY=VALUE ...] --out results/growth/NAME
+        --seeds 0 1 2 ... --evaluations 60000 [--held-out 100] [--set KEY=VALUE ...] --out runs/compare/NAME
     python benchmarks/compare.py --variant reset growth.cma=reset --variant warm growth.cma=warm ...
 
 A question names a preset list of variants (`QUESTIONS`); `--variant NAME OVERRIDE...` gives
@@ -14,6 +14,7 @@ on how busy the machine is; --seconds is only a safety net) is censored. With --
 policy each run stopped with plays N held-out episodes. Writes runs under OUT/runs and a
 summary to OUT.md and OUT.json; a run folder that holds a finished run of the same config is read,
 not run again, so an interrupted comparison can be completed (one of another config is an error).
+A comparison worth keeping is committed as its OUT.md and OUT.json in results/<task>/<question>/.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from treevo.atomic import atomic_write_text
-from treevo.config import dump_config, load_config
+from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -106,7 +107,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
     state = finished_state(run_dir)
-    if state is not None and (run_dir / "config.toml").read_text() != dump_config(config):
+    if state is not None and load_config(run_dir / "config.toml") != config:
         # A finished run of other settings would pass for this variant's result.
         raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
@@ -119,7 +120,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
            "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
-           "best": state.overall_best}
+           "best": state.overall.score}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out)["mean"]
     return run

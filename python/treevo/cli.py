@@ -5,65 +5,43 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import signal
 import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from .config import ConfigError, dump_config, load_config
+from .config import Config, ConfigError, dump_config, load_config, reference_markdown
 from .runner import EvaluationError
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that raises)
 
 
-def _run_files() -> tuple[str, ...]:
-    """Any of these marks a folder as holding a run."""
-    from .rundir import CHECKPOINT, CONFIG, METRICS
-
-    return (CONFIG, METRICS, CHECKPOINT)
-
-
-def _clear_run(run_dir: Path) -> None:
-    """Delete the files a run writes (rundir.py's layout), and nothing else the folder holds."""
-    for name in (*_run_files(), "activations.json"):
-        (run_dir / name).unlink(missing_ok=True)
-    written = {
-        "policies": lambda f: f.name == "best.json" or (f.name.startswith("nodes-") and f.suffix == ".json"),
-        "plots": lambda f: f.name in ("score.png", "population_means.png", "tree_size.png"),
-    }
-    for folder, is_written in written.items():
-        sub = run_dir / folder
-        if not sub.is_dir():
-            continue
-        for file in sub.iterdir():
-            if file.is_file() and is_written(file):
-                file.unlink()
-        if not any(sub.iterdir()):
-            sub.rmdir()
-
-
 def _prepare_out(run_dir: Path, overwrite: bool) -> None:
     """Refuse a folder that holds a run (training into it would append to its
     metrics and replace its policies), unless asked to clear it first."""
-    found = [name for name in _run_files() if (run_dir / name).exists()]
+    from .rundir import RunDir
+
+    run = RunDir(run_dir)
+    found = run.holds_run()
     if found and not overwrite:
         raise ValueError(f"{run_dir}: --out expected a new or empty run folder, got one that holds a run "
                          f"({', '.join(found)}); continue it with --resume {run_dir}, or pass --overwrite to "
                          f"replace it")
     if found:
-        _clear_run(run_dir)
+        run.clear()
 
 
 def _train(args: argparse.Namespace) -> int:
     from .progress import Progress
-    from .rundir import CONFIG, new_run_dir
+    from .rundir import CONFIG, RunDir, new_run_dir
     from .train import train
 
     if args.overwrite and (args.resume or not args.out):
         raise ValueError("--overwrite: expected with --out DIR (a new run into an existing folder), "
                          + ("got --resume" if args.resume else "got no --out"))
     if args.resume:
-        run_dir = Path(args.resume)
+        run_dir, created = Path(args.resume), False
         config_path = run_dir / CONFIG
         if not config_path.exists():
             raise ValueError(f"{run_dir}: not a run folder (no {CONFIG})")
@@ -74,16 +52,18 @@ def _train(args: argparse.Namespace) -> int:
         overrides = list(args.set) + ([f"seed={args.seed}"] if args.seed is not None else [])
         config = load_config(args.config, overrides)
         run_dir = Path(args.out) if args.out else new_run_dir("runs", config.name)
-        if args.out:
-            _prepare_out(run_dir, args.overwrite)
+        created = not args.out or not run_dir.exists()
         run_dir.mkdir(parents=True, exist_ok=True)
     progress = Progress(quiet=args.quiet)
-    progress.note(f"run folder: {run_dir}")
     try:
-        summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+        with RunDir(run_dir).locked():  # before looking inside: two runs must not both find it empty
+            if args.out:
+                _prepare_out(run_dir, args.overwrite)
+            progress.note(f"run folder: {run_dir}")
+            summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
     except BaseException:
-        if not args.resume and not any(run_dir.iterdir()):
-            run_dir.rmdir()  # a run that failed before writing anything leaves no empty folder behind
+        if created and not any(run_dir.iterdir()):
+            run_dir.rmdir()  # a run that failed before writing anything leaves no folder it made behind
         raise
     print(f"{summary.run_dir}: stopped on {summary.stop_reason} after {summary.generations} generations, "
           f"{summary.evaluations} evaluations, {summary.env_steps:,} env steps, {summary.elapsed_s:.0f} s; "
@@ -114,18 +94,19 @@ def _eval(args: argparse.Namespace) -> int:
 
 def _plot(args: argparse.Namespace) -> int:
     from .plots import plot_run
+    from .rundir import TREE_PNG, RunDir
 
-    for path in plot_run(args.run, args.out):
+    run = RunDir(args.run)
+    out = Path(args.out) if args.out else run.plots
+    for path in plot_run(args.run, out):
         print(path)
-    best = Path(args.run) / "policies" / "best.json"
-    if best.exists():  # the run's best policy, drawn
+    if run.best_policy.exists():  # the run's best policy, drawn
         from .picture import draw_png
         from .policy import Policy
 
-        policy = Policy.load(best)
+        policy = Policy.load(run.best_policy)
         try:
-            print(draw_png(policy.tree, Path(args.out or Path(args.run) / "plots") / "tree.png", _names(policy),
-                           **_action_labels(policy)))
+            print(draw_png(policy.tree, out / TREE_PNG, _names(policy), **_action_labels(policy)))
         except ValueError as e:  # the plots are written; say why the picture is not
             print(f"treevo plot: no tree.png: {e}", file=sys.stderr)
     return 0
@@ -245,7 +226,14 @@ def _prune(args: argparse.Namespace) -> int:
 
 
 def _config(args: argparse.Namespace) -> int:
-    print(dump_config(load_config(args.config, args.set)), end="")
+    if args.schema:
+        print(json.dumps(Config.model_json_schema(), indent=2))
+    elif args.reference:
+        print(reference_markdown(), end="")
+    elif args.config is None:
+        raise ValueError("config: expected a config file (or --schema, --reference)")
+    else:
+        print(dump_config(load_config(args.config, args.set)), end="")
     return 0
 
 
@@ -385,7 +373,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_prune, flags=_flags(p))
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
-    p.add_argument("config")
+    p.add_argument("config", nargs="?")
+    p.add_argument("--schema", action="store_true", help="print the JSON schema of every config instead")
+    p.add_argument("--reference", action="store_true", help="print docs/config.md, the key reference, instead")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     p.set_defaults(func=_config)
     return parser
@@ -401,9 +391,14 @@ def main(argv: list[str] | None = None) -> int:
     except EvaluationError as e:
         print(f"treevo {args.command}: error: {e}", file=sys.stderr)
         return EXIT_FAILURE
-    except KeyboardInterrupt:
-        print(f"\ntreevo {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        signum = getattr(e, "signum", signal.SIGINT)  # train.Stopped names its signal
+        try:  # after a SIGHUP the terminal may be gone
+            print(f"\ntreevo {args.command}: " + ("interrupted" if signum == signal.SIGINT
+                                                  else f"stopped by {signal.Signals(signum).name}"), file=sys.stderr)
+        except OSError:
+            pass
+        return 128 + signum
 
 
 if __name__ == "__main__":

@@ -471,3 +471,12 @@ def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatc
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(EvaluationError, match=r"took down 3 workers in a row"):
         pool.trajectories(tree, seeds)
+
+
+def test_the_readmes_held_out_score_is_treevo_evals():
+    # README.md's Python example: treevo.evaluate on treevo.held_out_seeds scores what `treevo eval` reports.
+    policy = treevo.Policy.load("results/lunar_lander/perceptron_leaf/policy.json")
+    report = evaluate_policy(policy, episodes=4, seed=3)
+    played = treevo.evaluate(policy, treevo.held_out_seeds(3, 4), workers=2)
+    np.testing.assert_array_equal(played.returns, report.returns)
+    np.testing.assert_array_equal(played.lengths, report.lengths)
