@@ -245,14 +245,10 @@ def _policy_writer_args(p: argparse.ArgumentParser, out_help: str) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress output")
 
 
-def _flags(p: argparse.ArgumentParser) -> dict[str, str]:
-    """Each option's flag by the parameter it passes on (its dest: a library function's parameter name)."""
-    return {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings}
-
-
-def _as_flags(error: Exception, flags: dict[str, str]) -> str:
+def _as_flags(error: Exception, parser: argparse.ArgumentParser | None) -> str:
     """A library function's ValueError names its parameters first ("rounds: expected ...",
-    "teacher and rollout: ..."); on the command line they are the flags that set them."""
+    "teacher and rollout: ..."); on the command line they are the flags whose dest they are."""
+    flags = {a.dest: a.option_strings[-1] for a in parser._actions if a.option_strings} if parser else {}
     found = None if isinstance(error, ConfigError) else re.match(r"(\w+(?: and \w+)*): ", str(error))
     if found is None or not all(name in flags for name in found.group(1).split(" and ")):
         return str(error)
@@ -314,7 +310,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "|weight| x std of its input, in batches (effect; for noisy episodes)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the simplified policy (default POLICY-simplified.json)")
-    p.set_defaults(func=_simplify, flags=_flags(p))
+    p.set_defaults(func=_simplify, parser=p)
 
     p = sub.add_parser("distill", help="fit an axis-split tree with constant leaves to a policy's actions (DAgger)")
     p.add_argument("teacher", help="the policy to imitate (discrete actions)")
@@ -324,7 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core; 1: this one)")
     _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
-    p.set_defaults(func=_distill, flags=_flags(p))
+    p.set_defaults(func=_distill, parser=p)
 
     p = sub.add_parser("refine", help="improve an axis tree's thresholds and leaf actions by a paired local search")
     p.add_argument("policy", help="a policy with axis splits or constant leaves (e.g. from treevo distill)")
@@ -358,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")
-    p.set_defaults(func=_refine, flags=_flags(p))
+    p.set_defaults(func=_refine, parser=p)
 
     p = sub.add_parser("prune", help="remove the branches of a tree that its own episodes never reach")
     p.add_argument("policy", help="a policy file")
@@ -370,7 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "within this of the given tree's")
     p.add_argument("--workers", type=int, default=0, help="processes for --tolerance (0: one per core)")
     _policy_writer_args(p, "the pruned policy (default POLICY-pruned.json)")
-    p.set_defaults(func=_prune, flags=_flags(p))
+    p.set_defaults(func=_prune, parser=p)
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config", nargs="?")
@@ -386,7 +382,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except (ConfigError, ValueError, OSError) as e:
-        print(f"treevo {args.command}: error: {_as_flags(e, getattr(args, 'flags', {}))}", file=sys.stderr)
+        print(f"treevo {args.command}: error: {_as_flags(e, getattr(args, 'parser', None))}", file=sys.stderr)
         return EXIT_USAGE
     except EvaluationError as e:
         print(f"treevo {args.command}: error: {e}", file=sys.stderr)

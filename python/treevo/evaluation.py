@@ -208,19 +208,13 @@ def _worker_chunk(version: int, spec: dict[str, Any], population: np.ndarray, se
     return results
 
 
-def _worker_trajectories(spec: dict[str, Any], seeds: list[int]) -> list[tuple]:
-    """A tree's (structure and weights) episodes on `seeds` in a pool worker: the states it
-    acted in (an array), and the episode's return, length and raw return."""
-    played = _runner().trajectories(Tree.from_dict(spec), seeds)
-    width = spec["inputs"]
-    return [(np.asarray(states, dtype=np.float64).reshape(-1, width), e.ret, e.steps, e.raw_return)
-            for states, e in played]
-
-
-def _worker_replays(spec: dict[str, Any], seed: int, actions: list[int], branches: list[tuple[int, int]]
-                    ) -> list[tuple]:
-    """A chunk of one episode's replays in a pool worker: each one's return, length and raw return."""
-    return [(e.ret, e.steps, e.raw_return) for e in _runner().replays(Tree.from_dict(spec), seed, actions, branches)]
+def _worker_played(method: str, spec: dict[str, Any], *args: Any) -> list:
+    """The runner's ``trajectories`` or ``replays`` of a tree (structure and weights) in a pool
+    worker, each trajectory's states as one array (cheaper to send)."""
+    played = getattr(_runner(), method)(Tree.from_dict(spec), *args)
+    if method == "replays":
+        return played
+    return [(np.asarray(states, dtype=np.float64).reshape(-1, spec["inputs"]), e) for states, e in played]
 
 
 class ProcessEvaluator(LocalProfiles):
@@ -314,18 +308,18 @@ class ProcessEvaluator(LocalProfiles):
         every chunk plays again, in ``WorkerDeaths.MAX_ATTEMPTS`` attempts at most; an episode
         that raises is an EvaluationError with the worker's traceback (it would raise again)."""
         seeds, spec = list(seeds), tree.to_dict()
-        chunks = self._gathered([(_worker_trajectories, spec, chunk) for chunk in self._chunks(seeds)],
+        chunks = self._gathered([(_worker_played, "trajectories", spec, chunk) for chunk in self._chunks(seeds)],
                                 f"the trajectories of {len(seeds)} seeds")
-        return [(list(states), Episode(ret=ret, steps=steps, raw_return=raw))
-                for chunk in chunks for states, ret, steps, raw in chunk]
+        return [(list(states), e) for chunk in chunks for states, e in chunk]
 
     def replays(self, tree: Tree, seed: int, actions: list[int], branches: list[tuple[int, int]]) -> list[Episode]:
         """The branches in a few chunks per worker; a worker's death and an episode that raises
         are handled as in ``trajectories``."""
         spec, actions = tree.to_dict(), list(actions)
-        chunks = self._gathered([(_worker_replays, spec, seed, actions, chunk) for chunk in self._chunks(list(branches))],
+        chunks = self._gathered([(_worker_played, "replays", spec, seed, actions, chunk)
+                                 for chunk in self._chunks(list(branches))],
                                 f"the {len(branches)} replays of the episode on seed {seed}")
-        return [Episode(ret=ret, steps=steps, raw_return=raw) for chunk in chunks for ret, steps, raw in chunk]
+        return [e for chunk in chunks for e in chunk]
 
     def _gathered(self, calls: list[tuple], what: str) -> list:
         """Each call's (function, *arguments) result from the pool, in order. If a worker dies, the
@@ -395,7 +389,7 @@ def make_evaluator(backend: str, settings: EpisodeSettings, workers: int = 0, ad
 
 
 def at_least(least: int | float, **values: int | float) -> None:
-    """A ValueError naming the first parameter below `least` (the command line words it as its flag)."""
+    """A ValueError naming the first parameter below `least` (the command line says its flag)."""
     for name, value in values.items():
         if value < least:
             raise ValueError(f"{name}: expected at least {least}, got {value}")
@@ -404,9 +398,8 @@ def at_least(least: int | float, **values: int | float) -> None:
 @contextlib.contextmanager
 def opened(env_id: str, workers: int = 1, *, observe: bool = False, max_steps: int | None = None
            ) -> Iterator[Evaluator]:
-    """The evaluator of the post-training tools and held-out evaluation, closed on leaving: `workers`
-    processes (1: this one; 0: one per core), natively for a ``treevo/`` id; unshaped episodes under
-    the env's registered time limit (and `max_steps`). An unknown id is said here, before any worker starts."""
+    """The tools' evaluator, closed on leaving: `workers` processes (1: this one; 0: one per core), natively for
+    a ``treevo/`` id; unshaped episodes within the env's time limit (and `max_steps`); an unknown id said here."""
     make_env(env_id).close()
     settings = EpisodeSettings(env_id, max_steps or EpisodeSettings.max_steps, observe=observe)
     evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)
@@ -418,9 +411,8 @@ def opened(env_id: str, workers: int = 1, *, observe: bool = False, max_steps: i
 
 def evaluate(policy: Policy, seeds: list[int], *, env_id: str | None = None, workers: int = 1,
              max_steps: int | None = None) -> Episodes:
-    """`policy` once on each seed, as training plays its episodes but unshaped: the returns and lengths,
-    in seed order (1-D arrays). `env_id` defaults to the policy's own; `workers` and `max_steps` as in
-    `opened`. Every backend gives the same numbers."""
+    """`policy` once on each seed, unshaped: returns and lengths in seed order (1-D), the same on every backend;
+    `env_id` defaults to the policy's, `workers` and `max_steps` as for `opened`."""
     with opened(env_id_for(policy, env_id), workers, max_steps=max_steps) as evaluator:
         evaluator.set_tree(policy.tree)
         played = evaluator.evaluate(policy.tree.get_weights()[None, :], list(seeds))

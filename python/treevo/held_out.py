@@ -23,15 +23,11 @@ class EvalReport:
     lengths: np.ndarray
     threshold: float | None  # the env's registered reward_threshold
 
-    @property
-    def solved_share(self) -> float | None:
-        return None if self.threshold is None else float(np.mean(self.returns >= self.threshold))
-
     def as_dict(self) -> dict:
-        r = self.returns
+        r, above = self.returns, None if self.threshold is None else float(np.mean(self.returns >= self.threshold))
         return {"env_id": self.env_id, "episodes": self.episodes, "mean": float(r.mean()), "std": float(r.std()),
                 "min": float(r.min()), "max": float(r.max()), "mean_length": float(self.lengths.mean()),
-                "threshold": self.threshold, "share_above_threshold": self.solved_share}
+                "threshold": self.threshold, "share_above_threshold": above}
 
     def text(self) -> str:
         d = self.as_dict()

@@ -243,19 +243,9 @@ def split_moves(policy: Policy, ranks: list[dict[int, Split]]) -> tuple[list[Tre
     return shapes, found
 
 
-def _subtree_sizes(spec: dict) -> list[int]:
-    """The node count of each node's subtree, in pre-order."""
-    sizes: list[int] = []
-
-    def walk(d: dict) -> int:
-        k = len(sizes)
-        sizes.append(1)
-        if "left" in d:
-            sizes[k] += walk(d["left"]) + walk(d["right"])
-        return sizes[k]
-
-    walk(spec)
-    return sizes
+def _size(d: dict) -> int:
+    """The node count of a subtree."""
+    return 1 if "left" not in d else 1 + _size(d["left"]) + _size(d["right"])
 
 
 def matching_threshold(x: np.ndarray, left: np.ndarray) -> tuple[int, float]:
@@ -287,7 +277,8 @@ def feature_change_moves(tree: Tree, states: np.ndarray, first_shape: int) -> tu
     (`matching_threshold`; only if that is more than either child alone gets): a new tree per
     move (shapes `first_shape`, ...), whose weights keep the current layout."""
     spec = tree.to_dict()
-    nodes, sizes = _preorder(spec), _subtree_sizes(spec)
+    nodes = _preorder(spec)
+    sizes = [_size(d) for d, _ in nodes]
     reached = np.array([tree.leaf_index(x) for x in states], dtype=np.int64)
     shapes: list[Tree] = []
     found: list[Move] = []

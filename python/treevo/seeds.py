@@ -13,8 +13,7 @@ import numpy as np
 
 from . import _core
 
-HELD_OUT_SEED_BASE: int = _core.HELD_OUT_SEED_BASE
-TRAIN_SEED_LIMIT = HELD_OUT_SEED_BASE
+TRAIN_SEED_LIMIT: int = _core.HELD_OUT_SEED_BASE  # held-out seeds start there
 
 
 def draw(key: list[int], episodes: int) -> list[int]:

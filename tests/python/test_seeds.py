@@ -6,7 +6,7 @@ import itertools
 import numpy as np
 import pytest
 
-from treevo import seeds
+from treevo import _core, seeds
 
 POOL = 4  # numpy's SeedSequence pool size, in 32-bit words
 
@@ -104,7 +104,7 @@ def test_a_seed_past_32_bits_keeps_its_streams_apart():
 def test_held_out_seeds_follow_the_base_and_never_meet_training_seeds():
     assert seeds.held_out(5, 2) == [2**31 + 5, 2**31 + 6]
     train = {s for g in range(200) for s in seeds.draw(seeds.generation(0, g), 3)}
-    assert max(train) < seeds.TRAIN_SEED_LIMIT <= min(seeds.held_out(0, 100)) == seeds.HELD_OUT_SEED_BASE
+    assert max(train) < seeds.TRAIN_SEED_LIMIT <= min(seeds.held_out(0, 100)) == _core.HELD_OUT_SEED_BASE
     with pytest.raises(ValueError, match="is too large"):
         seeds.held_out(2**64 - 2**31, 1)
 
