@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
 import signal
 import sys
 from collections.abc import Callable
@@ -182,8 +181,8 @@ def _simplify(args: argparse.Namespace) -> int:
     out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
     policy = Policy.load(source)
     result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
-                      refit_generations=args.refit_generations, keep_biases=args.keep_biases, substitute=args.substitute,
-                      order=args.order, workers=args.workers, note=_progress(args))
+                      refit_generations=args.refit_generations, keep_biases=args.keep_biases,
+                      substitute=args.substitute, order=args.order, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
 
@@ -249,10 +248,10 @@ def _as_flags(error: Exception, parser: argparse.ArgumentParser | None) -> str:
     """A library function's ValueError names its parameters first ("rounds: expected ...",
     "teacher and rollout: ..."); on the command line they are the flags whose dest they are."""
     flags = {a.dest: a.option_strings[-1] for a in parser._actions if a.option_strings} if parser else {}
-    found = None if isinstance(error, ConfigError) else re.match(r"(\w+(?: and \w+)*): ", str(error))
-    if found is None or not all(name in flags for name in found.group(1).split(" and ")):
+    head, colon, rest = str(error).partition(": ")
+    if isinstance(error, ConfigError) or not colon or not all(name in flags for name in head.split(" and ")):
         return str(error)
-    return " and ".join(flags[name] for name in found.group(1).split(" and ")) + str(error)[found.end(1):]
+    return " and ".join(flags[name] for name in head.split(" and ")) + colon + rest
 
 
 def build_parser() -> argparse.ArgumentParser:

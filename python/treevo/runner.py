@@ -33,8 +33,7 @@ class EpisodeSettings:
 
 @dataclass
 class Episodes:
-    """A generation's episodes: row i is individual i, column k seed k (one policy's, from
-    `evaluation.evaluate`: one row, as 1-D arrays)."""
+    """A generation's episodes: row i is individual i, column k seed k (`evaluate`'s: one policy's, 1-D)."""
 
     returns: np.ndarray  # float64, the (shaped) return of each episode
     lengths: np.ndarray  # int64, the env steps of each episode

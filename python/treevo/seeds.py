@@ -32,8 +32,7 @@ def generation(seed: int, g: int) -> list[int]:
 
 
 def start(seed: int, restart: int) -> list[int]:
-    # The start point (x0) and, at restart k >= 1, the optimiser's seed. At the run's start it is
-    # generation 0's key, kept: every recorded run, the default LunarLander one included, starts there.
+    # x0 and, at restart k >= 1, the optimiser's seed; at the start generation 0's key, kept (every run's start)
     return [seed, 0] if restart == 0 else [seed, 4, restart]
 
 
