@@ -20,12 +20,16 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import hashlib
+import hmac
 import json
 import math
 import os
 import pickle
 import re
+import secrets
 import subprocess
+import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -62,6 +66,31 @@ def provenance() -> str:
         except (OSError, subprocess.SubprocessError):  # no git, or not a checkout
             commit = ""
     return f"treevo {__version__}" + (f", commit {commit}" if commit else "")
+
+
+_SIGNED = b"treevo checkpoint, HMAC-SHA256 signed\n"
+_SIGNATURE_BYTES = hashlib.sha256().digest_size
+
+
+def _key_file() -> Path:
+    """This user's checkpoint key: $TREEVO_CHECKPOINT_KEY, else ~/.config/treevo/checkpoint.key."""
+    return Path(os.environ.get("TREEVO_CHECKPOINT_KEY") or Path.home() / ".config" / "treevo" / "checkpoint.key")
+
+
+def _signature(payload: bytes) -> bytes:
+    path = _key_file()
+    if not path.exists():  # made once, readable by this user alone; a rival run's key wins the race
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")  # mode 0600
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(secrets.token_bytes(32))
+            os.link(tmp, path)
+        except FileExistsError:
+            pass
+        finally:
+            os.unlink(tmp)
+    return hmac.new(path.read_bytes(), payload, hashlib.sha256).digest()
 
 
 def new_run_dir(root: str | os.PathLike[str], name: str) -> Path:
@@ -160,17 +189,28 @@ class RunDir:
     def save_checkpoint(self, state: Any) -> None:
         if self._metrics is not None:
             os.fsync(self._metrics.fileno())
-        atomic_write_bytes(self.path / CHECKPOINT, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
+        payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+        atomic_write_bytes(self.path / CHECKPOINT, _SIGNED + _signature(payload) + payload)
 
     def load_checkpoint(self) -> Any:
+        """The state a checkpoint holds. Unpickling runs code, so only a checkpoint signed with this
+        user's key (one this user's runs wrote) is unpickled; any other is refused unread."""
         path = self.path / CHECKPOINT
         if not path.exists():
             raise ValueError(f"{self.path}: no {CHECKPOINT} to resume from")
+        data = path.read_bytes()
+        head, payload = data[:len(_SIGNED) + _SIGNATURE_BYTES], data[len(_SIGNED) + _SIGNATURE_BYTES:]
+        unreadable = f"{path}: not a readable checkpoint"
+        if not head.startswith(_SIGNED) or len(head) < len(_SIGNED) + _SIGNATURE_BYTES:
+            raise ValueError(f"{unreadable}; it is truncated or from another treevo version")
+        if not hmac.compare_digest(head[len(_SIGNED):], _signature(payload)):
+            raise ValueError(f"{path}: expected a checkpoint signed with this user's key ({_key_file()}), got one "
+                             "another key signed or that was changed since; reading a checkpoint runs code, so "
+                             "treevo resumes only its own (to resume a run made elsewhere, copy that key here)")
         try:
-            with open(path, "rb") as f:
-                return pickle.load(f)
+            return pickle.loads(payload)
         except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, IndexError, TypeError) as e:
-            raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e}); "
+            raise ValueError(f"{unreadable} ({type(e).__name__}: {e}); "
                              "it is truncated or from another treevo version") from None
 
     def write_activations(self, data: Any) -> None:

@@ -1,9 +1,14 @@
-"""The run folder's layout, defined once in rundir.py: what --overwrite clears, where plots go,
-and the provenance line of config.toml."""
+"""The run folder, defined once in rundir.py: what --overwrite clears, where plots go, the
+provenance line of config.toml, the lock on a folder in use, and signed checkpoints."""
 
+import pickle
 import re
+import stat
+from pathlib import Path
 
-from treevo import __version__
+import pytest
+
+from treevo import __version__, rundir
 from treevo.cli import main
 from treevo.config import load_config
 from treevo.rundir import PLOT_FILES, RunDir, provenance
@@ -91,3 +96,45 @@ def test_a_failed_run_keeps_the_empty_folder_the_user_made(tmp_path, capsys):
     assert train(out, "--set", f"tree.init={tmp_path / 'missing.json'}") == 2
     assert out.is_dir() and list(out.iterdir()) == []
     assert "missing.json" in capsys.readouterr().err
+
+
+class _Touches:
+    """A pickle that creates a file when it is read: what a crafted checkpoint could do."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        return (Path.touch, (self.path,))
+
+
+def test_a_checkpoint_this_user_did_not_sign_is_refused_unread(tmp_path):
+    run = RunDir(tmp_path)
+    marker = tmp_path / "payload-ran"
+    crafted = pickle.dumps(_Touches(marker))
+    for content in (crafted, rundir._SIGNED + bytes(rundir._SIGNATURE_BYTES) + crafted):
+        (tmp_path / "checkpoint.pkl").write_bytes(content)
+        with pytest.raises(ValueError, match="checkpoint"):
+            run.load_checkpoint()
+        assert not marker.exists()
+
+
+def test_a_checkpoint_signed_with_another_key_names_the_key_it_expected(tmp_path, monkeypatch):
+    run = RunDir(tmp_path)
+    run.save_checkpoint({"generation": 3})
+    assert run.load_checkpoint() == {"generation": 3}
+    other = tmp_path / "other.key"
+    monkeypatch.setenv("TREEVO_CHECKPOINT_KEY", str(other))
+    with pytest.raises(ValueError, match=re.escape(f"signed with this user's key ({other})")):
+        run.load_checkpoint()
+    assert stat.S_IMODE(other.stat().st_mode) == 0o600  # made on first use, for this user alone
+
+
+def test_a_changed_checkpoint_is_refused(tmp_path):
+    run = RunDir(tmp_path)
+    run.save_checkpoint({"generation": 3})
+    data = bytearray((tmp_path / "checkpoint.pkl").read_bytes())
+    data[-2] ^= 1
+    (tmp_path / "checkpoint.pkl").write_bytes(bytes(data))
+    with pytest.raises(ValueError, match="or that was changed since"):
+        run.load_checkpoint()
