@@ -39,7 +39,8 @@ from threadpoolctl import threadpool_limits
 
 import treevo
 from treevo.config import load_config
-from treevo.envs import episode_limit, generation_seeds, make_env, reset_episode
+from treevo.envs import episode_limit, make_env, reset_episode
+from treevo.seeds import generation_seeds
 from treevo.evaluation import Evaluator, ProcessEvaluator, SerialEvaluator
 from treevo.runner import Episodes, EpisodeSettings
 from treevo.optimizers import _cma_options, make_optimizer

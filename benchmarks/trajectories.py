@@ -29,7 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from treevo.envs import episode_limit, make_env, replayed_episode, trajectories, training_seeds
+from treevo.envs import episode_limit, make_env, replayed_episode, trajectories
+from treevo.seeds import draw as training_seeds
 from treevo.evaluation import ProcessEvaluator
 from treevo.policy import Policy
 from treevo.refine import other_actions

@@ -10,9 +10,8 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from . import _core, seeds
+from . import _core
 from .policy import Policy
-from .seeds import draw as training_seeds  # noqa: F401  train.py's name, until it draws from seeds.py itself
 
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
@@ -93,11 +92,6 @@ def episode_limit(env: gym.Env, max_steps: int) -> int:
     """`max_steps`, but never beyond the environment's registered time limit."""
     registered = env.spec.max_episode_steps if env.spec is not None else None
     return min(max_steps, registered) if registered else max_steps
-
-
-def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]:
-    """Generation `generation`'s episode seeds (train.py's name for them, until it calls seeds.py)."""
-    return seeds.draw(seeds.generation(run_seed, generation), episodes)
 
 
 def _reuses_its_box2d_world(core: gym.Env) -> bool:

@@ -13,17 +13,13 @@ import numpy as np
 
 from ._core import Tree
 from .config import Config, ConfigError
-from .envs import env_spaces, training_seeds
+from . import seeds as streams
+from .envs import env_spaces
 from .evaluation import Evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .search_space import SearchSpace
 
-_GROWTH_STREAM = 1  # keys of the seed streams derived from config.seed (the generations: [seed, g])
-_CONFIRM_STREAM = 2
-_SHAPE_STREAM = 3  # the initial tree's shape (tree.nodes > 1)
-_RESTART_STREAM = 4  # each restart's start point and optimiser seed
-_INIT_STREAM = 5  # the episodes a tree.init policy plays to start the normaliser ([seed, 5, restart + 1])
 
 
 @dataclass
@@ -51,7 +47,7 @@ def initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
     """The tree of `tree.init` (checked against the config and the env), or a new one of `tree.nodes`."""
     if not config.tree.init:
         tree = Tree(inputs, outputs, leaf=config.tree.leaf, split=config.tree.split, seed=config.seed)
-        shape = np.random.default_rng([config.seed, _SHAPE_STREAM])
+        shape = np.random.default_rng(streams.shape(config.seed))
         while tree.num_nodes < config.tree.nodes:  # random leaves; the weights are drawn afterwards
             tree.add_node(int(shape.integers(2**63)), strategy="random")
         return tree
@@ -108,12 +104,12 @@ def new_search(config: Config, evaluator: Evaluator, shape: tuple[int, int, Any]
     if config.tree.init and opt.normalize_observations:  # else the first generation's moments rescale every weight
         policy = initial_tree(config, inputs, outputs)
         evaluator.set_tree(policy)
-        seeds = training_seeds([config.seed, _INIT_STREAM, restart + 1], opt.popsize * config.env.episodes)
+        seeds = streams.draw(streams.init(config.seed, restart), opt.popsize * config.env.episodes)
         played = evaluator.evaluate(policy.get_weights()[None, :], seeds)
     centre = (config.tree.box_leaves == "centred" and not hasattr(action_space, "n")
               and config.tree.leaf in ("linear", "constant"))
     space = SearchSpace(inputs, centre_leaves=centre, normalize=opt.normalize_observations)
-    rng = np.random.default_rng([config.seed, 0] if restart == 0 else [config.seed, _RESTART_STREAM, restart])
+    rng = np.random.default_rng(streams.start(config.seed, restart))
     if config.tree.init:  # the search starts at the policy's weights
         if played is not None:
             space.observe(played)

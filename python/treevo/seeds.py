@@ -21,6 +21,11 @@ def draw(key: list[int], episodes: int) -> list[int]:
     return [int(s) for s in np.random.default_rng(key).integers(0, TRAIN_SEED_LIMIT, size=episodes)]
 
 
+def generation_seeds(seed: int, g: int, episodes: int) -> list[int]:
+    """Generation g's episode seeds, which every individual of it plays."""
+    return draw(generation(seed, g), episodes)
+
+
 def held_out(seed: int, episodes: int) -> list[int]:
     """Held-out episode seeds, 2^31 + seed + i (the C++ core's, which treevo-eval plays): never a training seed."""
     return _core.held_out_seeds(seed, episodes)

@@ -20,14 +20,14 @@ from threadpoolctl import threadpool_limits
 from . import confirmation
 from ._core import Tree
 from .config import Config, dump_config
-from .envs import generation_seeds, training_seeds
+from . import seeds as streams
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer
 from .policy import Policy
 from .progress import Progress
 from .rundir import CHECKPOINT, RunDir
 from .runner import EpisodeSettings, fitness
-from .search import (_CONFIRM_STREAM, _GROWTH_STREAM, Candidate, check_fits, env_shape, initial_tree, keeps,
+from .search import (Candidate, check_fits, env_shape, initial_tree, keeps,
                      may_restart, new_search)
 from .search_space import SearchSpace
 
@@ -255,7 +255,7 @@ class Trainer:
         s = self.state
         points = s.optimizer.ask()
         population = s.space.to_tree(self.tree, points)
-        seeds = generation_seeds(self.config.seed, s.generation, self.config.env.episodes)
+        seeds = streams.generation_seeds(self.config.seed, s.generation, self.config.env.episodes)
         centre = self.plays_mean
         if centre:
             s.mean_average = confirmation.moving_average(s.mean_average, self._mean_weights(averaged=False),
@@ -308,7 +308,7 @@ class Trainer:
     def _play_confirmation(self) -> Candidate:
         """The winner of the best sample and the optimiser's mean on the generation's confirmation seeds."""
         s, budget = self.state, self.config.budget
-        seeds = training_seeds([self.config.seed, _CONFIRM_STREAM, s.generation], budget.confirm_episodes)
+        seeds = streams.draw(streams.confirmation(self.config.seed, s.generation), budget.confirm_episodes)
         candidates = {f"best {s.best.score:.1f}": s.best.policy} if budget.confirm_best else {}
         if self.plays_mean:
             candidates["the optimiser's mean"] = self._mean_weights()
@@ -348,7 +348,7 @@ class Trainer:
         if g.strategy == "most-activated":  # where the best policy acts, on the episodes it was chosen on
             self.tree.reset_activation_counts()
             s.env_steps += self.evaluator.profile(self.tree, s.best.seeds).steps
-        seed = int(np.random.default_rng([self.config.seed, _GROWTH_STREAM, s.growths]).integers(2**63))
+        seed = int(np.random.default_rng(streams.growth(self.config.seed, s.growths)).integers(2**63))
         growth_map = self.tree.add_node(seed, strategy=g.strategy)
         s.growths += 1
         s.optimizer.grow(growth_map, self.tree.get_weights())

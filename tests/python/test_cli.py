@@ -8,7 +8,7 @@ import failing_env
 import pytest
 
 from treevo.cli import main
-from treevo.envs import generation_seeds
+from treevo.seeds import generation_seeds
 
 
 def run(*args):

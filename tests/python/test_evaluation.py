@@ -12,11 +12,12 @@ import pytest
 
 import treevo
 from treevo import seeds
-from treevo.envs import (OBSERVATION_NAMES, episode_limit, generation_seeds, make_env, replayed_episode, run_episode,
+from treevo.envs import (OBSERVATION_NAMES, episode_limit, make_env, replayed_episode, run_episode,
                          shaping_for, trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
 from treevo.held_out import evaluate_policy
 from treevo.runner import EpisodeSettings, EvaluationError, fitness
+from treevo.seeds import generation_seeds
 
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
 

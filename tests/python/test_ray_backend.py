@@ -15,7 +15,7 @@ ray = pytest.importorskip("ray")
 
 import treevo  # noqa: E402
 from treevo.config import load_config  # noqa: E402
-from treevo.envs import generation_seeds  # noqa: E402
+from treevo.seeds import generation_seeds  # noqa: E402
 from treevo import ray_backend  # noqa: E402
 from treevo.evaluation import SerialEvaluator, make_evaluator  # noqa: E402
 from treevo.runner import EpisodeSettings, EvaluationError  # noqa: E402

@@ -95,7 +95,7 @@ def test_a_normalised_run_is_the_same_on_every_backend_and_saves_a_plain_policy(
     # The saved best is a plain tree: played again it scores what training measured.
     best = treevo.Policy.load(tmp_path / "native/policies/best.json")
     trainer_best = max(r["generation_best"] for r in rows)
-    from treevo.envs import generation_seeds
+    from treevo.seeds import generation_seeds
 
     scores = [treevo.evaluate(best, generation_seeds(0, g, 2), max_steps=1000).returns.mean() for g in range(10)]
     assert trainer_best in scores

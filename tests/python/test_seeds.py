@@ -73,7 +73,7 @@ KEPT = {
 def test_every_stream_is_enumerated():
     streams = {name for name, f in vars(seeds).items() if inspect.isfunction(f) and f.__module__ == seeds.__name__
                and not name.startswith("_")}
-    assert set(INDICES) == streams - {"draw", "held_out"}
+    assert set(INDICES) == streams - {"draw", "generation_seeds", "held_out"}
 
 
 def test_no_two_streams_can_draw_the_same_numbers():

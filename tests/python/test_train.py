@@ -14,7 +14,7 @@ from threadpoolctl import threadpool_info
 import treevo
 import treevo.evaluation
 from treevo.config import ConfigError, load_config
-from treevo.envs import generation_seeds
+from treevo.seeds import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import RunDir, read_metrics
 from treevo.runner import fitness
