@@ -22,10 +22,6 @@ from treevo.seeds import generation_seeds
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
 
 
-def population(tree, n=5, seed=0):
-    return np.random.default_rng(seed).uniform(-1, 1, (n, tree.num_weights))
-
-
 def test_episode_limit_never_exceeds_the_registered_limit():
     env = make_env("CartPole-v1")
     assert episode_limit(env, 10_000) == 500 and episode_limit(env, 50) == 50
@@ -131,7 +127,7 @@ def test_bipedal_shaping_removes_only_the_fall_penalty():
         shaping_for("sparse")
 
 
-def test_serial_and_process_backends_agree():
+def test_serial_and_process_backends_agree(population):
     tree = treevo.Tree(4, 2, seed=0)
     pop, seeds = population(tree, 7), generation_seeds(0, 0, 2)
     serial = SerialEvaluator(SETTINGS)
@@ -152,7 +148,7 @@ def test_serial_and_process_backends_agree():
         pool.close()
 
 
-def test_a_dead_worker_is_replaced_and_its_work_redone():
+def test_a_dead_worker_is_replaced_and_its_work_redone(population):
     tree = treevo.Tree(4, 2, seed=0)
     pop, seeds = population(tree, 6), generation_seeds(0, 1, 2)
     pool = ProcessEvaluator(SETTINGS, workers=2)
@@ -169,7 +165,7 @@ def test_a_dead_worker_is_replaced_and_its_work_redone():
         pool.close()
 
 
-def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(monkeypatch):
+def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(monkeypatch, population):
     # A worker still importing when Ctrl-C reaches the process group must not print a
     # traceback: it ignores SIGINT from birth because the parent ignores it while spawning.
     spawn = multiprocessing.get_context("spawn").Process
@@ -201,7 +197,7 @@ def test_unknown_backend_and_env_are_clear_errors():
 
 @pytest.mark.parametrize("env_id,shaping", [("treevo/CartPole-v1", "none"), ("treevo/Pendulum-v1", "none"),
                                             ("treevo/MountainCarContinuous-v0", "none"), ("treevo/Pendulum-v1", "clip")])
-def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping):
+def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping, population):
     settings = EpisodeSettings(env_id, 150, shaping)
     env = make_env(env_id)
     space = env.action_space
@@ -285,8 +281,9 @@ def test_a_worker_that_cannot_build_its_env_reports_why():
 FAILING = EpisodeSettings(failing_env.ENV_ID, 200)
 
 
-def failing_case(tree_seed=0):
-    tree = treevo.Tree(4, 2, seed=tree_seed)
+@pytest.fixture
+def failing_case(population):
+    tree = treevo.Tree(4, 2, seed=0)
     return tree, population(tree, 5), generation_seeds(0, 3, 3)
 
 
@@ -301,8 +298,8 @@ def failing_pool(tree):
         pool.close()
 
 
-def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(monkeypatch, tmp_path):
-    tree, pop, seeds = failing_case()
+def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(monkeypatch, tmp_path, failing_case):
+    tree, pop, seeds = failing_case
     serial = SerialEvaluator(EpisodeSettings("CartPole-v1", 200))  # the same episodes, without the failure
     serial.set_tree(tree)
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
@@ -316,16 +313,16 @@ def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(
         np.testing.assert_array_equal(pool.evaluate(pop, seeds).returns, expected.returns)  # the pool goes on
 
 
-def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch):
-    tree, pop, seeds = failing_case()
+def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch, failing_case):
+    tree, pop, seeds = failing_case
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(
             EvaluationError, match=rf"individual 0 on seed {seeds[2]} took down 3 workers in a row"):
         pool.evaluate(pop, seeds)
 
 
-def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypatch):
-    tree, pop, seeds = failing_case()
+def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypatch, failing_case):
+    tree, pop, seeds = failing_case
     monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[0]))
     with failing_pool(tree) as pool:
         with pytest.raises(EvaluationError, match=rf"(?s)individual \d on seed {seeds[0]} raised:.*Traceback.*"
@@ -416,8 +413,8 @@ def test_every_backend_replays_the_branches_this_process_replays(env_id):
             evaluator.close()
 
 
-def test_replays_that_raise_or_kill_a_worker_are_reported_or_replayed(monkeypatch, tmp_path):
-    tree, _, seeds = failing_case()
+def test_replays_that_raise_or_kill_a_worker_are_reported_or_replayed(monkeypatch, tmp_path, failing_case):
+    tree, _, seeds = failing_case
     branches = [(0, 0), (0, 1), (1, 0)]
     env, actions = make_env("CartPole-v1"), [1]
     policy = treevo.Policy(tree, env.action_space)
@@ -445,8 +442,8 @@ def test_a_worker_that_cannot_build_its_env_says_why_for_trajectories_too():
         pool.close()
 
 
-def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(monkeypatch, tmp_path):
-    tree, _, seeds = failing_case()
+def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(monkeypatch, tmp_path, failing_case):
+    tree, _, seeds = failing_case
     env = make_env("CartPole-v1")
     expected = trajectories(env, treevo.Policy(tree, env.action_space), seeds, 200)
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
@@ -457,8 +454,8 @@ def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(m
     assert [e for _, e in got] == [e for _, e in expected]
 
 
-def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch):
-    tree, _, seeds = failing_case()
+def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch, failing_case):
+    tree, _, seeds = failing_case
     monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[1]))
     raised = rf"(?s)^{FAILING.env_id}: the episode on seed {seeds[1]} raised:.*Traceback.*seed {seeds[1]} is cursed"
     with failing_pool(tree) as pool:

@@ -50,10 +50,6 @@ def local_ray():
         ray.shutdown()
 
 
-def population(tree, n=5, seed=0):
-    return np.random.default_rng(seed).uniform(-1, 1, (n, tree.num_weights))
-
-
 def serial_results(tree, pop, seeds):
     serial = SerialEvaluator(SETTINGS)
     try:
@@ -75,7 +71,7 @@ def evaluator():
 class TestActors:
     """Tests sharing one evaluator."""
 
-    def test_ray_and_serial_give_identical_fitness(self, evaluator):
+    def test_ray_and_serial_give_identical_fitness(self, evaluator, population):
         tree = treevo.Tree(4, 2, seed=0)
         pop, seeds = population(tree, 9), generation_seeds(0, 0, 2)
         expected = serial_results(tree, pop, seeds)
@@ -85,7 +81,7 @@ class TestActors:
         np.testing.assert_array_equal(got.lengths, expected.lengths)
         assert evaluator.workers == 2
 
-    def test_a_structure_change_reaches_the_actors(self, evaluator):
+    def test_a_structure_change_reaches_the_actors(self, evaluator, population):
         tree = treevo.Tree(4, 2, seed=1)
         seeds = generation_seeds(0, 3, 2)
         evaluator.set_tree(tree)
@@ -96,7 +92,7 @@ class TestActors:
         evaluator.set_tree(tree)
         np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, serial_results(tree, pop, seeds).returns)
 
-    def test_a_killed_actor_is_replaced_and_the_generation_completes(self, evaluator):
+    def test_a_killed_actor_is_replaced_and_the_generation_completes(self, evaluator, population):
         tree = treevo.Tree(4, 2, seed=2)
         tree.add_node(0)
         pop, seeds = population(tree, 8), generation_seeds(0, 1, 2)
@@ -112,7 +108,7 @@ class TestActors:
         np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, expected.returns)
         assert evaluator.restarts == restarts + 1
 
-    def test_an_episode_that_raises_is_an_evaluation_error_and_leaves_the_evaluator_usable(self, evaluator):
+    def test_an_episode_that_raises_is_an_evaluation_error_and_leaves_the_evaluator_usable(self, evaluator, population):
         tree = treevo.Tree(4, 2, seed=4)
         seeds = generation_seeds(0, 2, 1)
         evaluator.set_tree(tree)
@@ -123,7 +119,7 @@ class TestActors:
         pop = population(tree, 5, seed=4)
         np.testing.assert_array_equal(evaluator.evaluate(pop, seeds).returns, serial_results(tree, pop, seeds).returns)
 
-    def test_short_episodes_go_out_in_one_call_per_actor(self, evaluator, monkeypatch):
+    def test_short_episodes_go_out_in_one_call_per_actor(self, evaluator, monkeypatch, population):
         tree = treevo.Tree(4, 2, seed=5)
         pop, seeds = population(tree, 9, seed=5), generation_seeds(0, 4, 2)
         expected = serial_results(tree, pop, seeds)
@@ -141,7 +137,8 @@ class TestActors:
         np.testing.assert_array_equal(got.returns, expected.returns)
         np.testing.assert_array_equal(got.lengths, expected.lengths)
 
-    def test_a_population_too_large_for_the_call_goes_through_the_object_store(self, evaluator, monkeypatch):
+    def test_a_population_too_large_for_the_call_goes_through_the_object_store(self, evaluator, monkeypatch,
+                                                                              population):
         tree = treevo.Tree(4, 2, seed=6)
         pop, seeds = population(tree, 7, seed=6), generation_seeds(0, 5, 2)
         monkeypatch.setattr(ray_backend, "INLINE_BYTES", 0)
@@ -154,7 +151,7 @@ class TestActors:
         np.testing.assert_array_equal(got.returns, serial_results(tree, pop, seeds).returns)
 
 
-def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes_on():
+def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes_on(population):
     tree = treevo.Tree(4, 2, seed=7)
     pop = population(tree, 1, seed=7)  # one individual: its episode on KILLING_SEED is the only killer
     killing = RayEvaluator(EpisodeSettings(failing_env.ENV_ID, 200), workers=2)
@@ -168,7 +165,7 @@ def test_an_episode_that_keeps_killing_actors_is_reported_and_the_evaluator_goes
         killing.close()
 
 
-def test_actors_that_cannot_make_their_env_are_reported_not_replaced_forever():
+def test_actors_that_cannot_make_their_env_are_reported_not_replaced_forever(population):
     tree = treevo.Tree(4, 2, seed=8)
     broken = RayEvaluator(EpisodeSettings("failing_env:NoSuchEnv-v1", 200), workers=2)
     try:
@@ -204,7 +201,7 @@ def test_short_episodes_make_long_chunks(episode_ms, episodes, actors):
     assert min_chunk(0.0, episodes, actors) == 1  # nothing measured yet
 
 
-def test_bipedal_walker_fitness_does_not_depend_on_an_actors_history():
+def test_bipedal_walker_fitness_does_not_depend_on_an_actors_history(population):
     # BipedalWalker's Box2D world used to carry state from one episode to the
     # next (envs.reset_episode now gives each episode a fresh one): with actors
     # that evaluate different individuals in different orders, fitness would differ.

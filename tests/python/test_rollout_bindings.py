@@ -15,10 +15,6 @@ ENV_IDS = [f"treevo/{i}" for i in _core.native_env_ids()]
 SEEDS = [3, 17, 2**31 + 5, 12345, 0, 99, 7, 2**40, 31, 64, 5, 1]
 
 
-def population(tree: _core.Tree, n: int, seed: int) -> np.ndarray:
-    return np.random.default_rng(seed).uniform(-2.0, 2.0, (n, tree.num_weights))
-
-
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_native_rollouts_equal_the_python_loop(env_id):
     for tree_seed in range(3):
@@ -66,22 +62,23 @@ def test_native_rollouts_count_activations_like_policy_act():
     assert policy.tree.activation_counts()[0] > 0
 
 
-def test_max_steps_is_capped_at_the_envs_time_limit():
+def test_max_steps_is_capped_at_the_envs_time_limit(population):
     policy = random_policy("treevo/Pendulum-v1", nodes=3, seed=2)  # Pendulum never terminates
     limit = _core.NativeEnv("Pendulum-v1").max_episode_steps
     assert list(_core.native_rollouts(policy, "treevo/Pendulum-v1", [1, 2])[1]) == [limit, limit]
     assert list(_core.native_rollouts(policy, "treevo/Pendulum-v1", [1, 2], 10**6)[1]) == [limit, limit]
     assert list(_core.native_rollouts(policy, "treevo/Pendulum-v1", [1, 2], 7)[1]) == [7, 7]
     tree = policy.tree
-    _, lengths = _core.native_population(tree, "treevo/Pendulum-v1", population(tree, 3, 0), [1, 2], max_steps=7)
+    weights = population(tree, 3, seed=0, spread=2.0)
+    _, lengths = _core.native_population(tree, "treevo/Pendulum-v1", weights, [1, 2], max_steps=7)
     assert lengths.tolist() == [[7, 7]] * 3
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
-def test_native_population_equals_a_python_loop_over_native_env(env_id):
+def test_native_population_equals_a_python_loop_over_native_env(env_id, population):
     policy = random_policy(env_id, nodes=5, seed=11)
     tree = policy.tree
-    weights = population(tree, 5, seed=12)
+    weights = population(tree, 5, seed=12, spread=2.0)
     returns, lengths = _core.native_population(tree, env_id, weights, SEEDS, max_steps=300)
     assert returns.shape == lengths.shape == (5, len(SEEDS))
     env = _core.NativeEnv(env_id)
@@ -94,9 +91,9 @@ def test_native_population_equals_a_python_loop_over_native_env(env_id):
     assert returns.dtype == np.float64 and lengths.dtype == np.int64
 
 
-def test_native_population_does_not_depend_on_the_thread_count():
+def test_native_population_does_not_depend_on_the_thread_count(population):
     tree = random_policy("treevo/Acrobot-v1", nodes=7, seed=5).tree
-    weights = population(tree, 13, seed=6)
+    weights = population(tree, 13, seed=6, spread=2.0)
     serial = _core.native_population(tree, "treevo/Acrobot-v1", weights, SEEDS[:3], threads=1)
     for threads in (0, 2, 3, 16):
         parallel = _core.native_population(tree, "treevo/Acrobot-v1", weights, SEEDS[:3], threads=threads)
@@ -104,17 +101,17 @@ def test_native_population_does_not_depend_on_the_thread_count():
         np.testing.assert_array_equal(parallel[1], serial[1])
 
 
-def test_native_population_leaves_the_tree_alone():
+def test_native_population_leaves_the_tree_alone(population):
     tree = random_policy("treevo/CartPole-v1", nodes=5, seed=7).tree
     weights, counts = tree.get_weights(), tree.activation_counts()
-    _core.native_population(tree, "treevo/CartPole-v1", population(tree, 4, 1), SEEDS[:2])
+    _core.native_population(tree, "treevo/CartPole-v1", population(tree, 4, seed=1, spread=2.0), SEEDS[:2])
     np.testing.assert_array_equal(tree.get_weights(), weights)
     np.testing.assert_array_equal(tree.activation_counts(), counts)
 
 
-def test_native_population_converts_other_arrays():
+def test_native_population_converts_other_arrays(population):
     tree = random_policy("treevo/MountainCarContinuous-v0", nodes=5, seed=8).tree
-    wide = population(tree, 8, seed=2)
+    wide = population(tree, 8, seed=2, spread=2.0)
     columns = np.asfortranarray(wide)
     every_other = np.repeat(wide, 2, axis=0)[::2]  # not contiguous
     expected = _core.native_population(tree, "treevo/MountainCarContinuous-v0", wide, SEEDS[:2])
@@ -129,10 +126,10 @@ def test_an_empty_population_has_empty_results():
     assert returns.shape == lengths.shape == (0, 1)
 
 
-def test_concurrent_calls_from_python_threads_agree():
+def test_concurrent_calls_from_python_threads_agree(population):
     # The GIL is released inside: two Python threads run at once.
     tree = random_policy("treevo/CartPole-v1", nodes=7, seed=3).tree
-    weights = population(tree, 10, seed=4)
+    weights = population(tree, 10, seed=4, spread=2.0)
     expected = _core.native_population(tree, "CartPole-v1", weights, SEEDS[:4], threads=1)
     results = [None, None]
 
@@ -161,16 +158,17 @@ def test_concurrent_calls_from_python_threads_agree():
         (lambda a: dict(a, threads=-1), "threads"),
     ],
 )
-def test_native_population_errors_name_the_problem(change, message):
+def test_native_population_errors_name_the_problem(change, message, population):
     tree = random_policy("treevo/CartPole-v1", nodes=3, seed=1).tree
-    args = {"tree": tree, "env_id": "treevo/CartPole-v1", "population": population(tree, 3, 0), "seeds": [1, 2]}
+    args = {"tree": tree, "env_id": "treevo/CartPole-v1", "population": population(tree, 3, seed=0, spread=2.0),
+            "seeds": [1, 2]}
     with pytest.raises(ValueError, match=message):
         _core.native_population(**change(args))
 
 
-def test_a_non_finite_weight_is_named_by_row_and_column():
+def test_a_non_finite_weight_is_named_by_row_and_column(population):
     tree = random_policy("treevo/CartPole-v1", nodes=3, seed=1).tree
-    weights = population(tree, 3, 0)
+    weights = population(tree, 3, seed=0, spread=2.0)
     weights[1, 2] = np.nan
     with pytest.raises(ValueError, match=r"population\[1\]\[2\]"):
         _core.native_population(tree, "treevo/CartPole-v1", weights, [1])
