@@ -30,7 +30,7 @@ if(TREEVO_TEST_PYTHON)
   add_test(NAME pytest
     COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python"
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
-  # tests/python/test_evaluator.py runs the treevo-eval built here.
+  # tests/python/test_treevo_eval.py runs the treevo-eval built here.
   if(TARGET treevo-eval)
     set_tests_properties(pytest PROPERTIES ENVIRONMENT "TREEVO_EVAL=$<TARGET_FILE:treevo-eval>")
   endif()

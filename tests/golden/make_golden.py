@@ -8,7 +8,7 @@ For each case NAME, three files next to this script:
   NAME.actions.txt   Policy.act's action for each line: an integer, or the
                      space-separated repr of each float
 
-tests/python/test_evaluator.py checks that Policy.load and treevo-eval both
+tests/python/test_treevo_eval.py checks that Policy.load and treevo-eval both
 reproduce NAME.actions.txt exactly. The output is committed; run this script
 again (PYTHONPATH=python python tests/golden/make_golden.py) only when the
 policy-file format or the action decoding changes on purpose, and say so in

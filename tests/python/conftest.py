@@ -2,9 +2,13 @@
 session's own, so that the tests never write into the user's ~/.config."""
 
 import os
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
+
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -13,6 +17,21 @@ def checkpoint_key(tmp_path_factory):
     if "TREEVO_CHECKPOINT_KEY" not in os.environ:
         os.environ["TREEVO_CHECKPOINT_KEY"] = str(tmp_path_factory.mktemp("key") / "checkpoint.key")
     return os.environ["TREEVO_CHECKPOINT_KEY"]
+
+
+@pytest.fixture(scope="session")
+def treevo_eval() -> Path | None:
+    """The treevo-eval binary: $TREEVO_EVAL (ctest sets it), else the newest build under build/*/cpp/tools/,
+    else treevo-eval on PATH; None when there is none (the tests that need it skip)."""
+    if os.environ.get("TREEVO_EVAL"):
+        path = Path(os.environ["TREEVO_EVAL"])
+        assert path.is_file(), f"TREEVO_EVAL={path} does not exist"  # asked for explicitly: no skipping
+        return path
+    built = [p for p in REPO.glob("build/*/cpp/tools/treevo-eval") if os.access(p, os.X_OK)]
+    if built:
+        return max(built, key=lambda p: p.stat().st_mtime)
+    on_path = shutil.which("treevo-eval")
+    return Path(on_path) if on_path else None
 
 
 @pytest.fixture

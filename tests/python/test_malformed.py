@@ -11,7 +11,6 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
-from test_evaluator import find_evaluator
 
 from treevo import _core
 
@@ -34,9 +33,9 @@ def prefix(reader: str, path: Path) -> str:
 
 
 @pytest.fixture(scope="module")
-def outcomes(tmp_path_factory):
+def outcomes(tmp_path_factory, treevo_eval):
     """Every (case, reader) run once, two at a time (the suite shares two cores)."""
-    evaluator = find_evaluator()
+    evaluator = treevo_eval
     written = make_corpus.write_corpus(tmp_path_factory.mktemp("malformed"))
     jobs = {(case.name, reader): (path, command(reader, path, evaluator)) for case, path in written for reader in READERS}
 
@@ -61,7 +60,7 @@ def test_the_corpus_uses_the_cores_limits():
 def test_every_reader_refuses_the_case_in_one_line_naming_file_and_field(outcomes, case, reader):
     path, result = outcomes[(case.name, reader)]
     if result is None:
-        pytest.skip("treevo-eval is not built (see test_evaluator.py)")
+        pytest.skip("treevo-eval is not built (see conftest.py)")
     stderr = result.stderr.decode("utf-8")  # printable: the readers escape what they echo
     assert result.returncode == (1 if reader == "treevo-eval" else 2), f"status {result.returncode}: {stderr}"
     assert result.stdout == b""
@@ -93,8 +92,8 @@ def test_the_readers_agree_word_for_word(outcomes, case):
 
 
 @pytest.mark.parametrize("reader", READERS)
-def test_an_endless_file_is_refused_by_size(reader):
-    argv = command(reader, Path("/dev/zero"), find_evaluator())
+def test_an_endless_file_is_refused_by_size(reader, treevo_eval):
+    argv = command(reader, Path("/dev/zero"), treevo_eval)
     if argv is None:
         pytest.skip("treevo-eval is not built")
     result = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=300)

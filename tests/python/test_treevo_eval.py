@@ -3,7 +3,7 @@ tests/golden/ (actions equal Policy.act's), malformed files and bad stdin lines
 (messages naming the field or line, non-zero exits), and episode returns on
 native envs (equal to the Python loop's for the same seeds).
 
-The binary is $TREEVO_EVAL (ctest sets it), else the newest build under
+The binary is conftest.py's treevo_eval: $TREEVO_EVAL (ctest sets it), else the newest build under
 build/*/cpp/tools/, else treevo-eval on PATH; without one, the tests that run
 it are skipped.
 """
@@ -11,9 +11,7 @@ it are skipped.
 from __future__ import annotations
 
 import json
-import os
 import re
-import shutil
 import subprocess
 import threading
 from pathlib import Path
@@ -32,24 +30,12 @@ CASES = sorted(p.name.removesuffix(".policy.json") for p in GOLDEN.glob("*.polic
 NATIVE_CASES = [c for c in CASES if (Policy.load(GOLDEN / f"{c}.policy.json").env_id or "").startswith("treevo/")]
 
 
-def find_evaluator() -> Path | None:
-    if os.environ.get("TREEVO_EVAL"):
-        return Path(os.environ["TREEVO_EVAL"])  # asked for explicitly: a missing file fails below
-    built = [p for p in REPO.glob("build/*/cpp/tools/treevo-eval") if os.access(p, os.X_OK)]
-    if built:
-        return max(built, key=lambda p: p.stat().st_mtime)
-    on_path = shutil.which("treevo-eval")
-    return Path(on_path) if on_path else None
-
-
 @pytest.fixture(scope="module")
-def evaluator() -> Path:
-    path = find_evaluator()
-    if path is None:
+def evaluator(treevo_eval) -> Path:
+    if treevo_eval is None:
         pytest.skip("treevo-eval is not built: configure with -DTREEVO_BUILD_TOOLS=ON (needs nlohmann-json3-dev), "
                     "or set TREEVO_EVAL to the binary")
-    assert path.is_file(), f"TREEVO_EVAL={path} does not exist"
-    return path
+    return treevo_eval
 
 
 def run(evaluator: Path, *args: str, stdin: str = "") -> subprocess.CompletedProcess:
