@@ -1,4 +1,4 @@
-"""The `treevo` command line: train, eval, plot, show, simplify, config."""
+"""The `treevo` command line: train, eval, plot, show, simplify, distill, prune, refine, config."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """`treevo distill`: an axis-split tree with constant leaves that imitates a policy.
 
-Evolving such a tree directly stalls (``results/README.md``: the argmax of a
+Evolving such a tree directly stalls (``docs/experiments.md``: the argmax of a
 constant leaf's outputs hardly ever changes under the search's steps, so two
 copies of a leaf never learn to act differently). Imitation does not have that
 problem: a classification tree (CART, scikit-learn's ``DecisionTreeClassifier``,

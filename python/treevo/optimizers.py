@@ -362,7 +362,7 @@ class CMAOptimizer:
             self.es = self._new_es(rng.uniform(low, high, size=g.size), rng)
             return
         # A tree grows because its search stagnated: the grown search needs room to move
-        # (on the swing-up, 5-20 x sigma0 made every seed reach its target, results/README.md).
+        # (on the swing-up, 5-20 x sigma0 made every seed reach its target, docs/experiments.md).
         # At least sigma_floor * sigma0; C keeps its shape, and fresh coordinates still get
         # an absolute std of sigma0.
         sigma = max(self.sigma, self.sigma_floor * self.sigma0)

@@ -8,7 +8,7 @@ acts exactly as the given one, so it scores the same there (replayed and checked
 may act otherwise, but only in states of a kind the given tree was never seen to meet. It is
 the inverse of a growth: a growth adds a split that changes nothing, pruning removes one that
 changed nothing on these episodes. A distilled tree keeps branches that only its teacher's
-states reached (``results/lunar_lander_axis/``).
+states reached (``results/lunar_lander/axis_distilled/``).
 
 With a ``tolerance`` it goes on, as ``treevo simplify`` does with terms: each round plays the
 tree with each axis split collapsed in turn (every state sent to the child more of them

@@ -1,6 +1,6 @@
 """`treevo refine`: a paired local search over an axis tree's thresholds, leaf actions and splits.
 
-CMA-ES re-training of a distilled axis tree is noise-bound (``results/lunar_lander_axis/``):
+CMA-ES re-training of a distilled axis tree is noise-bound (``results/lunar_lander/axis_distilled/``):
 a step changes the action in a few states, and five episodes per individual cannot tell a
 gain of 5 from luck. A move here changes one node: a constant leaf chooses another action
 (discrete actions), or an axis split's threshold moves by each of ``threshold_steps`` (0.1 and

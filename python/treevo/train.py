@@ -1,4 +1,4 @@
-"""The Treeevolution loop: optimise a tree's weights, grow it on stagnation, log everything.
+"""The training loop: optimise a tree's weights, grow it on stagnation, log everything.
 
 Every random choice derives from `config.seed`, through the seed streams listed in search.py.
 """
