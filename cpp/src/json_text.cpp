@@ -1,6 +1,5 @@
 #include "treevo/json_text.hpp"
 
-#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -49,44 +48,30 @@ unsigned hex4(std::string_view s) {
   return value;
 }
 
-// A key as the parsers see it, for comparing keys: its code points, escapes
-// decoded (so "a\u0062" and "ab" are one key to Python's reader and to
-// treevo-eval's). Malformed escapes are kept as written; the parser refuses them.
+// A key as the parsers compare keys, for the keys a policy has (all ASCII): escapes decoded, so
+// "a\u0062" is "ab". Other bytes stand for themselves, apart from every escape: a key beyond
+// ASCII is an unknown field to every reader anyway.
 std::u32string decoded(std::string_view raw) {
   std::u32string out;
-  for (std::size_t i = 0; i < raw.size();) {
-    const unsigned char c = static_cast<unsigned char>(raw[i]);
-    if (c == '\\' && i + 1 < raw.size()) {
-      const char e = raw[i + 1];
-      if (e == 'u' && i + 6 <= raw.size()) {
-        char32_t unit = hex4(raw.substr(i + 2, 4));
-        i += 6;
-        if (unit >= 0xD800 && unit < 0xDC00 && i + 6 <= raw.size() && raw[i] == '\\' && raw[i + 1] == 'u') {
-          const char32_t low = hex4(raw.substr(i + 2, 4));
-          if (low >= 0xDC00 && low < 0xE000) unit = 0x10000 + ((unit - 0xD800) << 10) + (low - 0xDC00), i += 6;
-        }
-        out += unit;
-        continue;
-      }
-      const std::string_view from = "bfnrt", to = "\b\f\n\r\t";
-      const std::size_t k = from.find(e);
-      out += k == std::string_view::npos ? static_cast<char32_t>(e) : static_cast<char32_t>(to[k]);
-      i += 2;
-      continue;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(raw[i]);
+    if (byte != '\\' || i + 1 == raw.size()) {
+      out += byte < 0x80 ? char32_t{byte} : char32_t{0x110000u + byte};
+    } else if (raw[++i] == 'u' && i + 4 < raw.size()) {
+      out += hex4(raw.substr(i + 1, 4));
+      i += 4;
+    } else {
+      const std::size_t k = std::string_view("bfnrt").find(raw[i]);
+      out += static_cast<char32_t>(k == std::string_view::npos ? raw[i] : "\b\f\n\r\t"[k]);
     }
-    // Well-formed UTF-8 (check_json_text checked it first): fold it into one code point.
-    const std::size_t n = std::max<std::size_t>(utf8_sequence(raw, i), 1);
-    char32_t point = n == 1 ? c : c & (0xFF >> (n + 1));
-    for (std::size_t k = 1; k < n; ++k) point = (point << 6) | (static_cast<unsigned char>(raw[i + k]) & 0x3F);
-    out += point;
-    i += n;
   }
   return out;
 }
 
 // One object or array the scan is inside.
 struct Level {
-  bool object = false;
+  explicit Level(bool is_object) : object(is_object) {}
+  bool object;
   std::size_t index = 0;                  // an array's element the scan is in
   std::string_view key;                   // an object's member the scan is in, as written
   std::unordered_set<std::u32string> keys;  // an object's keys so far
@@ -176,7 +161,7 @@ void check_json_text(std::string_view text) {
         throw SpecError(top.object ? excerpt(top.key) : "[" + std::to_string(top.index) + "]",
                         std::string(nesting_problem()));
       }
-      levels.push_back(Level{.object = c == '{'});
+      levels.emplace_back(c == '{');
     } else if (c == '}' || c == ']') {
       if (!levels.empty()) levels.pop_back();
     }

@@ -51,20 +51,15 @@ _SIZE_POLICY = re.compile(r"nodes-\d+\.json")
 
 
 def provenance() -> str:
-    """Which treevo made a run: its version and commit (the one its wheel was built from, or,
-    run from a source tree, the checkout's own), when either is known."""
+    """Which treevo made a run: its version, and the commit of the checkout it runs from (a source tree,
+    or a virtual environment inside one, as the README installs it), when there is one."""
     from . import __version__
 
-    package = Path(__file__).resolve().parent
-    built = package / "_build_commit.txt"  # written by the build (bindings/CMakeLists.txt)
-    if built.exists():
-        commit = built.read_text(encoding="utf-8").strip()
-    else:
-        try:
-            commit = subprocess.run(["git", "-C", str(package), "describe", "--always", "--dirty", "--abbrev=12"],
-                                    capture_output=True, text=True, timeout=5, check=True).stdout.strip()
-        except (OSError, subprocess.SubprocessError):  # no git, or not a checkout
-            commit = ""
+    try:
+        commit = subprocess.run(["git", "-C", str(Path(__file__).parent), "describe", "--always", "--dirty"],
+                                capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):  # no git, or not in a checkout
+        commit = ""
     return f"treevo {__version__}" + (f", commit {commit}" if commit else "")
 
 

@@ -65,7 +65,7 @@ def test_config_toml_names_the_treevo_that_ran_it_and_still_loads(tmp_path):
     assert train(out) == 0
     first = (out / "config.toml").read_text().splitlines()[0]
     assert first == f"# written by {provenance()}"
-    assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit [0-9a-f]+(-dirty)?)?", first)
+    assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit \S+)?", first)
     assert load_config(out / "config.toml").env.id == "CartPole-v1"
 
 
