@@ -44,6 +44,7 @@ ACTIVATIONS = "activations.json"
 POLICIES = "policies"
 PLOTS = "plots"
 BEST = "best.json"
+HOLDER = "train.pid"  # the pid of the treevo train that holds the folder, while it runs
 RUN_MARKERS = (CONFIG, METRICS, CHECKPOINT)  # any of these marks a folder as holding a run
 SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG = "score.png", "population_means.png", "tree_size.png", "tree.png"
 PLOT_FILES = (SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG)
@@ -130,16 +131,24 @@ class RunDir:
     @contextlib.contextmanager
     def locked(self) -> Iterator[None]:
         """Hold the folder for one run: a second `treevo train` into it, or a `--resume` of a run
-        still going, is refused rather than interleaving two runs' files. The lock (flock on the
-        folder itself) goes with the process, however it ends."""
+        still going, is refused, naming the holder's pid, rather than interleaving two runs' files.
+        The lock (flock on the folder itself) goes with the process, however it ends, so a dead
+        run's never blocks; its pid file only names it."""
         fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY)  # not inherited by workers
+        holder = self.path / HOLDER
         try:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
+                pid = holder.read_text().strip() if holder.exists() else "?"
                 raise ValueError(f"{self.path}: expected a run folder no other process is training in, got one "
-                                 "that another treevo train holds; wait for it to stop, or use another --out") from None
-            yield
+                                 f"that treevo train (pid {pid}) holds; wait for it to stop, or use another --out"
+                                 ) from None
+            atomic_write_text(holder, f"{os.getpid()}\n")
+            try:
+                yield
+            finally:
+                holder.unlink(missing_ok=True)
         finally:
             os.close(fd)
 
@@ -154,7 +163,7 @@ class RunDir:
     def clear(self) -> None:
         """Delete every file a run and `treevo plot` write, and nothing else the folder holds.
         A symlink is removed as a link, never followed out of the folder."""
-        for name in (*RUN_MARKERS, ACTIVATIONS):
+        for name in (*RUN_MARKERS, ACTIVATIONS, HOLDER):
             (self.path / name).unlink(missing_ok=True)
         written = {self.policies: lambda name: name == BEST or _SIZE_POLICY.fullmatch(name),
                    self.plots: lambda name: name in PLOT_FILES}

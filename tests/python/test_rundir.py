@@ -1,9 +1,12 @@
 """The run folder, defined once in rundir.py: what --overwrite clears, where plots go, the
 provenance line of config.toml, the lock on a folder in use, and signed checkpoints."""
 
+import os
 import pickle
 import re
 import stat
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -73,10 +76,29 @@ def test_a_second_train_into_a_folder_in_use_is_refused_and_writes_nothing(tmp_p
     out = tmp_path / "run"
     out.mkdir()
     with RunDir(out).locked():  # as a treevo train in another process holds it
+        assert (out / "train.pid").read_text() == f"{os.getpid()}\n"
         assert train(out) == 2
-        assert list(out.iterdir()) == []
+        assert [p.name for p in out.iterdir()] == ["train.pid"]
+    assert list(out.iterdir()) == []  # the holder's pid goes with it
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and f"{out}: expected a run folder no other process is training in" in err
+    assert f"(pid {os.getpid()})" in err
+
+
+def test_the_lock_of_a_run_killed_outright_never_blocks(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time; from treevo.rundir import RunDir\n"
+                               "with RunDir(sys.argv[1]).locked():\n    print(flush=True); time.sleep(60)", str(out)],
+                              stdout=subprocess.PIPE, text=True)
+    holder.stdout.readline()  # it holds the folder now
+    with pytest.raises(ValueError, match=rf"pid {holder.pid}"):
+        with RunDir(out).locked():
+            pass
+    holder.kill()
+    holder.wait()
+    assert (out / "train.pid").exists()  # left behind by kill -9, and harmless:
+    assert train(out) == 0 and not (out / "train.pid").exists()
 
 
 def test_a_resume_of_a_run_still_going_is_refused(tmp_path, capsys):
@@ -85,7 +107,7 @@ def test_a_resume_of_a_run_still_going_is_refused(tmp_path, capsys):
     rows = (out / "metrics.jsonl").read_text()
     with RunDir(out).locked():
         assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 2
-    assert "another treevo train holds" in capsys.readouterr().err
+    assert f"that treevo train (pid {os.getpid()}) holds" in capsys.readouterr().err
     assert (out / "metrics.jsonl").read_text() == rows
     assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 0  # once it is free
 
