@@ -11,6 +11,7 @@ and split labels).
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import multiprocessing as mp
 import os
 import signal
@@ -165,7 +166,19 @@ class _WorkerContext(mp.context.SpawnContext):
     Process = _WorkerProcess
 
 
-def _worker_init(settings: EpisodeSettings) -> None:
+def _die_with(parent: int) -> None:
+    """On Linux, this worker is killed when the process that started it dies, however it dies (kill -9
+    included), so that no worker outlives its trainer; elsewhere the pool's own shutdown is all there is."""
+    try:
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # it died before the above took effect
+        os._exit(1)
+
+
+def _worker_init(settings: EpisodeSettings, parent: int) -> None:
+    _die_with(parent)
     # Ctrl-C reaches the whole process group: the parent alone handles it (it
     # finishes the generation and checkpoints, train.py), so a worker neither
     # dies mid-episode nor prints a KeyboardInterrupt traceback. (_WorkerProcess
@@ -241,7 +254,7 @@ class ProcessEvaluator(LocalProfiles):
         self.restarts = 0
 
     def _start(self) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(self.workers, _WorkerContext(), _worker_init, (self._settings,))
+        return ProcessPoolExecutor(self.workers, _WorkerContext(), _worker_init, (self._settings, os.getpid()))
 
     def set_tree(self, tree: Tree) -> None:
         self._spec = tree.to_dict()

@@ -132,3 +132,38 @@ def test_sigterm_and_sighup_checkpoint_the_last_generation_like_ctrl_c(tmp_path,
     _train("--resume", str(run))
     reference = uninterrupted("pooled", POOLED)
     assert _rows(run) == _rows(reference) and _policies(run) == _policies(reference)
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is `pid` (Linux's /proc)."""
+    found = []
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            fields = dict(line.split(":\t", 1) for line in status.read_text().splitlines() if ":\t" in line)
+        except OSError:  # it ended meanwhile
+            continue
+        if int(fields.get("PPid", "0")) == pid:
+            found.append(int(status.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"  # a zombie has ended; it waits only for its reaper
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads Linux's /proc")
+def test_no_worker_outlives_a_trainer_killed_outright(tmp_path):
+    process = _treevo(*POOLED, "--out", str(tmp_path / "killed"))
+    _wait_for_rows(process, tmp_path / "killed", 3)
+    children = _children(process.pid)
+    assert len(children) >= 2, children  # the two pool workers (and the resource tracker)
+    process.kill()
+    process.wait()
+    deadline = time.monotonic() + 5
+    while any(_alive(c) for c in children) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert [c for c in children if _alive(c)] == [], "processes of the run outlived its trainer by 5 s"
