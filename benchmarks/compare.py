@@ -59,20 +59,20 @@ def spread(values: list[float]) -> str:
     return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
 
 
-def cost(run: dict) -> float:
-    """Evaluations to the target; a run that never reached it costs infinitely much."""
-    return run["evaluations"] if run["reached"] else math.inf
+def cost(run: dict, key: str = "evaluations") -> float:
+    """Evaluations (or `key`) to the target; a run that never reached it costs infinitely much."""
+    return run[key] if run["reached"] else math.inf
 
 
-def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000) -> str:
+def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000, key: str = "evaluations") -> str:
     """`variant` against `baseline` seed by seed: the median of the per-seed ratios of `cost`
     with a bootstrap 95 % interval over seeds (both censored, inf/inf, is left out), and the
     ratio of the two medians."""
     by = {(r["seed"], r["variant"]): r for r in runs}
     seeds = sorted({r["seed"] for r in runs})
-    ratios = [cost(by[s, variant]) / cost(by[s, baseline]) for s in seeds
-              if not (math.isinf(cost(by[s, variant])) and math.isinf(cost(by[s, baseline])))]
-    medians = {v: statistics.median(cost(by[s, v]) for s in seeds) for v in (variant, baseline)}
+    ratios = [cost(by[s, variant], key) / cost(by[s, baseline], key) for s in seeds
+              if not (math.isinf(cost(by[s, variant], key)) and math.isinf(cost(by[s, baseline], key)))]
+    medians = {v: statistics.median(cost(by[s, v], key) for s in seeds) for v in (variant, baseline)}
     of_medians = medians[variant] / medians[baseline] if math.isfinite(medians[baseline]) else math.nan
     if not ratios:
         return f"| {variant} / {baseline} | - | - | {of_medians:.2f} |"
@@ -107,7 +107,8 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
     state = finished_state(run_dir)
-    if state is not None and (run_dir / "config.toml").read_text() != dump_config(config):
+    # Loaded, not read: the file's header names the commit that wrote it.
+    if state is not None and dump_config(load_config(run_dir / "config.toml")) != dump_config(config):
         # A finished run of other settings would pass for this variant's result.
         raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")

@@ -1,6 +1,7 @@
 """The benchmark scripts run end to end on tiny budgets (their numbers are not checked: timing
 belongs in benchmarks/, not in tests)."""
 
+import json
 import re
 import subprocess
 import sys
@@ -94,3 +95,30 @@ def test_trajectories_prints_each_way_and_the_ratios():
         assert re.search(rf"^  {way}\s+\d+\.\d{{3}} s\s+[\d,]+ steps/s$", result.stdout, re.M), result.stdout
     for ratio in ("serial / pool", "pool / evaluate", "replay-serial / replay-pool"):
         assert re.search(rf"^  {re.escape(ratio)}\s+\d+\.\d\d$", result.stdout, re.M), result.stdout
+
+
+def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_back(tmp_path):
+    command = [sys.executable, str(BENCHMARKS / "structure.py"), "--tasks", "pendulum", "--seeds", "3",
+               "--env-steps", "20000", "--held-out", "3", "--set", "evaluation.workers=1",
+               "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "out")]
+    first = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert first.returncode == 0, first.stderr
+    table = (tmp_path / "out" / "pendulum_seeds3-3.md").read_text()  # seeds other than 0-9 name the file
+    assert "| method | reached target | env steps to target: median [q1, q3] | wall s to target | held-out mean: " \
+           "median [min] | nodes of the best policy: median [min, max] |" in table
+    methods = ["leaf-cma", "leaf-ars", "fixed-3", "fixed-7", "fixed-15", "grow-warm", "grow-reset"]  # box: ARS too
+    for method in methods:
+        row = re.search(rf"^\| {method} \| [01]/1 \| [^|]+ \| [^|]+ \| -?[\d.]+ \[-?[\d.]+\] \| (\d+) \[\d+, \d+\] \|$",
+                        table, re.M)
+        assert row, f"no row for {method}:\n{table}"
+        if method.startswith("fixed-"):
+            assert row.group(1) == method.split("-")[1], "a fixed tree keeps its size"
+    runs = json.loads((tmp_path / "out" / "pendulum_seeds3-3.json").read_text())["runs"]
+    # every method on the same budget: a run that misses the target plays all of it
+    assert [r["variant"] for r in runs] == methods and all(r["reached"] or r["env_steps"] >= 20000 for r in runs)
+    checkpoints = sorted((tmp_path / "runs").glob("pendulum/*/checkpoint.pkl"))
+    assert len(checkpoints) == len(methods)
+    written = [p.stat().st_mtime_ns for p in checkpoints]
+    again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert again.returncode == 0, again.stderr
+    assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again

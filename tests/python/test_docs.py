@@ -9,6 +9,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "results"
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")), RESULTS / "README.md",
+         *sorted(RESULTS.glob("*/README.md")),
          *sorted(RESULTS.glob("*/*/README.md")), ROOT / "benchmarks" / "README.md"]
 
 
