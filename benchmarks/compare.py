@@ -49,14 +49,14 @@ QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
 }
 
 
-def spread(values: list[float]) -> str:
+def spread(values: list[float], digits: int = 0) -> str:
     """Median [q1, q3] of `values`."""
     if not values:
         return "-"
     if len(values) == 1:
-        return f"{values[0]:,.0f}"
+        return f"{values[0]:,.{digits}f}"
     q = statistics.quantiles(values, n=4, method="inclusive")
-    return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
+    return f"{statistics.median(values):,.{digits}f} [{q[0]:,.{digits}f}, {q[2]:,.{digits}f}]"
 
 
 def cost(run: dict, key: str = "evaluations") -> float:

@@ -79,20 +79,21 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
         scores = [r["held_out"] for r in mine]
         nodes = [r["policy_nodes"] for r in mine]
         lines.append(f"| {name} | {len(done)}/{len(mine)} | {spread([r['env_steps'] for r in done])} | "
-                     f"{spread([r['seconds'] for r in done])} | {statistics.median(scores):.1f} [{min(scores):.1f}] | "
+                     f"{spread([r['seconds'] for r in done], 1)} | {statistics.median(scores):.1f} [{min(scores):.1f}] | "
                      f"{statistics.median(nodes):g} [{min(nodes)}, {max(nodes)}] |")
     fixed = best_fixed(runs, names)
     pairs = [(name, names[0]) for name in names[1:]]
     pairs += [(g, fixed) for g in ("grow-warm", "grow-reset") if fixed != names[0]] + [("grow-warm", "grow-reset")]
     lines += ["", f"Paired per seed on env steps to the target (a run that never reached it counted as infinitely "
-                  f"slow); the best fixed size in hindsight is {fixed}:", "",
+                  f"slow: a per-seed 0.00 where only the method reached it; nan where the baseline missed on half the "
+                  f"seeds or more); the best fixed size in hindsight is {fixed}:", "",
               "| ratio | median per-seed ratio [bootstrap 95 %] | seeds | ratio of median env steps |",
               "|---|---|---|---|"]
     lines += [paired(runs, a, b, key="env_steps") for a, b in pairs]
     lines += ["", "| seed | method | reached | env steps | seconds | nodes at the end | best policy's nodes | growths "
                   "| restarts | held-out |", "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [f"| {r['seed']} | {r['variant']} | {'yes' if r['reached'] else 'no'} | {r['env_steps']:,} | "
-              f"{r['seconds']:.0f} | {r['nodes']} | {r['policy_nodes']} | {r['growths']} | {r['restarts']} | "
+              f"{r['seconds']:.1f} | {r['nodes']} | {r['policy_nodes']} | {r['growths']} | {r['restarts']} | "
               f"{r['held_out']:.1f} |" for r in runs]
     lines += ["", "Overrides of each method on the config:", ""]
     lines += [f"- {name}: `{' '.join(overrides)}`" for name, overrides in variants]

@@ -65,3 +65,15 @@ def test_every_policy_folder_holds_a_policy_json():
     for folder in method_folders():
         tables = [p for p in folder.glob("*.md") if p.name != "README.md"]
         assert (folder / "policy.json").is_file() or tables, f"{folder}: neither policy.json nor comparison tables"
+
+
+def test_a_suite_folder_holds_its_readme_and_a_table_pair_per_task():
+    # results/structure/ (benchmarks/structure.py) sits where a task would: TASK.md and TASK.json per task.
+    suites = [p for p in RESULTS.iterdir() if p.is_dir() and not any(q.is_dir() for q in p.iterdir())]
+    assert suites, "results/structure/ at least"
+    for suite in suites:
+        names = sorted(p.name for p in suite.iterdir())
+        assert "README.md" in names, f"{suite}: no README.md"
+        tables = {p.stem for p in suite.glob("*.json")}
+        assert tables and names == sorted(["README.md", *(f"{t}.{x}" for t in tables for x in ("json", "md"))]), names
+        assert f"]({suite.name}/)" in INDEX.read_text(), f"{suite}: not listed in results/README.md"
