@@ -4,6 +4,7 @@ import json
 import tomllib
 from pathlib import Path
 
+import gymnasium as gym
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -115,8 +116,10 @@ workers = 0
 
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
-    assert shipped == ["bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml",
-                       "lunar_lander.toml", "lunar_lander_axis.toml", "lunar_lander_axis_distilled.toml"]
+    assert shipped == ["acrobot.toml", "bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml",
+                       "cartpole_swingup.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
+                       "lunar_lander_axis_distilled.toml", "mountain_car.toml", "mountain_car_continuous.toml",
+                       "pendulum.toml"]
 
 
 @pytest.mark.parametrize("path", COMMITTED, ids=[str(p.relative_to(REPO)) for p in COMMITTED])
@@ -161,6 +164,21 @@ def test_bipedal_walker_config():
     budget = config.budget
     assert (budget.target, budget.confirm_episodes, budget.confirm_stage, budget.seconds) == (310.0, 50, 10, 900.0)
     assert (budget.mean_average, budget.confirm_best) == (0.97, False)
+
+
+@pytest.mark.parametrize("name, target", [("acrobot", -100.0), ("mountain_car", -110.0),
+                                          ("mountain_car_continuous", 90.0), ("pendulum", -150.0)])
+def test_structure_suite_configs_are_native_with_restarts_and_a_staged_confirmation(name, target):
+    # benchmarks/structure.py compares methods as overrides of these; where Gymnasium registers a
+    # threshold, the target is it (Pendulum has none: -150 in training, see the file).
+    config = load_config(CONFIGS / f"{name}.toml")
+    spec = gym.spec(config.env.id)
+    assert config.env.id.startswith("treevo/") and config.env.max_steps == spec.max_episode_steps
+    assert config.budget.target == target and target == (spec.reward_threshold or target)
+    assert config.budget.confirm_episodes >= 30 and config.budget.confirm_stage == 10
+    assert config.optimizer.restarts == 9 and config.growth.max_nodes == 15
+    # the MountainCars' velocity is too small a number for raw weights to read (every pilot run scored -200)
+    assert config.optimizer.normalize_observations == name.startswith("mountain_car")
 
 
 def test_cartpole_config_is_small_and_serial():
