@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from treevo.atomic import atomic_write_text
-from treevo.config import dump_config, load_config
+from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -107,8 +107,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
     state = finished_state(run_dir)
-    # Loaded, not read: the file's header names the commit that wrote it.
-    if state is not None and dump_config(load_config(run_dir / "config.toml")) != dump_config(config):
+    if state is not None and load_config(run_dir / "config.toml") != config:
         # A finished run of other settings would pass for this variant's result.
         raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
@@ -121,7 +120,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
            "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
-           "best": state.overall_best}
+           "best": state.overall.score}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out)["mean"]
     return run

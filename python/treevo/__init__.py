@@ -3,7 +3,9 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from ._core import ActionSpace, Tree
+from .evaluation import evaluate
 from .policy import Policy
+from .seeds import held_out as held_out_seeds
 from . import native_envs as _native_envs  # noqa: F401  registers the treevo/ Gymnasium ids
 
 try:
@@ -11,4 +13,4 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0"
 
-__all__ = ["ActionSpace", "Policy", "Tree", "__version__"]
+__all__ = ["ActionSpace", "Policy", "Tree", "__version__", "evaluate", "held_out_seeds"]

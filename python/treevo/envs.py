@@ -1,4 +1,4 @@
-"""Environments by Gymnasium id, episode seeds, fitness shaping, and the episode loop (Algorithm 5)."""
+"""Environments by Gymnasium id, fitness shaping, and the episode loop (Algorithm 5); episode seeds are seeds.py's."""
 
 from __future__ import annotations
 
@@ -12,12 +12,6 @@ import numpy as np
 
 from . import _core
 from .policy import Policy
-
-# Training episodes use seeds below 2**31, held-out evaluation seeds from
-# 2**31 up (the C++ core's, shared with treevo-eval), so an evaluation never
-# replays an episode the run trained on.
-HELD_OUT_SEED_BASE: int = _core.HELD_OUT_SEED_BASE
-TRAIN_SEED_LIMIT = HELD_OUT_SEED_BASE
 
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
@@ -98,22 +92,6 @@ def episode_limit(env: gym.Env, max_steps: int) -> int:
     """`max_steps`, but never beyond the environment's registered time limit."""
     registered = env.spec.max_episode_steps if env.spec is not None else None
     return min(max_steps, registered) if registered else max_steps
-
-
-def training_seeds(stream: list[int], episodes: int) -> list[int]:
-    """`episodes` episode seeds below 2^31 (never held-out) from ``default_rng(stream)``: every
-    training-range draw (generations, confirmations, simplify, distill) goes through here."""
-    return [int(s) for s in np.random.default_rng(stream).integers(0, TRAIN_SEED_LIMIT, size=episodes)]
-
-
-def generation_seeds(run_seed: int, generation: int, episodes: int) -> list[int]:
-    """The episode seeds shared by every individual of one generation."""
-    return training_seeds([run_seed, generation], episodes)
-
-
-def held_out_seeds(seed: int, episodes: int) -> list[int]:
-    """Seeds for evaluation, disjoint from every training seed: the ones treevo-eval plays."""
-    return _core.held_out_seeds(seed, episodes)
 
 
 def _reuses_its_box2d_world(core: gym.Env) -> bool:

@@ -20,12 +20,16 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import hashlib
+import hmac
 import json
 import math
 import os
 import pickle
 import re
+import secrets
 import subprocess
+import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -40,6 +44,7 @@ ACTIVATIONS = "activations.json"
 POLICIES = "policies"
 PLOTS = "plots"
 BEST = "best.json"
+HOLDER = "train.pid"  # the pid of the treevo train that holds the folder, while it runs
 RUN_MARKERS = (CONFIG, METRICS, CHECKPOINT)  # any of these marks a folder as holding a run
 SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG = "score.png", "population_means.png", "tree_size.png", "tree.png"
 PLOT_FILES = (SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG)
@@ -47,21 +52,41 @@ _SIZE_POLICY = re.compile(r"nodes-\d+\.json")
 
 
 def provenance() -> str:
-    """Which treevo made a run: its version and commit (the one its wheel was built from, or,
-    run from a source tree, the checkout's own), when either is known."""
+    """Which treevo made a run: its version, and the commit of the checkout it runs from (a source tree,
+    or a virtual environment inside one, as the README installs it), when there is one."""
     from . import __version__
 
-    package = Path(__file__).resolve().parent
-    built = package / "_build_commit.txt"  # written by the build (bindings/CMakeLists.txt)
-    if built.exists():
-        commit = built.read_text(encoding="utf-8").strip()
-    else:
-        try:
-            commit = subprocess.run(["git", "-C", str(package), "describe", "--always", "--dirty", "--abbrev=12"],
-                                    capture_output=True, text=True, timeout=5, check=True).stdout.strip()
-        except (OSError, subprocess.SubprocessError):  # no git, or not a checkout
-            commit = ""
+    try:
+        commit = subprocess.run(["git", "-C", str(Path(__file__).parent), "describe", "--always", "--dirty"],
+                                capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):  # no git, or not in a checkout
+        commit = ""
     return f"treevo {__version__}" + (f", commit {commit}" if commit else "")
+
+
+_SIGNED = b"treevo checkpoint, HMAC-SHA256 signed\n"
+_SIGNATURE_BYTES = hashlib.sha256().digest_size
+
+
+def _key_file() -> Path:
+    """This user's checkpoint key: $TREEVO_CHECKPOINT_KEY, else ~/.config/treevo/checkpoint.key."""
+    return Path(os.environ.get("TREEVO_CHECKPOINT_KEY") or Path.home() / ".config" / "treevo" / "checkpoint.key")
+
+
+def _signature(payload: bytes) -> bytes:
+    path = _key_file()
+    if not path.exists():  # made once, readable by this user alone; a rival run's key wins the race
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")  # mode 0600
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(secrets.token_bytes(32))
+            os.link(tmp, path)
+        except FileExistsError:
+            pass
+        finally:
+            os.unlink(tmp)
+    return hmac.new(path.read_bytes(), payload, hashlib.sha256).digest()
 
 
 def new_run_dir(root: str | os.PathLike[str], name: str) -> Path:
@@ -106,16 +131,24 @@ class RunDir:
     @contextlib.contextmanager
     def locked(self) -> Iterator[None]:
         """Hold the folder for one run: a second `treevo train` into it, or a `--resume` of a run
-        still going, is refused rather than interleaving two runs' files. The lock (flock on the
-        folder itself) goes with the process, however it ends."""
+        still going, is refused, naming the holder's pid, rather than interleaving two runs' files.
+        The lock (flock on the folder itself) goes with the process, however it ends, so a dead
+        run's never blocks; its pid file only names it."""
         fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY)  # not inherited by workers
+        holder = self.path / HOLDER
         try:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
+                pid = holder.read_text().strip() if holder.exists() else "?"
                 raise ValueError(f"{self.path}: expected a run folder no other process is training in, got one "
-                                 "that another treevo train holds; wait for it to stop, or use another --out") from None
-            yield
+                                 f"that treevo train (pid {pid}) holds; wait for it to stop, or use another --out"
+                                 ) from None
+            atomic_write_text(holder, f"{os.getpid()}\n")
+            try:
+                yield
+            finally:
+                holder.unlink(missing_ok=True)
         finally:
             os.close(fd)
 
@@ -130,7 +163,7 @@ class RunDir:
     def clear(self) -> None:
         """Delete every file a run and `treevo plot` write, and nothing else the folder holds.
         A symlink is removed as a link, never followed out of the folder."""
-        for name in (*RUN_MARKERS, ACTIVATIONS):
+        for name in (*RUN_MARKERS, ACTIVATIONS, HOLDER):
             (self.path / name).unlink(missing_ok=True)
         written = {self.policies: lambda name: name == BEST or _SIZE_POLICY.fullmatch(name),
                    self.plots: lambda name: name in PLOT_FILES}
@@ -160,17 +193,28 @@ class RunDir:
     def save_checkpoint(self, state: Any) -> None:
         if self._metrics is not None:
             os.fsync(self._metrics.fileno())
-        atomic_write_bytes(self.path / CHECKPOINT, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
+        payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+        atomic_write_bytes(self.path / CHECKPOINT, _SIGNED + _signature(payload) + payload)
 
     def load_checkpoint(self) -> Any:
+        """The state a checkpoint holds. Unpickling runs code, so only a checkpoint signed with this
+        user's key (one this user's runs wrote) is unpickled; any other is refused unread."""
         path = self.path / CHECKPOINT
         if not path.exists():
             raise ValueError(f"{self.path}: no {CHECKPOINT} to resume from")
+        data = path.read_bytes()
+        head, payload = data[:len(_SIGNED) + _SIGNATURE_BYTES], data[len(_SIGNED) + _SIGNATURE_BYTES:]
+        unreadable = f"{path}: not a readable checkpoint"
+        if not head.startswith(_SIGNED) or len(head) < len(_SIGNED) + _SIGNATURE_BYTES:
+            raise ValueError(f"{unreadable}; it is truncated or from another treevo version")
+        if not hmac.compare_digest(head[len(_SIGNED):], _signature(payload)):
+            raise ValueError(f"{path}: expected a checkpoint signed with this user's key ({_key_file()}), got one "
+                             "another key signed or that was changed since; reading a checkpoint runs code, so "
+                             "treevo resumes only its own (to resume a run made elsewhere, copy that key here)")
         try:
-            with open(path, "rb") as f:
-                return pickle.load(f)
+            return pickle.loads(payload)
         except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, IndexError, TypeError) as e:
-            raise ValueError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e}); "
+            raise ValueError(f"{unreadable} ({type(e).__name__}: {e}); "
                              "it is truncated or from another treevo version") from None
 
     def write_activations(self, data: Any) -> None:

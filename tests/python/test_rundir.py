@@ -1,9 +1,17 @@
-"""The run folder's layout, defined once in rundir.py: what --overwrite clears, where plots go,
-and the provenance line of config.toml."""
+"""The run folder, defined once in rundir.py: what --overwrite clears, where plots go, the
+provenance line of config.toml, the lock on a folder in use, and signed checkpoints."""
 
+import os
+import pickle
 import re
+import stat
+import subprocess
+import sys
+from pathlib import Path
 
-from treevo import __version__
+import pytest
+
+from treevo import __version__, rundir
 from treevo.cli import main
 from treevo.config import load_config
 from treevo.rundir import PLOT_FILES, RunDir, provenance
@@ -60,7 +68,7 @@ def test_config_toml_names_the_treevo_that_ran_it_and_still_loads(tmp_path):
     assert train(out) == 0
     first = (out / "config.toml").read_text().splitlines()[0]
     assert first == f"# written by {provenance()}"
-    assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit [0-9a-f]+(-dirty)?)?", first)
+    assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit \S+)?", first)
     assert load_config(out / "config.toml").env.id == "CartPole-v1"
 
 
@@ -68,10 +76,29 @@ def test_a_second_train_into_a_folder_in_use_is_refused_and_writes_nothing(tmp_p
     out = tmp_path / "run"
     out.mkdir()
     with RunDir(out).locked():  # as a treevo train in another process holds it
+        assert (out / "train.pid").read_text() == f"{os.getpid()}\n"
         assert train(out) == 2
-        assert list(out.iterdir()) == []
+        assert [p.name for p in out.iterdir()] == ["train.pid"]
+    assert list(out.iterdir()) == []  # the holder's pid goes with it
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and f"{out}: expected a run folder no other process is training in" in err
+    assert f"(pid {os.getpid()})" in err
+
+
+def test_the_lock_of_a_run_killed_outright_never_blocks(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time; from treevo.rundir import RunDir\n"
+                               "with RunDir(sys.argv[1]).locked():\n    print(flush=True); time.sleep(60)", str(out)],
+                              stdout=subprocess.PIPE, text=True)
+    holder.stdout.readline()  # it holds the folder now
+    with pytest.raises(ValueError, match=rf"pid {holder.pid}"):
+        with RunDir(out).locked():
+            pass
+    holder.kill()
+    holder.wait()
+    assert (out / "train.pid").exists()  # left behind by kill -9, and harmless:
+    assert train(out) == 0 and not (out / "train.pid").exists()
 
 
 def test_a_resume_of_a_run_still_going_is_refused(tmp_path, capsys):
@@ -80,7 +107,7 @@ def test_a_resume_of_a_run_still_going_is_refused(tmp_path, capsys):
     rows = (out / "metrics.jsonl").read_text()
     with RunDir(out).locked():
         assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 2
-    assert "another treevo train holds" in capsys.readouterr().err
+    assert f"that treevo train (pid {os.getpid()}) holds" in capsys.readouterr().err
     assert (out / "metrics.jsonl").read_text() == rows
     assert main(["train", "--resume", str(out), "--quiet", "--set", "budget.generations=4"]) == 0  # once it is free
 
@@ -91,3 +118,45 @@ def test_a_failed_run_keeps_the_empty_folder_the_user_made(tmp_path, capsys):
     assert train(out, "--set", f"tree.init={tmp_path / 'missing.json'}") == 2
     assert out.is_dir() and list(out.iterdir()) == []
     assert "missing.json" in capsys.readouterr().err
+
+
+class _Touches:
+    """A pickle that creates a file when it is read: what a crafted checkpoint could do."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        return (Path.touch, (self.path,))
+
+
+def test_a_checkpoint_this_user_did_not_sign_is_refused_unread(tmp_path):
+    run = RunDir(tmp_path)
+    marker = tmp_path / "payload-ran"
+    crafted = pickle.dumps(_Touches(marker))
+    for content in (crafted, rundir._SIGNED + bytes(rundir._SIGNATURE_BYTES) + crafted):
+        (tmp_path / "checkpoint.pkl").write_bytes(content)
+        with pytest.raises(ValueError, match="checkpoint"):
+            run.load_checkpoint()
+        assert not marker.exists()
+
+
+def test_a_checkpoint_signed_with_another_key_names_the_key_it_expected(tmp_path, monkeypatch):
+    run = RunDir(tmp_path)
+    run.save_checkpoint({"generation": 3})
+    assert run.load_checkpoint() == {"generation": 3}
+    other = tmp_path / "other.key"
+    monkeypatch.setenv("TREEVO_CHECKPOINT_KEY", str(other))
+    with pytest.raises(ValueError, match=re.escape(f"signed with this user's key ({other})")):
+        run.load_checkpoint()
+    assert stat.S_IMODE(other.stat().st_mode) == 0o600  # made on first use, for this user alone
+
+
+def test_a_changed_checkpoint_is_refused(tmp_path):
+    run = RunDir(tmp_path)
+    run.save_checkpoint({"generation": 3})
+    data = bytearray((tmp_path / "checkpoint.pkl").read_bytes())
+    data[-2] ^= 1
+    (tmp_path / "checkpoint.pkl").write_bytes(bytes(data))
+    with pytest.raises(ValueError, match="or that was changed since"):
+        run.load_checkpoint()

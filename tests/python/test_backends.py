@@ -11,23 +11,15 @@ import numpy as np
 import pytest
 
 import treevo
-from treevo.envs import (HELD_OUT_SEED_BASE, OBSERVATION_NAMES, TRAIN_SEED_LIMIT, episode_limit, generation_seeds,
-                         held_out_seeds, make_env, replayed_episode, run_episode, shaping_for,
-                         trajectories)
+from treevo import seeds
+from treevo.envs import (OBSERVATION_NAMES, episode_limit, make_env, replayed_episode, run_episode,
+                         shaping_for, trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
 from treevo.held_out import evaluate_policy
 from treevo.runner import EpisodeSettings, EvaluationError, fitness
+from treevo.seeds import generation_seeds
 
 SETTINGS = EpisodeSettings("CartPole-v1", 200)
-
-
-def population(tree, n=5, seed=0):
-    return np.random.default_rng(seed).uniform(-1, 1, (n, tree.num_weights))
-
-
-def test_held_out_seeds_never_meet_training_seeds():
-    train = {s for g in range(200) for s in generation_seeds(0, g, 3)}
-    assert max(train) < TRAIN_SEED_LIMIT <= min(held_out_seeds(0, 100)) == HELD_OUT_SEED_BASE
 
 
 def test_episode_limit_never_exceeds_the_registered_limit():
@@ -135,7 +127,7 @@ def test_bipedal_shaping_removes_only_the_fall_penalty():
         shaping_for("sparse")
 
 
-def test_serial_and_process_backends_agree():
+def test_serial_and_process_backends_agree(population):
     tree = treevo.Tree(4, 2, seed=0)
     pop, seeds = population(tree, 7), generation_seeds(0, 0, 2)
     serial = SerialEvaluator(SETTINGS)
@@ -156,7 +148,7 @@ def test_serial_and_process_backends_agree():
         pool.close()
 
 
-def test_a_dead_worker_is_replaced_and_its_work_redone():
+def test_a_dead_worker_is_replaced_and_its_work_redone(population):
     tree = treevo.Tree(4, 2, seed=0)
     pop, seeds = population(tree, 6), generation_seeds(0, 1, 2)
     pool = ProcessEvaluator(SETTINGS, workers=2)
@@ -173,7 +165,7 @@ def test_a_dead_worker_is_replaced_and_its_work_redone():
         pool.close()
 
 
-def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(monkeypatch):
+def test_workers_are_spawned_ignoring_ctrl_c_and_the_parents_handler_comes_back(monkeypatch, population):
     # A worker still importing when Ctrl-C reaches the process group must not print a
     # traceback: it ignores SIGINT from birth because the parent ignores it while spawning.
     spawn = multiprocessing.get_context("spawn").Process
@@ -205,7 +197,7 @@ def test_unknown_backend_and_env_are_clear_errors():
 
 @pytest.mark.parametrize("env_id,shaping", [("treevo/CartPole-v1", "none"), ("treevo/Pendulum-v1", "none"),
                                             ("treevo/MountainCarContinuous-v0", "none"), ("treevo/Pendulum-v1", "clip")])
-def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping):
+def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping, population):
     settings = EpisodeSettings(env_id, 150, shaping)
     env = make_env(env_id)
     space = env.action_space
@@ -289,8 +281,9 @@ def test_a_worker_that_cannot_build_its_env_reports_why():
 FAILING = EpisodeSettings(failing_env.ENV_ID, 200)
 
 
-def failing_case(tree_seed=0):
-    tree = treevo.Tree(4, 2, seed=tree_seed)
+@pytest.fixture
+def failing_case(population):
+    tree = treevo.Tree(4, 2, seed=0)
     return tree, population(tree, 5), generation_seeds(0, 3, 3)
 
 
@@ -305,8 +298,8 @@ def failing_pool(tree):
         pool.close()
 
 
-def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(monkeypatch, tmp_path):
-    tree, pop, seeds = failing_case()
+def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(monkeypatch, tmp_path, failing_case):
+    tree, pop, seeds = failing_case
     serial = SerialEvaluator(EpisodeSettings("CartPole-v1", 200))  # the same episodes, without the failure
     serial.set_tree(tree)
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
@@ -320,16 +313,16 @@ def test_a_worker_killed_mid_episode_is_replaced_and_the_generation_is_the_same(
         np.testing.assert_array_equal(pool.evaluate(pop, seeds).returns, expected.returns)  # the pool goes on
 
 
-def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch):
-    tree, pop, seeds = failing_case()
+def test_an_episode_that_keeps_killing_workers_is_reported(monkeypatch, failing_case):
+    tree, pop, seeds = failing_case
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(
             EvaluationError, match=rf"individual 0 on seed {seeds[2]} took down 3 workers in a row"):
         pool.evaluate(pop, seeds)
 
 
-def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypatch):
-    tree, pop, seeds = failing_case()
+def test_an_episode_that_raises_is_reported_with_the_workers_traceback(monkeypatch, failing_case):
+    tree, pop, seeds = failing_case
     monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[0]))
     with failing_pool(tree) as pool:
         with pytest.raises(EvaluationError, match=rf"(?s)individual \d on seed {seeds[0]} raised:.*Traceback.*"
@@ -355,16 +348,28 @@ def test_held_out_evaluation_of_a_native_id_equals_the_step_by_step_episodes():
     policy = treevo.Policy(tree, make_env(env_id).action_space, env_id=env_id)
     report = evaluate_policy(policy, episodes=4, seed=2, max_steps=120)
     env = make_env(env_id)
-    played = [run_episode(env, policy, s, 120) for s in held_out_seeds(2, 4)]
+    played = [run_episode(env, policy, s, 120) for s in seeds.held_out(2, 4)]
     np.testing.assert_array_equal(report.returns, [e.raw_return for e in played])
     np.testing.assert_array_equal(report.lengths, [e.steps for e in played])
     assert len(set(report.returns)) == 4
 
 
-def test_held_out_seeds_follow_the_base_and_reject_seeds_past_64_bits():
-    assert held_out_seeds(5, 2) == [2**31 + 5, 2**31 + 6]
-    with pytest.raises(ValueError, match="is too large"):
-        held_out_seeds(2**64 - 2**31, 1)
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
+def test_evaluate_scores_a_policy_as_its_episodes_play_on_every_backend(env_id):
+    tree = treevo.Tree(4, 2, seed=3)
+    tree.add_node(0)
+    env = make_env(env_id)
+    policy, on = treevo.Policy(tree, env.action_space, env_id=env_id), generation_seeds(2, 0, 6)
+    played = [run_episode(env, policy, s, 500) for s in on]
+    assert len({e.steps for e in played}) > 1
+    for workers in (1, 2):  # 1: this process (serial), 2: a pool; natively for treevo/ either way
+        got = treevo.evaluate(policy, on, workers=workers)
+        np.testing.assert_array_equal(got.returns, [e.ret for e in played])
+        np.testing.assert_array_equal(got.lengths, [e.steps for e in played])
+    short = treevo.evaluate(treevo.Policy(tree, env.action_space), on[:2], env_id=env_id, max_steps=7)
+    np.testing.assert_array_equal(short.lengths, [min(7, e.steps) for e in played[:2]])
+    with pytest.raises(ValueError, match="cannot make environment 'Nope-v0'"):
+        treevo.evaluate(policy, on, env_id="Nope-v0", workers=2)
 
 
 @pytest.mark.parametrize("env_id", ["CartPole-v1", "treevo/CartPole-v1"])
@@ -408,8 +413,8 @@ def test_every_backend_replays_the_branches_this_process_replays(env_id):
             evaluator.close()
 
 
-def test_replays_that_raise_or_kill_a_worker_are_reported_or_replayed(monkeypatch, tmp_path):
-    tree, _, seeds = failing_case()
+def test_replays_that_raise_or_kill_a_worker_are_reported_or_replayed(monkeypatch, tmp_path, failing_case):
+    tree, _, seeds = failing_case
     branches = [(0, 0), (0, 1), (1, 0)]
     env, actions = make_env("CartPole-v1"), [1]
     policy = treevo.Policy(tree, env.action_space)
@@ -437,8 +442,8 @@ def test_a_worker_that_cannot_build_its_env_says_why_for_trajectories_too():
         pool.close()
 
 
-def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(monkeypatch, tmp_path):
-    tree, _, seeds = failing_case()
+def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(monkeypatch, tmp_path, failing_case):
+    tree, _, seeds = failing_case
     env = make_env("CartPole-v1")
     expected = trajectories(env, treevo.Policy(tree, env.action_space), seeds, 200)
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[1]))
@@ -449,8 +454,8 @@ def test_a_worker_killed_during_trajectories_is_replaced_and_they_are_the_same(m
     assert [e for _, e in got] == [e for _, e in expected]
 
 
-def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch):
-    tree, _, seeds = failing_case()
+def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatch, failing_case):
+    tree, _, seeds = failing_case
     monkeypatch.setenv(failing_env.RAISE_SEED, str(seeds[1]))
     raised = rf"(?s)^{FAILING.env_id}: the episode on seed {seeds[1]} raised:.*Traceback.*seed {seeds[1]} is cursed"
     with failing_pool(tree) as pool:
@@ -464,3 +469,12 @@ def test_trajectories_that_raise_or_keep_killing_workers_are_reported(monkeypatc
     monkeypatch.setenv(failing_env.KILL_SEED, str(seeds[2]))  # every time: no marker
     with failing_pool(tree) as pool, pytest.raises(EvaluationError, match=r"took down 3 workers in a row"):
         pool.trajectories(tree, seeds)
+
+
+def test_the_readmes_held_out_score_is_treevo_evals():
+    # README.md's Python example: treevo.evaluate on treevo.held_out_seeds scores what `treevo eval` reports.
+    policy = treevo.Policy.load("results/lunar_lander/perceptron_leaf/policy.json")
+    report = evaluate_policy(policy, episodes=4, seed=3)
+    played = treevo.evaluate(policy, treevo.held_out_seeds(3, 4), workers=2)
+    np.testing.assert_array_equal(played.returns, report.returns)
+    np.testing.assert_array_equal(played.lengths, report.lengths)
