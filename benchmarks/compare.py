@@ -49,30 +49,30 @@ QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
 }
 
 
-def spread(values: list[float]) -> str:
+def spread(values: list[float], digits: int = 0) -> str:
     """Median [q1, q3] of `values`."""
     if not values:
         return "-"
     if len(values) == 1:
-        return f"{values[0]:,.0f}"
+        return f"{values[0]:,.{digits}f}"
     q = statistics.quantiles(values, n=4, method="inclusive")
-    return f"{statistics.median(values):,.0f} [{q[0]:,.0f}, {q[2]:,.0f}]"
+    return f"{statistics.median(values):,.{digits}f} [{q[0]:,.{digits}f}, {q[2]:,.{digits}f}]"
 
 
-def cost(run: dict) -> float:
-    """Evaluations to the target; a run that never reached it costs infinitely much."""
-    return run["evaluations"] if run["reached"] else math.inf
+def cost(run: dict, key: str = "evaluations") -> float:
+    """Evaluations (or `key`) to the target; a run that never reached it costs infinitely much."""
+    return run[key] if run["reached"] else math.inf
 
 
-def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000) -> str:
+def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000, key: str = "evaluations") -> str:
     """`variant` against `baseline` seed by seed: the median of the per-seed ratios of `cost`
     with a bootstrap 95 % interval over seeds (both censored, inf/inf, is left out), and the
     ratio of the two medians."""
     by = {(r["seed"], r["variant"]): r for r in runs}
     seeds = sorted({r["seed"] for r in runs})
-    ratios = [cost(by[s, variant]) / cost(by[s, baseline]) for s in seeds
-              if not (math.isinf(cost(by[s, variant])) and math.isinf(cost(by[s, baseline])))]
-    medians = {v: statistics.median(cost(by[s, v]) for s in seeds) for v in (variant, baseline)}
+    ratios = [cost(by[s, variant], key) / cost(by[s, baseline], key) for s in seeds
+              if not (math.isinf(cost(by[s, variant], key)) and math.isinf(cost(by[s, baseline], key)))]
+    medians = {v: statistics.median(cost(by[s, v], key) for s in seeds) for v in (variant, baseline)}
     of_medians = medians[variant] / medians[baseline] if math.isfinite(medians[baseline]) else math.nan
     if not ratios:
         return f"| {variant} / {baseline} | - | - | {of_medians:.2f} |"
