@@ -112,7 +112,9 @@ def test_gif(trained, tmp_path):
     ("args", "message"),
     [
         (["train", "configs/missing.toml"], "missing.toml"),
-        (["train", "configs/cartpole.toml", "--set", "optimizer.popsize=1"], "optimizer.popsize: expected an integer >= 2, got 1"),
+        (["train", "configs/cartpole.toml", "--set", "optimizer.popsize=1"], "optimizer.popsize: expected an integer from 2 to 100000, got 1"),
+        (["train", "configs/cartpole.toml", "--out", "/nonexistent/run", "--set", "optimizer.popsize=1000000000"],
+         "optimizer.popsize: expected an integer from 2 to 100000, got 1000000000"),
         (["train", "configs/cartpole.toml", "--set", "optimizer.speed=3"], "optimizer.speed"),
         (["train", "--resume", "/nonexistent/run"], "not a run folder"),
         (["eval", "/nonexistent/policy.json"], "cannot read the policy file"),

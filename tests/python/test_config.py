@@ -185,17 +185,22 @@ BAD_VALUES = [
     ('[env]\nid = ""', "env.id", "a non-empty string", '""'),
     ("[env]\nid = 1", "env.id", "a non-empty string", "1"),
     ("[env]\nmax_steps = 0", "env.max_steps", "an integer >= 1", "0"),
-    ("[env]\nepisodes = 0", "env.episodes", "an integer >= 1", "0"),
+    ("[env]\nepisodes = 0", "env.episodes", "an integer from 1 to 100000", "0"),
     ('[env]\nshaping = "lunar"', "env.shaping", 'one of "none", "bipedal", "clip"', '"lunar"'),
     ('[tree]\nleaf = "tanh"', "tree.leaf", 'one of "constant", "linear", "perceptron"', '"tanh"'),
     ('[tree]\nsplit = "perceptron"', "tree.split", 'one of "linear"', '"perceptron"'),
     ('[optimizer]\nkind = "adam"', "optimizer.kind", 'one of "cma", "ars", "rwg"', '"adam"'),
-    ("[optimizer]\npopsize = 1", "optimizer.popsize", "an integer >= 2", "1"),
-    ("[optimizer]\npopsize = 15.0", "optimizer.popsize", "an integer >= 2", "15.0"),
-    ("[optimizer]\npopsize = true", "optimizer.popsize", "an integer >= 2", "true"),
-    ('[optimizer]\npopsize = "15"', "optimizer.popsize", "an integer >= 2", '"15"'),
-    ("[optimizer]\npopsize = 9223372036854775808", "optimizer.popsize", "an integer from 2 to 9223372036854775807",
+    ("[optimizer]\npopsize = 1", "optimizer.popsize", "an integer from 2 to 100000", "1"),
+    ("[optimizer]\npopsize = 15.0", "optimizer.popsize", "an integer from 2 to 100000", "15.0"),
+    ("[optimizer]\npopsize = true", "optimizer.popsize", "an integer from 2 to 100000", "true"),
+    ('[optimizer]\npopsize = "15"', "optimizer.popsize", "an integer from 2 to 100000", '"15"'),
+    ("[optimizer]\npopsize = 9223372036854775808", "optimizer.popsize", "an integer from 2 to 100000",
      "9223372036854775808"),
+    ("[optimizer]\npopsize = 10000000", "optimizer.popsize", "an integer from 2 to 100000", "10000000"),
+    ("[env]\nepisodes = 1000000000", "env.episodes", "an integer from 1 to 100000", "1000000000"),
+    ("[budget]\nconfirm_episodes = 1000000000", "budget.confirm_episodes", "an integer from 0 to 100000",
+     "1000000000"),
+    ("[growth]\nmax_nodes = 1000001", "growth.max_nodes", "an odd integer from 1 to 1023", "1000001"),
     ("[optimizer]\nsigma0 = 0", "optimizer.sigma0", "a finite number > 0", "0"),
     ("[optimizer]\nsigma0 = -0.1", "optimizer.sigma0", "a finite number > 0", "-0.1"),
     ("[optimizer]\nsigma0 = true", "optimizer.sigma0", "a finite number > 0", "true"),
@@ -213,8 +218,8 @@ BAD_VALUES = [
     ('[growth]\nstrategy = "biggest"', "growth.strategy", 'one of "random", "most-activated", "none"', '"biggest"'),
     ('[growth]\ncma = "cold"', "growth.cma", 'one of "warm", "reset"', '"cold"'),
     ("[growth]\nstagnation_factor = 0.0", "growth.stagnation_factor", "a finite number > 0", "0.0"),
-    ("[growth]\nmax_nodes = 4", "growth.max_nodes", "an odd integer >= 1", "4"),
-    ("[growth]\nmax_nodes = -1", "growth.max_nodes", "an odd integer >= 1", "-1"),
+    ("[growth]\nmax_nodes = 4", "growth.max_nodes", "an odd integer from 1 to 1023", "4"),
+    ("[growth]\nmax_nodes = -1", "growth.max_nodes", "an odd integer from 1 to 1023", "-1"),
     ('[budget]\ntarget = "high"', "budget.target", 'a finite number, or "none" for no target', '"high"'),
     ("[budget]\ntarget = true", "budget.target", 'a finite number, or "none" for no target', "true"),
     ("[budget]\ntarget = inf", "budget.target", 'a finite number, or "none" for no target', "inf"),
@@ -245,7 +250,7 @@ def test_a_bad_value_names_file_key_expected_and_found(tmp_path, text, key, expe
 
 def test_messages_read_exactly_as_documented(tmp_path):
     path, message = error_for(tmp_path, "[optimizer]\npopsize = 1\n")
-    assert message == f"{path}: optimizer.popsize: expected an integer >= 2, got 1"
+    assert message == f"{path}: optimizer.popsize: expected an integer from 2 to 100000, got 1"
     path, message = error_for(tmp_path, '[optimizer]\nkind = "adam"\n')
     assert message == f'{path}: optimizer.kind: expected one of "cma", "ars", "rwg", got "adam"'
 
@@ -369,9 +374,9 @@ def test_an_override_value_cannot_smuggle_in_another_key():
 @pytest.mark.parametrize(
     ("override", "expected"),
     [
-        ("optimizer.popsize=1", "optimizer.popsize: expected an integer >= 2, got 1"),
-        ("optimizer.popsize=true", "optimizer.popsize: expected an integer >= 2, got true"),
-        ("optimizer.popsize=big", 'optimizer.popsize: expected an integer >= 2, got "big"'),
+        ("optimizer.popsize=1", "optimizer.popsize: expected an integer from 2 to 100000, got 1"),
+        ("optimizer.popsize=true", "optimizer.popsize: expected an integer from 2 to 100000, got true"),
+        ("optimizer.popsize=big", 'optimizer.popsize: expected an integer from 2 to 100000, got "big"'),
         ("seed=-3", "seed: expected an integer from 0 to 4294967295, got -3"),
         ("optimizer.x0_range=[2.0, -2.0]",
          "optimizer.x0_range: expected two finite numbers [low, high] with low < high, got [2.0, -2.0]"),
@@ -405,9 +410,9 @@ def test_apply_overrides_to_a_config():
 
 
 def test_building_or_replacing_checks_values_too():
-    with pytest.raises(ConfigError, match=r"^optimizer\.popsize: expected an integer >= 2, got 1$"):
+    with pytest.raises(ConfigError, match=r"^optimizer\.popsize: expected an integer from 2 to 100000, got 1$"):
         OptimizerConfig(popsize=1)
-    with pytest.raises(ConfigError, match=r"^growth\.max_nodes: expected an odd integer >= 1, got 8$"):
+    with pytest.raises(ConfigError, match=r"^growth\.max_nodes: expected an odd integer from 1 to 1023, got 8$"):
         GrowthConfig().replace(max_nodes=8)
     with pytest.raises(ConfigError, match=r"^seed: "):
         Config().replace(seed=-1)
@@ -482,9 +487,19 @@ def test_extreme_numbers_round_trip():
         seed=2**32 - 1,
         optimizer=OptimizerConfig(sigma0=5e-324, x0_range=(-1e308, 1.7976931348623157e308)),
         budget=BudgetConfig(target=-0.1, generations=2**63 - 1, seconds=1e-300),
-        growth=GrowthConfig(max_nodes=2**63 - 1),
+        growth=GrowthConfig(max_nodes=1023),
     )
     assert round_trip(config) == config
+
+
+def test_restarts_that_grow_the_population_past_the_bound_are_refused_before_training(tmp_path):
+    # IPOP doubles popsize per restart: 15 * 2**13 = 122,880 is past the bound, 15 * 2**12 is not
+    assert Config(optimizer=OptimizerConfig(restarts=12)).optimizer.restarts == 12
+    path, message = error_for(tmp_path, "[optimizer]\nrestarts = 13\n")
+    assert message == (f"{path}: optimizer.restarts: the last restart's population, popsize × restart_popsize ^ "
+                       "restarts, expected at most 100000, got 15 × 2 ^ 13")
+    error_for(tmp_path, "[optimizer]\nrestarts = 9223372036854775807\n")  # no OverflowError
+    assert Config(optimizer=OptimizerConfig(restarts=2**63 - 1, restart_popsize=1.0))  # a constant population
 
 
 def test_dict_round_trip_is_json_ready():
@@ -513,7 +528,7 @@ configs = st.builds(
         EnvConfig,
         id=text,
         max_steps=ints(1),
-        episodes=ints(1),
+        episodes=ints(1, 100_000),
         shaping=st.sampled_from(["none", "bipedal", "clip"]),
     ),
     tree=st.builds(TreeConfig, leaf=st.sampled_from(["constant", "linear", "perceptron"]),
@@ -522,7 +537,7 @@ configs = st.builds(
     optimizer=st.builds(
         OptimizerConfig,
         kind=st.sampled_from(["cma", "ars", "rwg"]),
-        popsize=ints(2),
+        popsize=ints(2, 100_000),
         sigma0=positive,
         step_size=positive,
         top_directions=ints(0),
@@ -535,7 +550,7 @@ configs = st.builds(
         cma=st.sampled_from(["warm", "reset"]),
         sigma_floor=positive | st.just(0.0),
         stagnation_factor=positive | st.integers(1, 10),  # ints are converted to floats
-        max_nodes=ints(0, 2**62 - 1).map(lambda k: 2 * k + 1),
+        max_nodes=ints(0, 511).map(lambda k: 2 * k + 1),
     ),
     budget=st.builds(
         BudgetConfig,
@@ -603,7 +618,7 @@ def test_the_reference_lists_every_key_with_what_it_takes_and_its_default():
     text = reference_markdown()
     for section, keys in SECTIONS.items():
         assert f"## [{section}]" in text and all(f"| `{k}` | " in text for k in keys)
-    assert "| `popsize` | an integer >= 2 | `15` | individuals evaluated per generation" in text
+    assert "| `popsize` | an integer from 2 to 100000 | `15` | individuals evaluated per generation" in text
     assert '| `target` | a finite number, or "none" for no target | `200.0` |' in text
     assert '| `strategy` | one of "random", "most-activated", "none" | `"random"` |' in text
     assert "| `x0_range` | two finite numbers [low, high] with low < high | `[-1.0, 1.0]` |" in text
