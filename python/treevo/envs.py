@@ -71,7 +71,7 @@ def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
     """The environment for an id, with a clear error for an unknown id."""
     try:
         return gym.make(env_id, render_mode=render_mode)
-    except gym.error.Error as e:
+    except (gym.error.Error, ImportError) as e:  # ImportError: a namespace whose package is missing (phys2d: jax)
         raise ValueError(f"cannot make environment {env_id!r}: {e}") from None
 
 

@@ -127,10 +127,13 @@ def test_errors_exit_non_zero_and_name_the_problem(args, message, capsys):
     assert message in err and err.startswith(f"treevo {args[0]}: error: ")
 
 
-def test_unknown_env_is_a_clear_error(tmp_path, capsys):
-    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--set", "env.id=NoSuchEnv-v0",
+@pytest.mark.parametrize("env_id", ["NoSuchEnv-v0", "phys2d/CartPole-v1", "no_such_module:Env-v0"])
+def test_unknown_env_is_a_clear_error(tmp_path, capsys, env_id):
+    # phys2d is registered but needs jax, not installed: an ImportError, once a traceback
+    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--quiet", "--set", f"env.id={env_id}",
                  "--set", "evaluation.backend=serial"]) == 2
-    assert "cannot make environment 'NoSuchEnv-v0'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith(f"treevo train: error: cannot make environment '{env_id}': ") and err.count("\n") == 1
 
 
 def test_an_episode_that_raises_stops_training_with_its_traceback(tmp_path, monkeypatch, capsys):
