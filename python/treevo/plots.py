@@ -16,12 +16,20 @@ from .atomic import atomic_write_bytes
 from .rundir import MEANS_PNG, METRICS, SCORE_PNG, SIZE_PNG, RunDir, read_metrics
 
 
+_KEYS = ("generation", "generation_best", "best", "mean", "nodes", "env_steps")  # the keys every row is plotted by
+
+
 def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> list[Path]:
     """Write score.png, population_means.png and tree_size.png (into RUN/plots by default); returns their paths."""
     run = Path(run)
     rows = read_metrics(run)
     if not rows:
         raise ValueError(f"{run}: no {METRICS} rows to plot (is this a run folder?)")
+    for line, row in enumerate(rows, 1):  # one line naming the row, not a KeyError from deep in the plotting
+        missing = [k for k in _KEYS if k not in row] if isinstance(row, dict) else ["a JSON object"]
+        if missing:
+            raise ValueError(f"{run / METRICS}: line {line}: expected a row with {', '.join(_KEYS)}, "
+                             f"got no {missing[0]}")
     out_dir = Path(out) if out else RunDir(run).plots
     out_dir.mkdir(parents=True, exist_ok=True)
     gen = np.array([r["generation"] for r in rows])

@@ -44,6 +44,16 @@ def test_plot_writes_the_figures(trained):
         assert path.stat().st_size > 5000 and path.read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.parametrize(("row", "missing"), [('{"generation": 0}', "generation_best"), ("[1]", "a JSON object")])
+def test_plot_of_a_row_missing_a_key_names_the_file_line_and_key(trained, tmp_path, capsys, row, missing):
+    lines = (trained / "metrics.jsonl").read_text().splitlines()
+    (tmp_path / "metrics.jsonl").write_text("\n".join([lines[0], row, *lines[2:]]) + "\n")
+    assert main(["plot", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"treevo plot: error: {tmp_path / 'metrics.jsonl'}: line 2: expected a row with generation, ")
+    assert err.endswith(f", got no {missing}\n") and err.count("\n") == 1
+
+
 def test_show_prints_rules_and_dot(trained):
     rules = run("show", str(trained / "policies/best.json"))
     assert rules.returncode == 0 and "CartPole-v1" in rules.stdout
