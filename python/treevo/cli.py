@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 from collections.abc import Callable
@@ -380,6 +381,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except BrokenPipeError:  # `treevo show ... | head -1`: the reader has all it wants; quiet, as Unix tools are
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error flushing stdout at exit
+        return 128 + signal.SIGPIPE
     except (ConfigError, ValueError, OSError) as e:
         print(f"treevo {args.command}: error: {_as_flags(e, getattr(args, 'parser', None))}", file=sys.stderr)
         return EXIT_USAGE

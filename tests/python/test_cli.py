@@ -63,6 +63,14 @@ def test_show_prints_rules_and_dot(trained):
     assert "% of steps" in dot.stdout  # the saved best carries its activation profile
 
 
+def test_show_into_a_closed_pipe_exits_quietly(trained):
+    # `treevo show ... | head -1`: the reader is gone (closed here before the command starts to print)
+    show = subprocess.Popen([sys.executable, "-m", "treevo", "show", str(trained / "policies/best.json")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    show.stdout.close()
+    assert show.wait(timeout=60) == 141 and show.stderr.read() == ""  # 128 + SIGPIPE, as a Unix tool's
+
+
 def test_show_counts_the_nonzero_weights_and_input_terms(trained):
     import numpy as np
 
