@@ -74,7 +74,6 @@ def _train(args: argparse.Namespace) -> int:
 def _eval(args: argparse.Namespace) -> int:
     from . import _core
     from .held_out import evaluate_policy
-    from .policy import Policy
 
     # Checked here, as one line, rather than deep in the evaluation.
     if not 1 <= args.episodes <= 2**31 - 1:
@@ -83,7 +82,7 @@ def _eval(args: argparse.Namespace) -> int:
     if not 0 <= args.seed <= max_seed:
         raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
                          f"got {args.seed}")
-    policy = Policy.load(args.policy)
+    policy = _fitting(args.policy, args.env)
     try:
         report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
     except (ValueError, EvaluationError) as e:  # the policy does not fit the env, say: name its file
@@ -155,6 +154,18 @@ def _show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fitting(path: str | Path, env_id: str | None, role: str = "policy"):
+    """The policy file at `path`, checked against the env it is to play; a misfit is an error naming the file."""
+    from .policy import Policy, env_id_for
+
+    policy = Policy.load(path)
+    try:
+        env_id_for(policy, env_id, role)
+    except ValueError as e:
+        raise ValueError(f"{path}: {e}") from None
+    return policy
+
+
 def _free_out(args: argparse.Namespace, default: Path) -> Path:
     """Where a command that writes one policy writes it: --out, else `default`; refused if it exists."""
     out = Path(args.out) if args.out else default
@@ -175,13 +186,11 @@ def _written(result, out: Path) -> int:
 
 
 def _simplify(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .simplify import simplify
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
-    policy = Policy.load(source)
-    result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
+    result = simplify(_fitting(source, args.env), args.env, args.episodes, args.tolerance, seed=args.seed,
                       refit_generations=args.refit_generations, keep_biases=args.keep_biases,
                       substitute=args.substitute, order=args.order, workers=args.workers, note=_progress(args))
     return _written(result, out)
@@ -189,23 +198,21 @@ def _simplify(args: argparse.Namespace) -> int:
 
 def _distill(args: argparse.Namespace) -> int:
     from .distill import distill
-    from .policy import Policy
 
     source = Path(args.teacher)
     out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
-    result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
+    result = distill(_fitting(source, args.env, "teacher"), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
                      seed=args.seed, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
 
 def _refine(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .refine import refine
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-refined.json"))
-    teacher = None if args.teacher is None else Policy.load(args.teacher)
-    result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
+    teacher = None if args.teacher is None else _fitting(args.teacher, args.env, "teacher")
+    result = refine(_fitting(source, args.env), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
                     candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
                     split_features=args.split_features, split_window=args.split_window, rollout=args.rollout,
@@ -216,12 +223,11 @@ def _refine(args: argparse.Namespace) -> int:
 
 
 def _prune(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .prune import prune
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
-    return _written(prune(Policy.load(source), args.env, args.episodes, seed=args.seed, tolerance=args.tolerance,
+    return _written(prune(_fitting(source, args.env), args.env, args.episodes, seed=args.seed, tolerance=args.tolerance,
                           workers=args.workers, note=_progress(args)), out)
 
 

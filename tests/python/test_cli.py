@@ -261,11 +261,16 @@ def test_a_damaged_checkpoint_is_a_one_line_error(tmp_path, capsys, content):
     assert "checkpoint.pkl: not a readable checkpoint" in err and len(err.strip().splitlines()) == 1
 
 
-def test_eval_of_a_policy_on_an_env_it_does_not_fit_names_the_file(trained, capsys):
+@pytest.mark.parametrize("command", ["eval", "simplify", "prune", "refine", "distill"])
+@pytest.mark.parametrize("env_id", ["treevo/Acrobot-v1", "Acrobot-v1"])
+def test_a_policy_on_an_env_it_does_not_fit_names_the_file_and_exits_2(trained, tmp_path, capsys, command, env_id):
     policy = str(trained / "policies" / "best.json")
-    assert main(["eval", policy, "--env", "treevo/Acrobot-v1", "--episodes", "2"]) in (1, 2)
-    err = capsys.readouterr().err.strip()
-    assert err.startswith(f"treevo eval: error: {policy}: ") and len(err.splitlines()) == 1
+    extra = ["--leaves", "2"] if command == "distill" else [] if command == "eval" else ["--out", str(tmp_path / "o")]
+    assert main([command, policy, "--env", env_id, *extra]) == 2  # native ids once exited 1
+    err = capsys.readouterr().err
+    assert err == (f"treevo {command}: error: {policy}: the {'teacher' if command == 'distill' else 'policy'}'s "
+                   f"tree takes 4 inputs and gives 2 outputs, {env_id} needs 6 and 3\n")
+    assert not (tmp_path / "o").exists()
 
 
 def test_a_write_that_fails_names_the_file(tmp_path, monkeypatch):
