@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import tempfile
 from pathlib import Path
@@ -26,6 +27,18 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def check_writable(path: str | os.PathLike[str]) -> None:
+    """The OSError naming ``path`` that atomic_write_bytes would raise, now, before the work that makes the data."""
+    target = Path(path)
+    try:
+        if target.is_dir():
+            raise IsADirectoryError(errno.EISDIR, "is a folder")
+        with tempfile.TemporaryFile(dir=next(p for p in target.absolute().parents if p.is_dir())):
+            pass  # a file can be made where the missing folders would be made
+    except OSError as e:
+        raise OSError(e.errno, f"{target}: cannot write: {e.strerror or e}") from None
 
 
 def _umask() -> int:

@@ -73,7 +73,8 @@ def _train(args: argparse.Namespace) -> int:
 
 def _eval(args: argparse.Namespace) -> int:
     from . import _core
-    from .held_out import evaluate_policy
+    from .atomic import check_writable
+    from .held_out import evaluate_policy, record_gif
 
     # Checked here, as one line, rather than deep in the evaluation.
     if not 1 <= args.episodes <= 2**31 - 1:
@@ -83,11 +84,15 @@ def _eval(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
                          f"got {args.seed}")
     policy = _fitting(args.policy, args.env)
+    if args.gif:
+        check_writable(args.gif)  # now, not after all the episodes
     try:
-        report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
-    except (ValueError, EvaluationError) as e:  # the policy does not fit the env, say: name its file
+        report = evaluate_policy(policy, args.env, args.episodes, args.seed, workers=args.workers)
+    except (ValueError, EvaluationError) as e:  # an episode that fails, say: name the policy's file
         raise type(e)(f"{args.policy}: {e}") from None
-    print(json.dumps(report.as_dict()) if args.json else report.text())
+    print(json.dumps(report.as_dict()) if args.json else report.text(), flush=True)  # the score, whatever the GIF
+    if args.gif:
+        record_gif(policy, report.env_id, args.seed, args.gif)
     return 0
 
 

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import os
+import io
 from dataclasses import dataclass
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 from . import seeds
+from .atomic import atomic_write_bytes
 from .envs import episode_limit, make_env, run_episode
 from .evaluation import evaluate
 from .policy import Policy, env_id_for
@@ -39,13 +39,11 @@ class EvalReport:
 
 
 def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 100, seed: int = 0,
-                    max_steps: int | None = None, gif: str | None = None, workers: int = 1) -> EvalReport:
+                    max_steps: int | None = None, workers: int = 1) -> EvalReport:
     """Raw (unshaped) returns under the env's registered time limit, on `workers`
     processes (1: this one; 0: one per core), as training plays its episodes."""
     env_id, held_out = env_id_for(policy, env_id), seeds.held_out(seed, episodes)
     played = evaluate(policy, held_out, env_id=env_id, workers=workers, max_steps=max_steps)
-    if gif:  # the first held-out episode, replayed on a rendering env
-        _record_gif(policy, env_id, held_out[0], max_steps, gif)
     threshold = gym.spec(env_id).reward_threshold
     return EvalReport(env_id, episodes, played.returns, played.lengths, threshold)
 
@@ -53,7 +51,8 @@ def evaluate_policy(policy: Policy, env_id: str | None = None, episodes: int = 1
 GIF_FRAME_EVERY = 2  # steps per frame: keeps rendering time and file size down
 
 
-def _record_gif(policy: Policy, env_id: str, seed: int, limit: int | None, path: str) -> None:
+def record_gif(policy: Policy, env_id: str, seed: int, path: str, limit: int | None = None) -> None:
+    """The first held-out episode of `evaluate_policy(..., seed)`, replayed on a rendering env, as a GIF."""
     from PIL import Image
 
     env = make_env(env_id, render_mode="rgb_array")
@@ -69,9 +68,8 @@ def _record_gif(policy: Policy, env_id: str, seed: int, limit: int | None, path:
             frames.append(frame.quantize(64) if not frames else frame.quantize(palette=frames[0]))
         step += 1
 
-    run_episode(env, policy, seed, limit, on_step=capture)
+    run_episode(env, policy, seeds.held_out(seed, 1)[0], limit, on_step=capture)
     env.close()
-    target = Path(path)
-    tmp = target.with_name(f".{target.name}.tmp.gif")
-    frames[0].save(tmp, save_all=True, append_images=frames[1:], duration=40 * GIF_FRAME_EVERY, loop=0)
-    os.replace(tmp, target)  # atomic, like every file treevo writes
+    gif = io.BytesIO()
+    frames[0].save(gif, format="GIF", save_all=True, append_images=frames[1:], duration=40 * GIF_FRAME_EVERY, loop=0)
+    atomic_write_bytes(path, gif.getvalue())

@@ -126,6 +126,31 @@ def test_gif(trained, tmp_path):
     assert gif.read_bytes()[:3] == b"GIF"
 
 
+@pytest.mark.parametrize("where", ["folder", "a/folder", "/proc/no/such.gif"])
+def test_gif_to_an_unwritable_path_is_refused_before_the_episodes(trained, tmp_path, monkeypatch, capsys, where):
+    from treevo import held_out
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a").mkdir()
+    (tmp_path / where).mkdir(exist_ok=True) if where != "/proc/no/such.gif" else None  # an existing folder
+    monkeypatch.setattr(held_out, "evaluate", lambda *a, **k: pytest.fail("episodes played first"))
+    assert main(["eval", str(trained / "policies/best.json"), "--episodes", "1", "--gif", where]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("treevo eval: error: [Errno ") and f"] {where}: cannot write: " in err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == sorted({"a", where.split("/")[-1]} - {"such.gif"})
+
+
+def test_gif_that_fails_after_the_episodes_still_prints_the_score(trained, tmp_path, monkeypatch, capsys):
+    from treevo import atomic
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(atomic.os, "fsync", lambda fd: (_ for _ in ()).throw(OSError(28, "No space left on device")))
+    assert main(["eval", str(trained / "policies/best.json"), "--episodes", "1", "--gif", "x.gif"]) == 2
+    out, err = capsys.readouterr()
+    assert "CartPole-v1: 1 episodes, return" in out and "] x.gif: cannot write: No space left on device" in err
+    assert list(tmp_path.iterdir()) == []  # no temporary GIF left
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
