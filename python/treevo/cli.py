@@ -20,14 +20,15 @@ EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that rai
 def _prepare_out(run_dir: Path, overwrite: bool) -> None:
     """Refuse a folder that holds a run (training into it would append to its
     metrics and replace its policies), unless asked to clear it first."""
-    from .rundir import RunDir
+    from .rundir import CHECKPOINT, RunDir
 
     run = RunDir(run_dir)
     found = run.holds_run()
     if found and not overwrite:
+        resume = (f"continue it with --resume {run_dir}, or" if CHECKPOINT in found
+                  else "it stopped before its first checkpoint, so there is nothing to resume;")  # --resume would fail
         raise ValueError(f"{run_dir}: --out expected a new or empty run folder, got one that holds a run "
-                         f"({', '.join(found)}); continue it with --resume {run_dir}, or pass --overwrite to "
-                         f"replace it")
+                         f"({', '.join(found)}); {resume} pass --overwrite to replace it")
     if found:
         run.clear()
 
@@ -206,8 +207,8 @@ def _distill(args: argparse.Namespace) -> int:
 
     source = Path(args.teacher)
     out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
-    result = distill(_fitting(source, args.env, "teacher"), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
-                     seed=args.seed, workers=args.workers, note=_progress(args))
+    result = distill(_fitting(source, args.env, "teacher"), args.env, args.leaves, rounds=args.rounds,
+                     episodes=args.episodes, seed=args.seed, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
 

@@ -204,7 +204,10 @@ def test_out_at_a_folder_holding_a_run_is_refused_and_left_alone(tmp_path, capsy
     assert main(train_args(out)) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith(f"treevo train: error: {out}: --out expected a new or empty ")
-    assert f"({run_file})" in err and "--overwrite" in err and f"--resume {out}" in err
+    assert f"({run_file})" in err and "--overwrite" in err
+    # only a checkpoint can be resumed: a run killed before its first one is not told to --resume
+    assert (f"--resume {out}" in err) == (run_file == "checkpoint.pkl")
+    assert ("stopped before its first checkpoint, so there is nothing to resume" in err) == (run_file != "checkpoint.pkl")
     assert sorted(p.name for p in out.iterdir()) == [run_file]  # nothing written, nothing removed
     assert (out / run_file).read_text() == "earlier run\n"
 
