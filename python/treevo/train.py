@@ -216,6 +216,7 @@ class Trainer:
         with (closing(self.progress), closing(self.run), closing(self.evaluator),
               threadpool_limits(limits=1, user_api="blas"), _HeldInterrupt() as interrupt):
             s.stop_reason = budget_spent(s, config)  # a finished run resumed as it was runs nothing
+            profiled = 0  # steps of the stop's profile: reported, but not the state's, so a resume continues exactly
             while s.stop_reason is None:
                 row = self._generation(started)  # ask, evaluate, tell, keep the best
                 # Growth before the stop check: a run resumed with a larger budget continues exactly.
@@ -239,15 +240,15 @@ class Trainer:
                     s.stop_reason = "target" if score >= target else None
                 s.stop_reason = s.stop_reason or spent or budget_spent(s, config)  # a confirmation's steps count
                 if s.stop_reason is not None:
-                    s.env_steps += _profile(self.evaluator, self.run, s.overall)
-                row.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps)
+                    profiled = _profile(self.evaluator, self.run, s.overall)
+                row.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps + profiled)
                 self.run.append_metrics(row)
                 self.progress.update(row)
                 if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0 or interrupt.requested:
                     self._checkpoint(started)
                 if interrupt.requested and s.stop_reason is None:
                     raise Stopped(interrupt.signum)
-        return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps, s.elapsed_s,
+        return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps + profiled, s.elapsed_s,
                        s.overall.score, self.tree.num_nodes)
 
     def _generation(self, started: float) -> dict[str, Any]:

@@ -223,10 +223,11 @@ def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     resumed = load_config(part / "config.toml", ["budget.generations=16"])
     train(resumed, part, resume=True)
     part_rows, whole_rows = read_metrics(part), read_metrics(whole)
-    # The same run, but for the episodes the stopped run played to profile its best (in its last row on).
+    # The same run and the same steps, but for the episodes the stopped run played to profile its best: counted
+    # in its own last row, not in what the resumed run counts on from (which once ran 1,000 steps ahead).
     profiled = stopped_at - whole_rows[6]["env_steps"]
     assert profiled > 0
-    assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (profiled if r["generation"] >= 6 else 0)
+    assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (profiled if r["generation"] == 6 else 0)
                                                    for r in whole_rows]
     steps = {"elapsed_s", "env_steps"}
     assert [{k: v for k, v in r.items() if k not in steps} for r in part_rows] == [
