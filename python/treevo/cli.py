@@ -218,8 +218,8 @@ def _refine(args: argparse.Namespace) -> int:
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-refined.json"))
     teacher = None if args.teacher is None else _fitting(args.teacher, args.env, "teacher")
-    result = refine(_fitting(source, args.env), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
-                    candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
+    result = refine(_fitting(source, args.env), args.env, rounds=args.rounds, screen=args.screen,
+                    verify=args.verify, candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
                     split_features=args.split_features, split_window=args.split_window, rollout=args.rollout,
                     feature_moves=args.feature_moves,
@@ -233,8 +233,8 @@ def _prune(args: argparse.Namespace) -> int:
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
-    return _written(prune(_fitting(source, args.env), args.env, args.episodes, seed=args.seed, tolerance=args.tolerance,
-                          workers=args.workers, note=_progress(args)), out)
+    return _written(prune(_fitting(source, args.env), args.env, args.episodes, seed=args.seed,
+                          tolerance=args.tolerance, workers=args.workers, note=_progress(args)), out)
 
 
 def _config(args: argparse.Namespace) -> int:

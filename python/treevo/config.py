@@ -113,8 +113,8 @@ class EnvConfig(_Model):
     id: Name = Field("LunarLander-v3", description="Gymnasium environment id, or a native C++ env `treevo/...` "
         "(e.g. `treevo/CartPole-v1`), whose episodes run in C++ on every backend")
     max_steps: Int = Field(1000, ge=1, description="step limit per episode (or the env's own limit, if lower)")
-    episodes: Int = Field(3, ge=1, le=_SIZE_MAX, description="episodes per fitness evaluation, whose mean return is the fitness; "
-        "all individuals of a generation play the same episode seeds, new each generation")
+    episodes: Int = Field(3, ge=1, le=_SIZE_MAX, description="episodes per fitness evaluation, whose mean return is "
+        "the fitness; all individuals of a generation play the same episode seeds, new each generation")
     shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only (never "
         'in `treevo eval`): "none" (the plain episode return), "bipedal" (no -100 for a fall), "clip" (each reward '
         "clipped to [-1, 1], in native episodes too)")
@@ -146,7 +146,8 @@ class OptimizerConfig(_Model):
 
     kind: Literal["cma", "ars", "rwg"] = Field("cma", description='"cma" (CMA-ES, the cma package), "ars" (augmented '
         'random search, antithetic pairs) or "rwg" (random weight guessing, the thesis\' Algorithm 1)')
-    popsize: Int = Field(15, ge=2, le=_SIZE_MAX, description="individuals evaluated per generation (ARS: even, two per direction)")
+    popsize: Int = Field(15, ge=2, le=_SIZE_MAX, description="individuals evaluated per generation (ARS: even, two "
+        "per direction)")
     sigma0: float = Field(0.3, gt=0, description="CMA-ES's initial step size in weight units (the thesis: 0.3); "
         "ARS: the noise of its directions")
     step_size: float = Field(0.02, gt=0, description="ARS only: the learning rate of its update")
@@ -182,7 +183,8 @@ class GrowthConfig(_Model):
         'far (the thesis; a noisy maximum that luck keeps raising), or "median", the population\'s median fitness '
         "averaged over stagnation_window generations, which luck hardly moves")
     stagnation_window: Int = Field(10, ge=1, description='with stagnation = "median": generations it is averaged over')
-    max_nodes: Odd = Field(15, ge=1, le=_NODES_MAX, description="no growth beyond this many nodes (a full binary tree has 2k + 1)")
+    max_nodes: Odd = Field(15, ge=1, le=_NODES_MAX, description="no growth beyond this many nodes (a full binary "
+        "tree has 2k + 1)")
 
 
 class BudgetConfig(_Model):
@@ -194,8 +196,8 @@ class BudgetConfig(_Model):
     evaluations: Int = Field(0, ge=0, description="fitness evaluations in total; 0 = unlimited")
     env_steps: Int = Field(20_000_000, ge=0, description="environment steps in total; 0 = unlimited")
     seconds: float = Field(3600.0, ge=0, description="wall-clock seconds; 0 = unlimited")
-    confirm_episodes: Int = Field(10, ge=0, le=_SIZE_MAX, description="fresh episodes a best that reached the target must reach it "
-        "on too, else that score becomes its fitness (a few lucky episodes are no solution); 0 = no confirmation")
+    confirm_episodes: Int = Field(10, ge=0, le=_SIZE_MAX, description="fresh episodes a best that reached the "
+        "target must reach it on too, else that score becomes its fitness (a few lucky episodes are no solution); 0 = no confirmation")
     confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: a candidate whose mean so "
         "far is below the target drops out after each stage, so a pass needs the target at every stage; 0 = one stage")
     confirm_mean: bool = Field(True, description="the optimiser's mean (CMA-ES's mean, ARS's theta: its estimate of "
@@ -237,7 +239,7 @@ class Config(_Model):
     def _consistent(self) -> Self:
         tree, growth, budget, opt = self.tree, self.growth, self.budget, self.optimizer
         # log form: restart_popsize ** restarts overflows a float long before it is compared
-        if opt.restarts and math.log(opt.popsize) + opt.restarts * math.log(opt.restart_popsize) > math.log(_SIZE_MAX):
+        if opt.restarts * math.log(opt.restart_popsize) > math.log(_SIZE_MAX / opt.popsize):
             raise ConfigError(f"optimizer.restarts: the last restart's population, popsize × restart_popsize ^ "
                               f"restarts, expected at most {_SIZE_MAX}, got {opt.popsize} × {opt.restart_popsize:g} ^ "
                               f"{opt.restarts}", key="optimizer.restarts")
