@@ -303,9 +303,9 @@ def test_a_teacher_splits_a_leaf_where_it_acts_otherwise_and_the_gain_replays():
 
 
 def _box_policy_without_constant_leaves() -> Policy:
-    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 4, "outputs": 1, "feature": 2, "weights": [0.0],
-                                  "left": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5},
-                                  "right": {"function": "linear", "inputs": 4, "outputs": 1, "weights": [0.0] * 5}})
+    tree = treevo.Tree.from_dict({"function": "axis", "inputs": 3, "outputs": 1, "feature": 2, "weights": [0.0],
+                                  "left": {"function": "linear", "inputs": 3, "outputs": 1, "weights": [0.0] * 4},
+                                  "right": {"function": "linear", "inputs": 3, "outputs": 1, "weights": [0.0] * 4}})
     return Policy(tree, treevo.ActionSpace.box([-1.0], [1.0]), "treevo/Pendulum-v1")
 
 
