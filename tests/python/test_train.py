@@ -550,10 +550,11 @@ def test_every_step_counts_confirmation_and_profiles_included(tmp_path):
             played.append(episodes.steps)
             return episodes
         setattr(trainer.evaluator, method, counted)
-    trainer.run_loop()
+    summary = trainer.run_loop()
     rows = read_metrics(tmp_path)
     assert any(r["grew"] for r in rows) and any("confirmed" in r for r in rows)
-    assert rows[-1]["env_steps"] == trainer.state.env_steps == sum(played)
+    assert rows[-1]["env_steps"] == summary.env_steps == sum(played)
+    assert trainer.state.env_steps < sum(played)  # not the stop's profile: a resume continues as if it never stopped
 
 
 def test_an_initial_tree_of_several_nodes_has_random_weights_in_the_start_range(tmp_path):
