@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 from collections.abc import Callable
@@ -19,14 +20,15 @@ EXIT_FAILURE = 1  # the input was fine, but the work failed (an episode that rai
 def _prepare_out(run_dir: Path, overwrite: bool) -> None:
     """Refuse a folder that holds a run (training into it would append to its
     metrics and replace its policies), unless asked to clear it first."""
-    from .rundir import RunDir
+    from .rundir import CHECKPOINT, RunDir
 
     run = RunDir(run_dir)
     found = run.holds_run()
     if found and not overwrite:
+        resume = (f"continue it with --resume {run_dir}, or" if CHECKPOINT in found
+                  else "it stopped before its first checkpoint, so there is nothing to resume;")  # --resume would fail
         raise ValueError(f"{run_dir}: --out expected a new or empty run folder, got one that holds a run "
-                         f"({', '.join(found)}); continue it with --resume {run_dir}, or pass --overwrite to "
-                         f"replace it")
+                         f"({', '.join(found)}); {resume} pass --overwrite to replace it")
     if found:
         run.clear()
 
@@ -72,8 +74,8 @@ def _train(args: argparse.Namespace) -> int:
 
 def _eval(args: argparse.Namespace) -> int:
     from . import _core
-    from .held_out import evaluate_policy
-    from .policy import Policy
+    from .atomic import check_writable
+    from .held_out import evaluate_policy, record_gif
 
     # Checked here, as one line, rather than deep in the evaluation.
     if not 1 <= args.episodes <= 2**31 - 1:
@@ -82,12 +84,16 @@ def _eval(args: argparse.Namespace) -> int:
     if not 0 <= args.seed <= max_seed:
         raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
                          f"got {args.seed}")
-    policy = Policy.load(args.policy)
+    policy = _fitting(args.policy, args.env)
+    if args.gif:
+        check_writable(args.gif)  # now, not after all the episodes
     try:
-        report = evaluate_policy(policy, args.env, args.episodes, args.seed, gif=args.gif, workers=args.workers)
-    except (ValueError, EvaluationError) as e:  # the policy does not fit the env, say: name its file
+        report = evaluate_policy(policy, args.env, args.episodes, args.seed, workers=args.workers)
+    except (ValueError, EvaluationError) as e:  # an episode that fails, say: name the policy's file
         raise type(e)(f"{args.policy}: {e}") from None
-    print(json.dumps(report.as_dict()) if args.json else report.text())
+    print(json.dumps(report.as_dict()) if args.json else report.text(), flush=True)  # the score, whatever the GIF
+    if args.gif:
+        record_gif(policy, report.env_id, args.seed, args.gif)
     return 0
 
 
@@ -154,6 +160,18 @@ def _show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fitting(path: str | Path, env_id: str | None, role: str = "policy"):
+    """The policy file at `path`, checked against the env it is to play; a misfit is an error naming the file."""
+    from .policy import Policy, env_id_for
+
+    policy = Policy.load(path)
+    try:
+        env_id_for(policy, env_id, role)
+    except ValueError as e:
+        raise ValueError(f"{path}: {e}") from None
+    return policy
+
+
 def _free_out(args: argparse.Namespace, default: Path) -> Path:
     """Where a command that writes one policy writes it: --out, else `default`; refused if it exists."""
     out = Path(args.out) if args.out else default
@@ -174,13 +192,11 @@ def _written(result, out: Path) -> int:
 
 
 def _simplify(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .simplify import simplify
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
-    policy = Policy.load(source)
-    result = simplify(policy, args.env, args.episodes, args.tolerance, seed=args.seed,
+    result = simplify(_fitting(source, args.env), args.env, args.episodes, args.tolerance, seed=args.seed,
                       refit_generations=args.refit_generations, keep_biases=args.keep_biases,
                       substitute=args.substitute, order=args.order, workers=args.workers, note=_progress(args))
     return _written(result, out)
@@ -188,24 +204,22 @@ def _simplify(args: argparse.Namespace) -> int:
 
 def _distill(args: argparse.Namespace) -> int:
     from .distill import distill
-    from .policy import Policy
 
     source = Path(args.teacher)
     out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
-    result = distill(Policy.load(source), args.env, args.leaves, rounds=args.rounds, episodes=args.episodes,
-                     seed=args.seed, workers=args.workers, note=_progress(args))
+    result = distill(_fitting(source, args.env, "teacher"), args.env, args.leaves, rounds=args.rounds,
+                     episodes=args.episodes, seed=args.seed, workers=args.workers, note=_progress(args))
     return _written(result, out)
 
 
 def _refine(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .refine import refine
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-refined.json"))
-    teacher = None if args.teacher is None else Policy.load(args.teacher)
-    result = refine(Policy.load(source), args.env, rounds=args.rounds, screen=args.screen, verify=args.verify,
-                    candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
+    teacher = None if args.teacher is None else _fitting(args.teacher, args.env, "teacher")
+    result = refine(_fitting(source, args.env), args.env, rounds=args.rounds, screen=args.screen,
+                    verify=args.verify, candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
                     teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
                     split_features=args.split_features, split_window=args.split_window, rollout=args.rollout,
                     feature_moves=args.feature_moves,
@@ -215,13 +229,12 @@ def _refine(args: argparse.Namespace) -> int:
 
 
 def _prune(args: argparse.Namespace) -> int:
-    from .policy import Policy
     from .prune import prune
 
     source = Path(args.policy)
     out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
-    return _written(prune(Policy.load(source), args.env, args.episodes, seed=args.seed, tolerance=args.tolerance,
-                          workers=args.workers, note=_progress(args)), out)
+    return _written(prune(_fitting(source, args.env), args.env, args.episodes, seed=args.seed,
+                          tolerance=args.tolerance, workers=args.workers, note=_progress(args)), out)
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -380,6 +393,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except BrokenPipeError:  # `treevo show ... | head -1`: the reader has all it wants; quiet, as Unix tools are
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error flushing stdout at exit
+        return 128 + signal.SIGPIPE
     except (ConfigError, ValueError, OSError) as e:
         print(f"treevo {args.command}: error: {_as_flags(e, getattr(args, 'parser', None))}", file=sys.stderr)
         return EXIT_USAGE

@@ -44,6 +44,16 @@ def test_plot_writes_the_figures(trained):
         assert path.stat().st_size > 5000 and path.read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.parametrize(("row", "missing"), [('{"generation": 0}', "generation_best"), ("[1]", "a JSON object")])
+def test_plot_of_a_row_missing_a_key_names_the_file_line_and_key(trained, tmp_path, capsys, row, missing):
+    lines = (trained / "metrics.jsonl").read_text().splitlines()
+    (tmp_path / "metrics.jsonl").write_text("\n".join([lines[0], row, *lines[2:]]) + "\n")
+    assert main(["plot", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"treevo plot: error: {tmp_path / 'metrics.jsonl'}: line 2: expected a row with generation, ")
+    assert err.endswith(f", got no {missing}\n") and err.count("\n") == 1
+
+
 def test_show_prints_rules_and_dot(trained):
     rules = run("show", str(trained / "policies/best.json"))
     assert rules.returncode == 0 and "CartPole-v1" in rules.stdout
@@ -51,6 +61,14 @@ def test_show_prints_rules_and_dot(trained):
     dot = run("show", str(trained / "policies/best.json"), "--dot")
     assert dot.stdout.startswith("digraph tree {") and "pole_angle" in dot.stdout
     assert "% of steps" in dot.stdout  # the saved best carries its activation profile
+
+
+def test_show_into_a_closed_pipe_exits_quietly(trained):
+    # `treevo show ... | head -1`: the reader is gone (closed here before the command starts to print)
+    show = subprocess.Popen([sys.executable, "-m", "treevo", "show", str(trained / "policies/best.json")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    show.stdout.close()
+    assert show.wait(timeout=60) == 141 and show.stderr.read() == ""  # 128 + SIGPIPE, as a Unix tool's
 
 
 def test_show_counts_the_nonzero_weights_and_input_terms(trained):
@@ -108,11 +126,38 @@ def test_gif(trained, tmp_path):
     assert gif.read_bytes()[:3] == b"GIF"
 
 
+@pytest.mark.parametrize("where", ["folder", "a/folder", "/proc/no/such.gif"])
+def test_gif_to_an_unwritable_path_is_refused_before_the_episodes(trained, tmp_path, monkeypatch, capsys, where):
+    from treevo import held_out
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a").mkdir()
+    (tmp_path / where).mkdir(exist_ok=True) if where != "/proc/no/such.gif" else None  # an existing folder
+    monkeypatch.setattr(held_out, "evaluate", lambda *a, **k: pytest.fail("episodes played first"))
+    assert main(["eval", str(trained / "policies/best.json"), "--episodes", "1", "--gif", where]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("treevo eval: error: [Errno ") and f"] {where}: cannot write: " in err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == sorted({"a", where.split("/")[-1]} - {"such.gif"})
+
+
+def test_gif_that_fails_after_the_episodes_still_prints_the_score(trained, tmp_path, monkeypatch, capsys):
+    from treevo import atomic
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(atomic.os, "fsync", lambda fd: (_ for _ in ()).throw(OSError(28, "No space left on device")))
+    assert main(["eval", str(trained / "policies/best.json"), "--episodes", "1", "--gif", "x.gif"]) == 2
+    out, err = capsys.readouterr()
+    assert "CartPole-v1: 1 episodes, return" in out and "] x.gif: cannot write: No space left on device" in err
+    assert list(tmp_path.iterdir()) == []  # no temporary GIF left
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (["train", "configs/missing.toml"], "missing.toml"),
-        (["train", "configs/cartpole.toml", "--set", "optimizer.popsize=1"], "optimizer.popsize: expected an integer >= 2, got 1"),
+        (["train", "configs/cartpole.toml", "--set", "optimizer.popsize=1"], "optimizer.popsize: expected an integer from 2 to 100000, got 1"),
+        (["train", "configs/cartpole.toml", "--out", "/nonexistent/run", "--set", "optimizer.popsize=1000000000"],
+         "optimizer.popsize: expected an integer from 2 to 100000, got 1000000000"),
         (["train", "configs/cartpole.toml", "--set", "optimizer.speed=3"], "optimizer.speed"),
         (["train", "--resume", "/nonexistent/run"], "not a run folder"),
         (["eval", "/nonexistent/policy.json"], "cannot read the policy file"),
@@ -125,10 +170,13 @@ def test_errors_exit_non_zero_and_name_the_problem(args, message, capsys):
     assert message in err and err.startswith(f"treevo {args[0]}: error: ")
 
 
-def test_unknown_env_is_a_clear_error(tmp_path, capsys):
-    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--set", "env.id=NoSuchEnv-v0",
+@pytest.mark.parametrize("env_id", ["NoSuchEnv-v0", "phys2d/CartPole-v1", "no_such_module:Env-v0"])
+def test_unknown_env_is_a_clear_error(tmp_path, capsys, env_id):
+    # phys2d is registered but needs jax, not installed: an ImportError, once a traceback
+    assert main(["train", "configs/cartpole.toml", "--out", str(tmp_path), "--quiet", "--set", f"env.id={env_id}",
                  "--set", "evaluation.backend=serial"]) == 2
-    assert "cannot make environment 'NoSuchEnv-v0'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith(f"treevo train: error: cannot make environment '{env_id}': ") and err.count("\n") == 1
 
 
 def test_an_episode_that_raises_stops_training_with_its_traceback(tmp_path, monkeypatch, capsys):
@@ -156,7 +204,10 @@ def test_out_at_a_folder_holding_a_run_is_refused_and_left_alone(tmp_path, capsy
     assert main(train_args(out)) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith(f"treevo train: error: {out}: --out expected a new or empty ")
-    assert f"({run_file})" in err and "--overwrite" in err and f"--resume {out}" in err
+    assert f"({run_file})" in err and "--overwrite" in err
+    # only a checkpoint can be resumed: a run killed before its first one is not told to --resume
+    assert (f"--resume {out}" in err) == (run_file == "checkpoint.pkl")
+    assert ("stopped before its first checkpoint, so there is nothing to resume" in err) == (run_file != "checkpoint.pkl")
     assert sorted(p.name for p in out.iterdir()) == [run_file]  # nothing written, nothing removed
     assert (out / run_file).read_text() == "earlier run\n"
 
@@ -238,11 +289,16 @@ def test_a_damaged_checkpoint_is_a_one_line_error(tmp_path, capsys, content):
     assert "checkpoint.pkl: not a readable checkpoint" in err and len(err.strip().splitlines()) == 1
 
 
-def test_eval_of_a_policy_on_an_env_it_does_not_fit_names_the_file(trained, capsys):
+@pytest.mark.parametrize("command", ["eval", "simplify", "prune", "refine", "distill"])
+@pytest.mark.parametrize("env_id", ["treevo/Acrobot-v1", "Acrobot-v1"])
+def test_a_policy_on_an_env_it_does_not_fit_names_the_file_and_exits_2(trained, tmp_path, capsys, command, env_id):
     policy = str(trained / "policies" / "best.json")
-    assert main(["eval", policy, "--env", "treevo/Acrobot-v1", "--episodes", "2"]) in (1, 2)
-    err = capsys.readouterr().err.strip()
-    assert err.startswith(f"treevo eval: error: {policy}: ") and len(err.splitlines()) == 1
+    extra = ["--leaves", "2"] if command == "distill" else [] if command == "eval" else ["--out", str(tmp_path / "o")]
+    assert main([command, policy, "--env", env_id, *extra]) == 2  # native ids once exited 1
+    err = capsys.readouterr().err
+    assert err == (f"treevo {command}: error: {policy}: the {'teacher' if command == 'distill' else 'policy'}'s "
+                   f"tree takes 4 inputs and gives 2 outputs, {env_id} needs 6 and 3\n")
+    assert not (tmp_path / "o").exists()
 
 
 def test_a_write_that_fails_names_the_file(tmp_path, monkeypatch):
