@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import importlib
+import inspect
 import json
 import os
 import signal
@@ -191,50 +193,19 @@ def _written(result, out: Path) -> int:
     return 0
 
 
-def _simplify(args: argparse.Namespace) -> int:
-    from .simplify import simplify
-
-    source = Path(args.policy)
-    out = _free_out(args, source.with_name(source.stem + "-simplified.json"))
-    result = simplify(_fitting(source, args.env), args.env, args.episodes, args.tolerance, seed=args.seed,
-                      refit_generations=args.refit_generations, keep_biases=args.keep_biases,
-                      substitute=args.substitute, order=args.order, workers=args.workers, note=_progress(args))
-    return _written(result, out)
-
-
-def _distill(args: argparse.Namespace) -> int:
-    from .distill import distill
-
-    source = Path(args.teacher)
-    out = _free_out(args, source.with_name(source.stem + f"-axis{args.leaves}.json"))
-    result = distill(_fitting(source, args.env, "teacher"), args.env, args.leaves, rounds=args.rounds,
-                     episodes=args.episodes, seed=args.seed, workers=args.workers, note=_progress(args))
-    return _written(result, out)
-
-
-def _refine(args: argparse.Namespace) -> int:
-    from .refine import refine
-
-    source = Path(args.policy)
-    out = _free_out(args, source.with_name(source.stem + "-refined.json"))
-    teacher = None if args.teacher is None else _fitting(args.teacher, args.env, "teacher")
-    result = refine(_fitting(source, args.env), args.env, rounds=args.rounds, screen=args.screen,
-                    verify=args.verify, candidates=args.candidates, seed=args.seed, workers=args.workers, teacher=teacher,
-                    teacher_episodes=args.teacher_episodes, split_focus=args.split_focus,
-                    split_features=args.split_features, split_window=args.split_window, rollout=args.rollout,
-                    feature_moves=args.feature_moves,
-                    threshold_steps=args.threshold_steps, note=_progress(args),
-                    on_round=lambda policy: policy.save(out))  # a long search loses nothing on a crash
-    return _written(result, out)
-
-
-def _prune(args: argparse.Namespace) -> int:
-    from .prune import prune
-
-    source = Path(args.policy)
-    out = _free_out(args, source.with_name(source.stem + "-pruned.json"))
-    return _written(prune(_fitting(source, args.env), args.env, args.episodes, seed=args.seed,
-                          tolerance=args.tolerance, workers=args.workers, note=_progress(args)), out)
+def _tool(args: argparse.Namespace) -> int:
+    """simplify, distill, refine, prune: the policy read and checked against the env, the library function
+    called with the options of its parameters' names, and its result written to --out (`args.suffix`)."""
+    run = getattr(importlib.import_module(f".{args.command}", __package__), args.command)
+    role = "teacher" if args.command == "distill" else "policy"
+    source = Path(getattr(args, role))
+    out = _free_out(args, source.with_name(f"{source.stem}-{args.suffix.format(**vars(args))}.json"))
+    options = {k: v for k, v in vars(args).items() if k in inspect.signature(run).parameters}
+    options.update({role: _fitting(source, args.env, role), "env_id": args.env, "note": _progress(args)})
+    if args.command == "refine":  # a teacher of its own, and a long search loses nothing on a crash
+        options.update(teacher=args.teacher and _fitting(args.teacher, args.env, "teacher"),
+                       on_round=lambda policy: policy.save(out))
+    return _written(run(**options), out)
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -322,7 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "|weight| x std of its input, in batches (effect; for noisy episodes)")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the simplified policy (default POLICY-simplified.json)")
-    p.set_defaults(func=_simplify, parser=p)
+    p.set_defaults(func=_tool, parser=p, suffix="simplified")
 
     p = sub.add_parser("distill", help="fit an axis-split tree with constant leaves to a policy's actions (DAgger)")
     p.add_argument("teacher", help="the policy to imitate (discrete actions)")
@@ -332,7 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=50, help="episodes played per round")
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core; 1: this one)")
     _policy_writer_args(p, "the tree's policy file (default TEACHER-axisN.json)")
-    p.set_defaults(func=_distill, parser=p)
+    p.set_defaults(func=_tool, parser=p, suffix="axis{leaves}")
 
     p = sub.add_parser("refine", help="improve an axis tree's thresholds and leaf actions by a paired local search")
     p.add_argument("policy", help="a policy with axis splits or constant leaves (e.g. from treevo distill)")
@@ -366,7 +337,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0, help="processes (0: one per core)")
     _policy_writer_args(p, "the refined policy (default POLICY-refined.json), written after every round that "
                            "changes it")
-    p.set_defaults(func=_refine, parser=p)
+    p.set_defaults(func=_tool, parser=p, suffix="refined")
 
     p = sub.add_parser("prune", help="remove the branches of a tree that its own episodes never reach")
     p.add_argument("policy", help="a policy file")
@@ -378,7 +349,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "within this of the given tree's")
     p.add_argument("--workers", type=int, default=0, help="processes for --tolerance (0: one per core)")
     _policy_writer_args(p, "the pruned policy (default POLICY-pruned.json)")
-    p.set_defaults(func=_prune, parser=p)
+    p.set_defaults(func=_tool, parser=p, suffix="pruned")
 
     p = sub.add_parser("config", help="print a config as resolved (defaults and overrides applied)")
     p.add_argument("config", nargs="?")
