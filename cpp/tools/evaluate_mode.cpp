@@ -101,8 +101,13 @@ int evaluate_episodes(Policy& policy, const Options& options) {
   report.env_id = options.env_id.value_or(policy.env_id().value_or(""));
   if (report.env_id.empty())
     throw std::runtime_error(options.policy_path + ": the policy names no environment; pass --env");
-  const std::unique_ptr<Env> env = make_env(report.env_id);
-  check_compatible(policy, *env);
+  std::unique_ptr<Env> env;
+  try {  // an unknown env, or one the policy does not fit: named, as every problem with it, by the policy's file
+    env = make_env(report.env_id);
+    check_compatible(policy, *env);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(options.policy_path + ": " + e.what());
+  }
   report.max_steps = episode_limit(*env, options.max_steps.value_or(std::numeric_limits<int>::max()));
   report.seeds = held_out_seeds(options.seed, options.episodes);
   report.threshold = env->reward_threshold();

@@ -231,6 +231,15 @@ def test_a_missing_policy_file_is_named(evaluator, tmp_path):
     assert f"{tmp_path / 'nope.json'}: cannot read the policy file: No such file or directory" in result.stderr
 
 
+@pytest.mark.parametrize(("env", "problem"), [("nope/X-v1", 'no native environment "nope/X-v1": expected one of '),
+                                              ("Pendulum-v1", "a policy for Pendulum-v1 must take 3 observation values")])
+def test_an_env_the_policy_cannot_play_is_named_with_the_policy_file(evaluator, env, problem):
+    policy = GOLDEN / "cartpole_grown.policy.json"
+    result = run(evaluator, policy, "--env", env, "--episodes", "1")
+    assert result.returncode == 1 and result.stdout == ""
+    assert result.stderr.startswith(f"treevo-eval: {policy}: {problem}") and result.stderr.count("\n") == 1
+
+
 def test_a_big_integer_reads_as_python_reads_it(evaluator, tmp_path):
     # Beyond int64: both readers see a double, and reject it in the same words.
     spec = json.loads((GOLDEN / "cartpole_grown.policy.json").read_text())
