@@ -75,6 +75,7 @@ def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
         raise ValueError(f"cannot make environment {env_id!r}: {e}") from None
 
 
+@functools.cache  # an id's spaces never change: a command that resolves, checks and opens an env makes it once
 def env_spaces(env_id: str) -> tuple[gym.Space, gym.Space]:
     """The observation and action spaces of `env_id` (an env made and closed for them);
     ValueError unless the observation is a flat vector, as a tree reads it."""

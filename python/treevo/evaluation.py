@@ -24,7 +24,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
-from .envs import REWARD_CLIPS, Episode, make_env
+from .envs import REWARD_CLIPS, Episode, env_spaces
 from .native_envs import is_native
 from .policy import Policy, env_id_for
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
@@ -413,7 +413,7 @@ def opened(env_id: str, workers: int = 1, *, observe: bool = False, max_steps: i
            ) -> Iterator[Evaluator]:
     """The tools' evaluator, closed on leaving: `workers` processes (1: this one; 0: one per core), natively for
     a ``treevo/`` id; unshaped episodes within the env's time limit (and `max_steps`); an unknown id said here."""
-    make_env(env_id).close()
+    env_spaces(env_id)  # an unknown id is said here, not by every worker
     settings = EpisodeSettings(env_id, max_steps or EpisodeSettings.max_steps, observe=observe)
     evaluator = make_evaluator("serial" if workers == 1 else "process", settings, workers)
     try:

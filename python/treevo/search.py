@@ -1,6 +1,6 @@
 """A search's start (the initial tree, a fresh search space, an optimiser at x0) for a run and for
-each restart (IPOP: fresh weights, a larger population); the candidates a run keeps; and the seed
-streams, derived from `config.seed`, that every random choice of a run draws from.
+each restart (IPOP: fresh weights, a larger population), and the candidates a run keeps; every random
+choice draws from a stream of seeds.py, derived from `config.seed`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ from .evaluation import Evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
 from .search_space import SearchSpace
-
 
 
 @dataclass
@@ -102,10 +101,9 @@ def new_search(config: Config, evaluator: Evaluator, shape: tuple[int, int, Any]
     inputs, outputs, action_space = shape
     tree, opt, played = initial_tree(config, inputs, outputs), config.optimizer, None
     if config.tree.init and opt.normalize_observations:  # else the first generation's moments rescale every weight
-        policy = initial_tree(config, inputs, outputs)
-        evaluator.set_tree(policy)
+        evaluator.set_tree(tree)
         seeds = streams.draw(streams.init(config.seed, restart), opt.popsize * config.env.episodes)
-        played = evaluator.evaluate(policy.get_weights()[None, :], seeds)
+        played = evaluator.evaluate(tree.get_weights()[None, :], seeds)
     centre = (config.tree.box_leaves == "centred" and not hasattr(action_space, "n")
               and config.tree.leaf in ("linear", "constant"))
     space = SearchSpace(inputs, centre_leaves=centre, normalize=opt.normalize_observations)

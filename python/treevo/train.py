@@ -1,6 +1,6 @@
 """The training loop: optimise a tree's weights, grow it on stagnation, log everything.
 
-Every random choice derives from `config.seed`, through the seed streams listed in search.py.
+Every random choice derives from `config.seed`, through the seed streams named in seeds.py.
 """
 
 from __future__ import annotations
