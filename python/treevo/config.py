@@ -169,12 +169,15 @@ class OptimizerConfig(_Model):
 class GrowthConfig(_Model):
     """When and where the tree grows."""
 
-    strategy: Literal["random", "most-activated", "none"] = Field("random", description="the leaf a growth splits: "
-        '"random" (a walk from the root, the thesis), "most-activated" (where the best policy acts most) or "none" '
-        "(never grow)")
+    strategy: Literal["random", "most-activated", "failures", "none"] = Field("random", description="the leaf a "
+        'growth splits: "random" (a walk from the root, the thesis), "most-activated" (where the best policy acts '
+        'most), "failures" (where the worse half of failure_episodes acts most, the new split placed between their '
+        "states and the others' there; linear or perceptron splits) or \"none\" (never grow)")
     cma: Literal["warm", "reset"] = Field("warm", description='on growth, carry the CMA-ES distribution over through '
         'the growth map ("warm": the best right after a growth is the best before it) or start a new search and a '
         'new best ("reset", the thesis)')
+    failure_episodes: Int = Field(20, ge=2, le=_SIZE_MAX, description='with strategy = "failures": episodes the '
+        "best policy plays before a growth, to find where it fails")
     sigma_floor: float = Field(0.0, ge=0, description='with cma = "warm": after a growth, CMA-ES\'s step size is at '
         "least this times optimizer.sigma0 (a stagnated search has often collapsed); 0 = as it was")
     stagnation_factor: float = Field(2.0, gt=0, description="grow (or restart) after this many generations without "
@@ -255,6 +258,9 @@ class Config(_Model):
             why = "tree.init is empty" if not tree.init else f"growth.strategy = {growth.strategy!r}"
             raise ConfigError("tree.keep_zeros: keeps the zeros of a tree.init policy that does not grow; "
                               f"expected tree.init and growth.strategy = \"none\", got {why}", key="tree.keep_zeros")
+        if growth.strategy == "failures" and tree.split == "axis":
+            raise ConfigError('growth.strategy: "failures" places a hyperplane; expected tree.split = "linear", '
+                              'got "axis"', key="growth.strategy")
         if tree.nodes > 1 and tree.init:
             raise ConfigError(f"tree.nodes: a tree.init policy brings its own tree; expected 1, got {tree.nodes}",
                               key="tree.nodes")

@@ -49,6 +49,10 @@ def growth(seed: int, grown: int) -> list[int]:
     return [seed, 1, grown + 1]  # the seed of the growth after `grown` earlier ones
 
 
+def failures(seed: int, grown: int) -> list[int]:
+    return [seed, 11, grown + 1]  # the episodes that find where the best fails, before that growth (strategy failures)
+
+
 def shape(seed: int) -> list[int]:
     return [seed, 3, 1]  # the initial tree's random growths (tree.nodes > 1)
 

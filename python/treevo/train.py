@@ -23,6 +23,7 @@ from .config import Config, dump_config
 from . import seeds as streams
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer
+from .placement import failure_split, node_offset
 from .policy import Policy
 from .progress import Progress
 from .rundir import CHECKPOINT, RunDir
@@ -350,9 +351,20 @@ class Trainer:
             self.tree.reset_activation_counts()
             s.env_steps += self.evaluator.profile(self.tree, s.best.seeds).steps
         seed = int(np.random.default_rng(streams.growth(self.config.seed, s.growths)).integers(2**63))
-        growth_map = self.tree.add_node(seed, strategy=g.strategy)
+        placed = self._failure_split() if g.strategy == "failures" else None
+        if placed is None:
+            growth_map = self.tree.add_node(seed, strategy="random" if g.strategy == "failures" else g.strategy)
+            new_weights = self.tree.get_weights()
+        else:  # the new split starts where the failures are: fresh coordinates for the optimiser
+            leaf, split = placed
+            growth_map = self.tree.add_node_at(leaf, seed)
+            weights, at = self.tree.get_weights(), node_offset(self.tree, leaf)
+            weights[at:at + split.size] = split
+            growth_map[at:at + split.size] = -1
+            self.tree.set_weights(weights)
+            new_weights = s.space.from_tree(self.tree, weights)
         s.growths += 1
-        s.optimizer.grow(growth_map, self.tree.get_weights())
+        s.optimizer.grow(growth_map, new_weights)
         if g.cma == "reset":  # the thesis: a new search and a new best
             s.best = Candidate(seeds=s.best.seeds)
         else:  # the grown tree computes the same policy: its best is the old best
@@ -361,6 +373,14 @@ class Trainer:
         s.stagnation, s.mean_average = Stagnation(), None  # a grown search is a new one
         self.evaluator.set_tree(self.tree)
         self.progress.note(f"grew to {self.tree.num_nodes} nodes ({self.tree.num_weights} weights)")
+
+    def _failure_split(self) -> tuple[int, np.ndarray] | None:
+        """Where the best policy (the tree's weights) fails: placement.failure_split on its own episodes."""
+        s, g = self.state, self.config.growth
+        played = self.evaluator.trajectories(self.tree, streams.draw(streams.failures(self.config.seed, s.growths),
+                                                                      g.failure_episodes))
+        s.env_steps += sum(e.steps for _, e in played)
+        return failure_split(self.tree, played)
 
     def _save_size_best(self) -> None:
         self.tree.reset_activation_counts()
