@@ -62,7 +62,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,
                       "normalize_observations": False, "x0_range": [-1.0, 1.0], "restarts": 0,
                       "restart_popsize": 2.0},
-        "growth": {"strategy": "random", "cma": "warm", "sigma_floor": 0.0,
+        "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "sigma_floor": 0.0,
                    "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
                    "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
@@ -118,8 +118,8 @@ def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
     assert shipped == ["acrobot.toml", "bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml",
                        "cartpole_swingup.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
-                       "lunar_lander_axis_distilled.toml", "mountain_car.toml", "mountain_car_continuous.toml",
-                       "pendulum.toml"]
+                       "lunar_lander_axis_distilled.toml", "lunar_lander_continuous.toml", "mountain_car.toml",
+                       "mountain_car_continuous.toml", "pendulum.toml"]
 
 
 @pytest.mark.parametrize("path", COMMITTED, ids=[str(p.relative_to(REPO)) for p in COMMITTED])
@@ -233,7 +233,7 @@ BAD_VALUES = [
     ("[optimizer]\nx0_range = 1.0", "optimizer.x0_range", "two finite numbers", "1.0"),
     ("[optimizer]\nrestarts = -1", "optimizer.restarts", "an integer >= 0", "-1"),
     ("[optimizer]\nrestart_popsize = 0.5", "optimizer.restart_popsize", "a finite number >= 1", "0.5"),
-    ('[growth]\nstrategy = "biggest"', "growth.strategy", 'one of "random", "most-activated", "none"', '"biggest"'),
+    ('[growth]\nstrategy = "biggest"', "growth.strategy", 'one of "random", "most-activated", "failures", "none"', '"biggest"'),
     ('[growth]\ncma = "cold"', "growth.cma", 'one of "warm", "reset"', '"cold"'),
     ("[growth]\nstagnation_factor = 0.0", "growth.stagnation_factor", "a finite number > 0", "0.0"),
     ("[growth]\nmax_nodes = 4", "growth.max_nodes", "an odd integer from 1 to 1023", "4"),
@@ -564,8 +564,9 @@ configs = st.builds(
     ),
     growth=st.builds(
         GrowthConfig,
-        strategy=st.sampled_from(["random", "most-activated", "none"]),
+        strategy=st.sampled_from(["random", "most-activated", "none"]),  # "failures" needs linear splits
         cma=st.sampled_from(["warm", "reset"]),
+        failure_episodes=ints(2, 100_000),
         sigma_floor=positive | st.just(0.0),
         stagnation_factor=positive | st.integers(1, 10),  # ints are converted to floats
         max_nodes=ints(0, 511).map(lambda k: 2 * k + 1),
@@ -638,7 +639,7 @@ def test_the_reference_lists_every_key_with_what_it_takes_and_its_default():
         assert f"## [{section}]" in text and all(f"| `{k}` | " in text for k in keys)
     assert "| `popsize` | an integer from 2 to 100000 | `15` | individuals evaluated per generation" in text
     assert '| `target` | a finite number, or "none" for no target | `200.0` |' in text
-    assert '| `strategy` | one of "random", "most-activated", "none" | `"random"` |' in text
+    assert '| `strategy` | one of "random", "most-activated", "failures", "none" | `"random"` |' in text
     assert "| `x0_range` | two finite numbers [low, high] with low < high | `[-1.0, 1.0]` |" in text
 
 

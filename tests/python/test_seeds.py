@@ -53,6 +53,7 @@ INDICES = {
     "start": [(k,) for k in range(100)],
     "confirmation": [(n,) for n in range(1, 20_000)],  # n >= 1: the first follows generation 0's tell
     "growth": [(k,) for k in range(1_000)],
+    "failures": [(k,) for k in range(1_000)],
     "shape": [()],
     "init": [(k,) for k in range(100)],
     "simplify": [()],
