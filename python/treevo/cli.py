@@ -1,4 +1,4 @@
-"""The `treevo` command line: train, eval, plot, show, simplify, distill, prune, refine, config."""
+"""The `treevo` command line: train, eval, plot, show, export, simplify, distill, prune, refine, config."""
 
 from __future__ import annotations
 
@@ -136,8 +136,6 @@ def _action_labels(policy, raw: bool = False) -> dict:
 
 
 def _show(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from .policy import Policy
 
     policy = Policy.load(args.policy)
@@ -152,13 +150,45 @@ def _show(args: argparse.Namespace) -> int:
 
         print(draw_png(tree, args.png, names, args.precision, **labels))
         return 0
-    space = policy.action_space
+    print(_rules_text(args.policy, policy, args.precision, args.raw_names), end="")
+    return 0
+
+
+def _rules_text(path: str, policy, precision: int = 3, raw_names: bool = False) -> str:
+    """What `treevo show POLICY` prints: a line of counts, then the rules."""
+    import numpy as np
+
+    tree, space = policy.tree, policy.action_space
+    names = None if raw_names else _names(policy)
     weights = tree.get_weights()
-    print(f"{args.policy}: {policy.env_id or 'no env'}, {tree.num_nodes} nodes, depth {tree.depth}, "
-          f"{tree.num_weights} weights ({np.count_nonzero(weights)} nonzero, "
-          f"{np.count_nonzero(weights[tree.input_terms()])} input terms); {space.type} actions"
-          + (f" (argmax of {space.n} outputs)" if space.type == "discrete" else " (outputs in [0, 1] rescaled)"))
-    print(tree.rules(names=names, precision=args.precision, **labels), end="")
+    return (f"{path}: {policy.env_id or 'no env'}, {tree.num_nodes} nodes, depth {tree.depth}, "
+            f"{tree.num_weights} weights ({np.count_nonzero(weights)} nonzero, "
+            f"{np.count_nonzero(weights[tree.input_terms()])} input terms); {space.type} actions"
+            + (f" (argmax of {space.n} outputs)" if space.type == "discrete" else " (outputs in [0, 1] rescaled)")
+            + "\n" + tree.rules(names=names, precision=precision, **_action_labels(policy, raw=raw_names)))
+
+
+def _export(args: argparse.Namespace) -> int:
+    from .atomic import atomic_write_text
+    from .export import check_name, export, header_comment
+    from .policy import Policy
+
+    if args.to == "python" and (args.name is not None or args.precision != "double"):
+        raise ValueError(f"{'--name' if args.name is not None else '--float'}: expected with --to c "
+                         "(a Python module is named by its file and computes in double)")
+    if args.overwrite and not args.out:
+        raise ValueError("--overwrite: expected with --out FILE, got no --out")
+    name = check_name("treevo_policy" if args.name is None else args.name)
+    out = _free_out(args, Path()) if args.out else None
+    policy = Policy.load(args.policy)
+    source = export(policy, args.to, name=name, precision=args.precision,
+                    comment=header_comment(args.policy, policy, _rules_text(args.policy, policy)))
+    if out is None:
+        print(source, end="")
+        return 0
+    atomic_write_text(out, source)
+    print(f"{out}: {'a C99 header' if args.to == 'c' else 'a Python module'} of {len(source.encode()):,} bytes "
+          f"({args.precision}) acting as {args.policy}", file=sys.stderr)
     return 0
 
 
@@ -276,6 +306,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--raw-names", action="store_true",
                    help="x0, x1, ... and action k instead of the env's observation and action names")
     p.set_defaults(func=_show)
+
+    p = sub.add_parser("export", help="write a policy as a dependency-free C99 header or a plain Python module")
+    p.add_argument("policy")
+    p.add_argument("--to", choices=["c", "python"], required=True, help="the language")
+    p.add_argument("--name", help="prefix of the C header's names: NAME_act, NAME_OBSERVATION_DIM (upper case), "
+                                  "... (default treevo_policy)")
+    precision = p.add_mutually_exclusive_group()
+    precision.add_argument("--double", dest="precision", action="store_const", const="double", default="double",
+                           help="C in double: the same actions as Policy.act, bit for bit (default)")
+    precision.add_argument("--float", dest="precision", action="store_const", const="float",
+                           help="C in float (for FPUs without double; see docs/cli.md for how far it may differ)")
+    p.add_argument("-o", "--out", help="the file to write (default: standard output)")
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    p.set_defaults(func=_export, parser=p)
 
     p = sub.add_parser("simplify", help="remove a policy's terms while its score stays within a tolerance")
     p.add_argument("policy")
