@@ -5,10 +5,11 @@ precision the code computes what the core computes, operation for operation: a s
 value is >= 0 (NaN goes right), and w·x is summed in the order Eigen sums it in the core's build (x86-64,
 SSE2: two lanes of pairs), so the actions are the same doubles as `Policy.act`'s and `treevo-eval`'s:
 
-- a split's w·x (Eigen's dot): p0, p1 into two lanes, p2, p3 into two more, then four at a time; the lanes
-  of each pair added, a last pair into the first, the two lanes summed, an odd last term added, then b;
-- a leaf's W x + b with more than one output (Eigen's row-major GEMV): per row, lanes from 0 taking pairs,
-  their sum, an odd last term added, then b + that; with one output it is b + the split's dot.
+- a split's w·x (Eigen's redux), with p_i = w_i·x_i: lanes a = (p0, p1) and c = (p2, p3) each add the next
+  pair, four terms at a time; then a += c, a last pair into a, a0 + a1, an odd last term, and + b. Under
+  four terms it is p0 + p1 (+ p2), one term p0;
+- a leaf's W x + b with more than one output (Eigen's row-major GEMV): per row, lanes from (0, 0) adding
+  pairs, a0 + a1, an odd last term, then b + that; with one output it is b + the split's w·x.
 
 With ``precision="float"`` every number is a float and the arithmetic float (docs/cli.md states the bound).
 """
@@ -43,8 +44,9 @@ def check_name(name: str) -> str:
 
 @dataclass(frozen=True)
 class Node:
-    """One node of the tree in pre-order: its index, kind, weights' offset in the flat array (axis: none),
-    feature (axis), output range, and for a split the index of its right child (the left is index + 1)."""
+    """One node of the tree in pre-order: its index, kind, the offset of its numbers (in `weights` for a linear
+    or perceptron function, else in `literals`), feature (axis), output range, and for a split the index of
+    its right child (the left is index + 1)."""
     index: int
     kind: str
     offset: int

@@ -2,7 +2,9 @@
 belongs in benchmarks/, not in tests)."""
 
 import json
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -122,3 +124,16 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
     assert again.returncode == 0, again.stderr
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) on PATH")
+def test_export_prints_sizes_and_both_times_for_a_policy(treevo_eval):
+    if treevo_eval is None:
+        pytest.skip("treevo-eval is not built")
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "export.py"), "--repeats", "1", "--seconds", "0.01",
+                             "--policies", "results/lunar_lander/simplified/policy.json"],
+                            capture_output=True, text=True, timeout=600,
+                            env={**os.environ, "TREEVO_EVAL": str(treevo_eval)})
+    assert result.returncode == 0, result.stderr
+    assert re.search(r"^lunar_lander/simplified\s+3\s+\d+\s+(\d+|-) \|\s+[\d.]+\s+[\d.]+ \|\s+[\d.]+$",
+                     result.stdout, re.M), result.stdout
