@@ -2,12 +2,13 @@
 
     python benchmarks/export.py [--repeats 5] [--seconds 0.5]
 
-For each committed LunarLander, BipedalWalker and swing-up policy: the header's size, the `size` (text +
-data + bss) of the header compiled alone with `cc -std=c99 -Os`, and the ns per action of NAME_act compiled
-with -O2 beside `treevo-eval --bench` (Policy::act, the C++ core), both over 4096 observations uniform in
-[-1, 1], the two alternating within each repeat. Prints medians over repeats and their ratio; the machine is
-noisy, so compare the ratios of one run. treevo-eval is $TREEVO_EVAL, else the newest build/*/cpp/tools/ one,
-else the one on PATH.
+For each committed LunarLander, BipedalWalker and swing-up policy: the size of the header `treevo export
+POLICY --to c` writes (its comment with the rules included), the `size` (text + data + bss) of the header
+compiled alone with `cc -std=c99 -Os`, and the ns per action of NAME_act compiled with -O2 beside
+`treevo-eval --bench` (Policy::act, the C++ core), both over 4096 observations uniform in [-1, 1], the two
+alternating within each repeat. Prints medians over repeats and their ratio; the machine is noisy, so
+compare the ratios of one run. treevo-eval is $TREEVO_EVAL, else the newest build/*/cpp/tools/ one, else
+the one on PATH.
 """
 
 from __future__ import annotations
@@ -19,11 +20,11 @@ import platform
 import shutil
 import statistics
 import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
 from treevo import Policy, __version__
-from treevo.export import c_header
 
 REPO = Path(__file__).resolve().parents[1]
 POLICIES = ["results/lunar_lander/perceptron_leaf/policy.json", "results/lunar_lander/simplified/policy.json",
@@ -100,8 +101,9 @@ def main() -> None:
         for name in args.policies:
             path = REPO / name
             policy = Policy.load(path)
-            header = work / "policy.h"
-            header.write_text(c_header(policy))
+            header = work / "policy.h"  # as the command writes it: the rules in its comment count in its size
+            subprocess.run([sys.executable, "-m", "treevo", "export", name, "--to", "c", "-o", str(header),
+                            "--overwrite"], check=True, capture_output=True, cwd=REPO)
             size = object_size(header, work)
             (work / "bench.c").write_text(DRIVER)
             subprocess.run(["cc", "-std=c99", "-O2", "-o", str(work / "bench"), str(work / "bench.c"), "-lm"],

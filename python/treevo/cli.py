@@ -179,7 +179,7 @@ def _export(args: argparse.Namespace) -> int:
     if args.overwrite and not args.out:
         raise ValueError("--overwrite: expected with --out FILE, got no --out")
     name = check_name("treevo_policy" if args.name is None else args.name)
-    out = _free_out(args, Path()) if args.out else None
+    out = _free_out(args, Path(args.out)) if args.out else None
     policy = Policy.load(args.policy)
     source = export(policy, args.to, name=name, precision=args.precision,
                     comment=header_comment(args.policy, policy, _rules_text(args.policy, policy)))
