@@ -158,7 +158,7 @@ def c_header(policy: Policy, *, name: str = "treevo_policy", precision: str = "d
     what = (f"action[0] = the chosen action ({space.start} to {space.start + space.n - 1})" if discrete
             else f"action[0..{k - 1}] = the box action")
     out += [" *", f" * void {name}_act(const {t} *observation, {t} *action): observation[0..{n - 1}] in, {what}.",
-            f" * Include this file in one C file of your program; it needs <math.h> at most, allocates nothing and",
+            " * Include this file in one C file of your program; it needs <math.h> at most, allocates nothing and",
             " * changes no global. For the doubles Policy.act gives, compile it without contracting a * b + c into",
             " * a fused multiply-add, as the core is built (-std=c99 does not contract; else -ffp-contract=off).",
             " */",
