@@ -122,9 +122,13 @@ def nodes(spec):
         yield from nodes(spec["right"])
 
 
-def check_same_actions(cases: list[tuple[Path | None, object, np.ndarray]], tmp: Path, evaluator) -> None:
-    """C, the Python module, Policy.act and (for files) treevo-eval: the same doubles on every observation."""
-    c = run_c([(f"p{i}", policy, "double") for i, (_, policy, _) in enumerate(cases)], [b for *_, b in cases], tmp)
+def check_same_actions(cases: list[tuple[Path | None, object, np.ndarray]], tmp: Path, evaluator,
+                       c: list[np.ndarray] | None = None) -> None:
+    """C (`c`, else compiled here), the Python module, Policy.act and (for files) treevo-eval: the same doubles
+    on every observation."""
+    if c is None:
+        c = run_c([(f"p{i}", policy, "double") for i, (_, policy, _) in enumerate(cases)], [b for *_, b in cases],
+                  tmp)
     for i, (path, policy, batch) in enumerate(cases):
         expected = [as_row(policy.act(row)) for row in batch]
         module = run_python(policy, tmp, f"m{i}")
@@ -142,12 +146,28 @@ def test_every_committed_policy_is_found():
     assert any("bipedal_walker" in str(p) for p in found) and len(found) >= 20
 
 
-@needs_cc
-def test_committed_policies_act_the_same_in_c_python_and_treevo_eval(tmp_path, treevo_eval):
+@pytest.fixture(scope="module")
+def committed(tmp_path_factory):
+    """Every committed policy on observations spread over scales, then the same rounded to float, and the C
+    actions of its double header (on all) and its float header (on the rounded half): one compile."""
+    if CC is None:
+        pytest.skip("no C compiler (cc) on PATH")
     rng = np.random.default_rng(0)
-    cases = [(path, policy, observations(policy, rng)) for path in committed_policies()
-             for policy in [Policy.load(path)]]
-    check_same_actions(cases, tmp_path, treevo_eval)
+    cases = []
+    for path in committed_policies():
+        policy = Policy.load(path)
+        batch = observations(policy, rng, rows=150)
+        cases.append((path, policy, np.vstack([batch, batch.astype(np.float32).astype(np.float64)])))
+    headers = [(f"d{i}", p, "double") for i, (_, p, _) in enumerate(cases)]
+    headers += [(f"f{i}", p, "float") for i, (_, p, _) in enumerate(cases)]
+    batches = [b for *_, b in cases]
+    results = run_c(headers, batches + [b[len(b) // 2:] for b in batches], tmp_path_factory.mktemp("committed"))
+    return cases, results[:len(cases)], results[len(cases):]
+
+
+def test_committed_policies_act_the_same_in_c_python_and_treevo_eval(committed, tmp_path, treevo_eval):
+    cases, double, _ = committed
+    check_same_actions(cases, tmp_path, treevo_eval, double)
 
 
 # -- random trees of every kind ----------------------------------------------------------------------------
@@ -303,17 +323,14 @@ def test_float_actions_stay_within_the_stated_bound(tmp_path_factory, drawn, see
         check_float_bound(policy, results[i], results[len(drawn) + i], batches[i])
 
 
-@needs_cc
-def test_float_exports_of_the_committed_policies_stay_within_the_bound(tmp_path):
-    rng = np.random.default_rng(1)
-    drawn = [Policy.load(p) for p in committed_policies()]
-    batches = [observations(p, rng, rows=100).astype(np.float32).astype(np.float64) for p in drawn]
-    headers = [(f"d{i}", p, "double") for i, p in enumerate(drawn)] + [(f"f{i}", p, "float")
-                                                                       for i, p in enumerate(drawn)]
-    results = run_c(headers, batches + batches, tmp_path)
-    checked = sum(check_float_bound(p, results[i], results[len(drawn) + i], batches[i])
-                  for i, p in enumerate(drawn))
-    assert checked > 0.9 * sum(map(len, batches))  # the bound decides almost every action, so it is tested
+def test_float_exports_of_the_committed_policies_stay_within_the_bound(committed):
+    cases, double, single = committed
+    checked = total = 0
+    for (_, policy, batch), d, f in zip(cases, double, single):
+        half = len(batch) // 2
+        checked += check_float_bound(policy, d[half:], f, batch[half:])
+        total += len(f)
+    assert checked > 0.9 * total  # the bound decides almost every action, so it is tested
 
 
 # -- the command ---------------------------------------------------------------------------------------------
