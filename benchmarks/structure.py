@@ -1,6 +1,6 @@
 """Which tree size does a task need? The structure suite (issue #36).
 
-    python benchmarks/structure.py [--tasks pendulum acrobot ...] [--seeds 0 1 ... 9] [--env-steps N]
+    python benchmarks/structure.py [--tasks pendulum acrobot ...] [--seeds 0 1 ... 9] [--methods ...] [--env-steps N]
         [--held-out 100] [--set KEY=VALUE ...] [--runs runs/structure] [--out results/structure]
 
 On each task of the suite (`SUITE`: its config and env-step budget), every method (`methods`) runs
@@ -37,6 +37,10 @@ SUITE = {
     "acrobot": ("configs/acrobot.toml", 5_000_000),
     "mountain_car": ("configs/mountain_car.toml", 5_000_000),
     "mountain_car_continuous": ("configs/mountain_car_continuous.toml", 5_000_000),
+    # Box2D in Python: a run is minutes, not seconds (LunarLander-v3's default reaches 230 in 1.6 M steps).
+    "lunar_lander": ("configs/lunar_lander.toml", 5_000_000),
+    "lunar_lander_continuous": ("configs/lunar_lander_continuous.toml", 5_000_000),
+    "bipedal_walker": ("configs/bipedal_walker.toml", 20_000_000),
 }
 FIXED = ["growth.strategy=none", "optimizer.restarts=9"]  # a stuck fixed tree starts over (IPOP)
 # ARS as configs/bipedal_walker.toml runs it: one centred linear leaf from zero, normalised observations.
@@ -59,7 +63,7 @@ def best_fixed(runs: list[dict], names: list[str]) -> str:
     def score(name: str) -> tuple[int, float]:
         done = [r["env_steps"] for r in runs if r["variant"] == name and r["reached"]]
         return len(done), -(statistics.median(done) if done else 0.0)
-    return max((n for n in names if n.startswith(("leaf-cma", "fixed-"))), key=score)
+    return max((n for n in names if n.startswith(("leaf-cma", "fixed-"))), key=score, default=names[0])
 
 
 def report(task: str, config: str, args: argparse.Namespace, variants: list[tuple[str, list[str]]],
@@ -84,6 +88,7 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
     fixed = best_fixed(runs, names)
     pairs = [(name, names[0]) for name in names[1:]]
     pairs += [(g, fixed) for g in ("grow-warm", "grow-reset") if fixed != names[0]] + [("grow-warm", "grow-reset")]
+    pairs = [(a, b) for a, b in dict.fromkeys(pairs) if a in names and b in names]  # --methods may leave some out
     lines += ["", f"Paired per seed on env steps to the target (a run that never reached it counted as infinitely "
                   f"slow: a per-seed 0.00 where only the method reached it; nan where the baseline missed on half the "
                   f"seeds or more); the best fixed size in hindsight is {fixed}:", "",
@@ -106,7 +111,7 @@ def run_task(task: str, args: argparse.Namespace) -> None:
     run_args = argparse.Namespace(set=[*args.set, f"budget.env_steps={args.budget}"], evaluations=0,
                                   seconds=args.seconds, held_out=args.held_out)
     box = not hasattr(env_spaces(load_config(config).env.id)[1], "n")
-    variants = methods(box)
+    variants = [(m, o) for m, o in methods(box) if not args.methods or m in args.methods]
     name = task if args.seeds == list(range(10)) else f"{task}_seeds{args.seeds[0]}-{args.seeds[-1]}"
     out = Path(args.out)
     runs: list[dict] = []
@@ -133,6 +138,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--tasks", nargs="+", choices=sorted(SUITE), default=list(SUITE))
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(10)))
+    parser.add_argument("--methods", nargs="+", choices=[m for m, _ in methods(box=True)], help="only these (e.g. leaf-cma fixed-3); the "
+                        "first is the baseline of the paired ratios; default: all")
     parser.add_argument("--env-steps", type=int, default=0, help="env steps per run; 0 = the task's budget in SUITE")
     parser.add_argument("--seconds", type=float, default=1800.0, help="wall-time safety cap per run")
     parser.add_argument("--held-out", type=int, default=100, metavar="N", help="held-out episodes per run")

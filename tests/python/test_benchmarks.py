@@ -126,6 +126,20 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
 
 
+def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first(tmp_path):
+    command = [sys.executable, str(BENCHMARKS / "structure.py"), "--tasks", "acrobot", "--seeds", "4",
+               "--methods", "leaf-cma", "fixed-3", "--env-steps", "5000", "--held-out", "2",
+               "--set", "evaluation.workers=1", "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "out")]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert result.returncode == 0, result.stderr
+    runs = json.loads((tmp_path / "out" / "acrobot_seeds4-4.json").read_text())["runs"]
+    assert [r["variant"] for r in runs] == ["leaf-cma", "fixed-3"]
+    table = (tmp_path / "out" / "acrobot_seeds4-4.md").read_text()
+    assert "| fixed-3 / leaf-cma |" in table and "grow-" not in table
+    wrong = subprocess.run([*command[:6], "--methods", "leaf"], capture_output=True, text=True, cwd=BENCHMARKS.parent)
+    assert wrong.returncode == 2 and "invalid choice: 'leaf'" in wrong.stderr
+
+
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) on PATH")
 def test_export_prints_sizes_and_both_times_for_a_policy(treevo_eval):
     if treevo_eval is None:
