@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "treevo/envs/mujoco.hpp"
 #include "treevo/rng.hpp"
 
 namespace treevo::bindings {
@@ -163,7 +164,16 @@ gymnasium.make("treevo/<id>").
           "included); for benchmarks/native_envs.py.");
   cls.def("__repr__", [](const Env& e) { return "NativeEnv('" + std::string(e.id()) + "')"; });
 
-  m.def("native_env_ids", &native_env_ids, "The ids of the native environments (without the treevo/ namespace).");
+  m.def("native_env_ids", &native_env_ids,
+        "The ids of the native environments (without the treevo/ namespace); the MuJoCo ones once libmujoco is "
+        "loaded.");
+  m.def("load_mujoco", &load_mujoco, "path"_a,
+        "Opens libmujoco at `path` for the MuJoCo envs (treevo.native_envs does, from the installed mujoco "
+        "package). RuntimeError naming the path when it cannot be opened or is another release than "
+        "mujoco_required_version().");
+  m.def("mujoco_loaded", &mujoco_loaded, "Whether libmujoco is loaded (the MuJoCo envs are available).");
+  m.def("mujoco_required_version", &mujoco_required_version,
+        "The MuJoCo release treevo is compiled against; only its libmujoco loads.");
 }
 
 }  // namespace treevo::bindings

@@ -9,6 +9,7 @@ add_executable(treevo_tests
   cpp/test_function.cpp
   cpp/test_growth.cpp
   cpp/test_json_text.cpp
+  cpp/test_mujoco.cpp
   cpp/test_policy.cpp
   cpp/test_render.cpp
   cpp/test_rollout.cpp

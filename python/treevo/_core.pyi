@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'clip_reward', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'clip_reward', 'held_out_seeds', 'load_mujoco', 'mujoco_loaded', 'mujoco_required_version', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class ActionSpace:
     """
     How a leaf output becomes an action: the index of the largest output for a
@@ -340,9 +340,21 @@ def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: ty
     (2**31) + seed + i for episode i. Training seeds stay below HELD_OUT_SEED_BASE.
     ValueError for episodes < 0 or a seed whose seeds would pass 2**64 - 1.
     """
+def load_mujoco(path: str) -> None:
+    """
+    Opens libmujoco at `path` for the MuJoCo envs (treevo.native_envs does, from the installed mujoco package). RuntimeError naming the path when it cannot be opened or is another release than mujoco_required_version().
+    """
+def mujoco_loaded() -> bool:
+    """
+    Whether libmujoco is loaded (the MuJoCo envs are available).
+    """
+def mujoco_required_version() -> str:
+    """
+    The MuJoCo release treevo is compiled against; only its libmujoco loads.
+    """
 def native_env_ids() -> list[str]:
     """
-    The ids of the native environments (without the treevo/ namespace).
+    The ids of the native environments (without the treevo/ namespace); the MuJoCo ones once libmujoco is loaded.
     """
 def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, reward_clip: typing.SupportsFloat | typing.SupportsIndex = 0.0, raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """

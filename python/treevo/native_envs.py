@@ -4,7 +4,10 @@ Importing treevo registers ``treevo/CartPole-v1``, ``treevo/Acrobot-v1``,
 ``treevo/MountainCar-v0``, ``treevo/MountainCarContinuous-v0``,
 ``treevo/Pendulum-v1`` and ``treevo/CartPoleSwingUp-v1`` (C++, see
 ``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1`` (the pure-Python
-swing-up in ``treevo.swingup``), each with its time limit and reward threshold.
+swing-up in ``treevo.swingup``), each with its time limit and reward threshold;
+with MuJoCo installed (``pip install treevo[mujoco]``) also ``treevo/Swimmer-v5``,
+``treevo/Hopper-v5``, ``treevo/HalfCheetah-v5``, ``treevo/Walker2d-v5`` and
+``treevo/Ant-v5``, stepped by the mujoco wheel's libmujoco from C++.
 
 They behave as Gymnasium's own envs of the same name: the same spaces, the
 same dynamics (matched to 1e-6 over whole episodes by the tests), float32
@@ -19,7 +22,11 @@ states come from Gymnasium's distributions, not its numbers.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import os
+import warnings
+from pathlib import Path
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -158,6 +165,62 @@ class NativeBipedalWalker(NativeGymEnv):
     )
 
 
+class NativeMujocoEnv(NativeGymEnv):
+    """A Gymnasium MuJoCo v5 env in C++ on libmujoco (cpp/include/treevo/envs/mujoco.hpp): Gymnasium's
+    model, observation, reward and termination; state (qpos, qvel); observations float32, as for every
+    native env (Gymnasium's are float64)."""
+
+    def __init__(self, render_mode: str | None = None):
+        super().__init__(render_mode)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (self.native.observation_dim,), dtype=np.float32)
+
+
+class NativeSwimmer(NativeMujocoEnv):
+    native_id = "Swimmer-v5"
+
+
+class NativeHopper(NativeMujocoEnv):
+    native_id = "Hopper-v5"
+
+
+class NativeHalfCheetah(NativeMujocoEnv):
+    native_id = "HalfCheetah-v5"
+
+
+class NativeWalker2d(NativeMujocoEnv):
+    native_id = "Walker2d-v5"
+
+
+class NativeAnt(NativeMujocoEnv):
+    native_id = "Ant-v5"
+
+
+MUJOCO_ENVS: tuple[type[NativeMujocoEnv], ...] = (NativeSwimmer, NativeHopper, NativeHalfCheetah, NativeWalker2d,
+                                                  NativeAnt)
+
+
+def installed_libmujoco() -> str | None:
+    """The libmujoco of the installed ``mujoco`` package (found, not imported), or None."""
+    spec = importlib.util.find_spec("mujoco")
+    for folder in (spec.submodule_search_locations or []) if spec else []:
+        found = sorted(Path(folder).glob("libmujoco.so.*")) + sorted(Path(folder).glob("libmujoco.*.dylib"))
+        if found:
+            return str(found[0])
+    return None
+
+
+def load_mujoco() -> bool:
+    """Opens libmujoco for the MuJoCo envs: $TREEVO_MUJOCO_LIB, else the installed mujoco package's.
+    Whether it is loaded; a warning says why not when a library was found but does not fit."""
+    path = os.environ.get("TREEVO_MUJOCO_LIB") or installed_libmujoco()
+    if path is not None and not _core.mujoco_loaded():
+        try:
+            _core.load_mujoco(path)
+        except RuntimeError as e:
+            warnings.warn(f"treevo: the MuJoCo envs are unavailable: {e}", stacklevel=2)
+    return _core.mujoco_loaded()
+
+
 NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeCartPole,
     NativeAcrobot,
@@ -166,6 +229,7 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativePendulum,
     NativeCartPoleSwingUp,
     *((NativeBipedalWalker,) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
+    *(MUJOCO_ENVS if load_mujoco() else ()),
 )
 
 

@@ -203,7 +203,8 @@ def test_swingup_starts_hanging_down_and_rewards_upright():
 
 def test_native_env_api():
     walker = ["BipedalWalker-v3"] if "BipedalWalker-v3" in _core.native_env_ids() else []
-    assert _core.native_env_ids() == [*CLASSIC, "CartPoleSwingUp-v1", *walker]
+    mujoco = ["Swimmer-v5", "Hopper-v5", "HalfCheetah-v5", "Walker2d-v5", "Ant-v5"] if _core.mujoco_loaded() else []
+    assert _core.native_env_ids() == [*CLASSIC, "CartPoleSwingUp-v1", *walker, *mujoco]
     env = _core.NativeEnv("treevo/CartPole-v1")
     assert env.id == "CartPole-v1" and repr(env) == "NativeEnv('CartPole-v1')"
     assert (env.observation_dim, env.max_episode_steps, env.reward_threshold) == (4, 500, 475.0)

@@ -2,6 +2,7 @@
 // A seeded random source whose draws are identical on every platform.
 // std::uniform_real_distribution is implementation-defined, so the conversion
 // from the (standard-specified) mt19937_64 bits to doubles is done here.
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -17,6 +18,12 @@ class Rng {
   double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
   double uniform(double low, double high) { return low + (high - low) * uniform01(); }
+
+  // Standard normal (Box-Muller, from two uniforms; log and cos are libm's).
+  double normal() {
+    const double u = 1.0 - uniform01();  // in (0, 1]: log(u) is finite
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * uniform01());
+  }
 
  private:
   std::mt19937_64 engine_;

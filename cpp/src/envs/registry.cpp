@@ -1,4 +1,5 @@
 // make_env and native_env_ids: the native environments by Gymnasium id.
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "treevo/envs/cartpole_swingup.hpp"
 #include "treevo/envs/mountain_car.hpp"
 #include "treevo/envs/mountain_car_continuous.hpp"
+#include "treevo/envs/mujoco.hpp"
 #include "treevo/envs/pendulum.hpp"
 
 namespace treevo {
@@ -50,8 +52,10 @@ std::unique_ptr<Env> make_env(std::string_view id) {
   if (name.starts_with(kNamespace)) name.remove_prefix(kNamespace.size());
   for (const Entry& entry : kEntries)
     if (entry.id == name) return entry.make();
+  const auto& mujoco = mujoco_env_ids();
+  if (std::find(mujoco.begin(), mujoco.end(), name) != mujoco.end()) return make_mujoco_env(name);
   std::string known;
-  for (const Entry& entry : kEntries) known += (known.empty() ? "" : ", ") + std::string(entry.id);
+  for (const std::string& known_id : native_env_ids()) known += (known.empty() ? "" : ", ") + known_id;
   throw std::invalid_argument("no native environment \"" + std::string(id) + "\": expected one of " + known +
                               " (optionally prefixed by \"treevo/\")");
 }
@@ -59,6 +63,9 @@ std::unique_ptr<Env> make_env(std::string_view id) {
 std::vector<std::string> native_env_ids() {
   std::vector<std::string> ids;
   for (const Entry& entry : kEntries) ids.emplace_back(entry.id);
+  // The MuJoCo envs only once libmujoco is loaded (treevo/envs/mujoco.hpp).
+  if (mujoco_loaded())
+    for (std::string_view id : mujoco_env_ids()) ids.emplace_back(id);
   return ids;
 }
 
