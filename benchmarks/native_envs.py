@@ -17,6 +17,10 @@ at the time limit (resets included in the time):
 The ratio is native over gymnasium. The swing-up's reference is the pure-Python
 ``treevo/CartPoleSwingUpPy-v1``. The walker (when built) is a Box2D port whose
 step is mostly Box2D's own solver, so its ratio is far smaller (3.9x measured).
+The MuJoCo envs (with ``pip install .[mujoco]``) run the same libmujoco on both
+sides, so the ratio is bounded by the share of Gymnasium's step that is not
+MuJoCo's; the ``mujoco`` column is that bound's denominator: MuJoCo's own steps
+alone (frame_skip x ``mj_step`` in Python's loop-free ``mj_step(nstep=)``).
 Prints medians over repeats; the machine is noisy, so compare ratios measured in
 this one run rather than absolute numbers across runs. Goal (issue #4): >= 50x on every classic-control env.
 """
@@ -45,6 +49,9 @@ PAIRS = [
     *([("BipedalWalker-v3", "BipedalWalker-v3")] if "BipedalWalker-v3" in _core.native_env_ids() else []),
 ]
 CLASSIC = {"CartPole-v1", "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0", "Pendulum-v1"}
+MUJOCO = [name for name in ("Swimmer-v5", "Hopper-v5", "HalfCheetah-v5", "Walker2d-v5", "Ant-v5")
+          if name in _core.native_env_ids()]
+PAIRS += [(name, name) for name in MUJOCO]
 
 
 def python_seconds(env_id: str, steps: int, seed: int, seeded_resets: bool = True) -> float:
@@ -71,6 +78,18 @@ def python_seconds(env_id: str, steps: int, seed: int, seeded_resets: bool = Tru
     return time.perf_counter() - start
 
 
+def mujoco_seconds(env_id: str, steps: int, seed: int) -> float:
+    """Seconds for MuJoCo's own share of `steps` env steps: frame_skip * steps mj_step calls on
+    Gymnasium's model, in one call (no Python per step), from Gymnasium's start state."""
+    import mujoco
+
+    core = gym.make(env_id).unwrapped
+    core.reset(seed=seed)
+    start = time.perf_counter()
+    mujoco.mj_step(core.model, core.data, nstep=steps * core.frame_skip)
+    return time.perf_counter() - start
+
+
 def median_rate(measure, steps: int, repeats: int) -> float:
     return steps / statistics.median(measure(steps, seed) for seed in range(repeats))
 
@@ -80,6 +99,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--python-steps", type=int, default=20_000, help="steps per timing of a Python loop")
     parser.add_argument("--native-steps", type=int, default=2_000_000, help="steps per timing of the C++ loop")
+    parser.add_argument("--mujoco-steps", type=int, default=5_000, help="steps per timing of a MuJoCo env, each loop")
     parser.add_argument("--unseeded-resets", action="store_true", help="Python loops reset without a seed")
     args = parser.parse_args()
     seeded = not args.unseeded_resets
@@ -87,26 +107,35 @@ def main() -> None:
     print(f"{platform.python_implementation()} {platform.python_version()}, gymnasium {gym.__version__}, "
           f"numpy {np.__version__}, {platform.machine()}; medians of {args.repeats} repeats; "
           f"Python loops reset {'with a new seed' if seeded else 'without a seed'} per episode")
-    header = f"{'env':26} {'gymnasium':>12} {'treevo/ (Py)':>13} {'native':>14} {'native/gym':>11}"
+    header = f"{'env':26} {'gymnasium':>12} {'treevo/ (Py)':>13} {'native':>14} {'native/gym':>11} {'mujoco':>13}"
     print(header)
     print("-" * len(header))
-    worst = None
+    worst, worst_mujoco = None, None
     for native_id, reference_id in PAIRS:
+        python_steps = args.mujoco_steps if native_id in MUJOCO else args.python_steps
         reference = median_rate(
-            lambda n, s: python_seconds(reference_id, n, s, seeded), args.python_steps, args.repeats
+            lambda n, s: python_seconds(reference_id, n, s, seeded), python_steps, args.repeats
         )
         wrapped = median_rate(
-            lambda n, s: python_seconds(f"treevo/{native_id}", n, s, seeded), args.python_steps, args.repeats
+            lambda n, s: python_seconds(f"treevo/{native_id}", n, s, seeded), python_steps, args.repeats
         )
         env = _core.NativeEnv(native_id)
-        # The walker's steps cost about 100x a classic env's: fewer of them per timing.
-        steps = args.python_steps * 5 if native_id == "BipedalWalker-v3" else args.native_steps
+        # The walker's and MuJoCo's steps cost about 100x a classic env's: fewer of them per timing.
+        steps = (args.python_steps * 5 if native_id == "BipedalWalker-v3" else
+                 args.mujoco_steps * 4 if native_id in MUJOCO else args.native_steps)
         native = median_rate(env.benchmark_random_steps, steps, args.repeats)
         ratio = native / reference
+        simulator = ""
         if native_id in CLASSIC:
             worst = ratio if worst is None else min(worst, ratio)
-        print(f"{native_id:26} {reference:10,.0f}/s {wrapped:11,.0f}/s {native:12,.0f}/s {ratio:10,.0f}x")
+        if native_id in MUJOCO:
+            worst_mujoco = ratio if worst_mujoco is None else min(worst_mujoco, ratio)
+            own = median_rate(lambda n, s: mujoco_seconds(native_id, n, s), steps, args.repeats)
+            simulator = f" {own:11,.0f}/s"
+        print(f"{native_id:26} {reference:10,.0f}/s {wrapped:11,.0f}/s {native:12,.0f}/s {ratio:10,.1f}x{simulator}")
     print(f"\nsmallest classic-control ratio: {worst:,.0f}x (goal >= 50x): {'met' if worst >= 50 else 'NOT met'}")
+    if worst_mujoco is not None:
+        print(f"smallest MuJoCo ratio: {worst_mujoco:,.1f}x (goal >= 5x): {'met' if worst_mujoco >= 5 else 'NOT met'}")
     print("gymnasium column for CartPoleSwingUp-v1: the pure-Python treevo/CartPoleSwingUpPy-v1")
 
 

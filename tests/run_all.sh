@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test, from a fresh Debian machine: installs the Debian packages that are
-# missing, pip-installs treevo with its test, ray and distill extras into .venv, then runs one
+# missing, pip-installs treevo with its test, ray, distill and mujoco extras into .venv, then runs one
 # ctest, which runs the GoogleTest units and the pytest suite, and then the
 # GoogleTest units (and treevo-eval's build) again under ASan and UBSan.
 set -euo pipefail
@@ -24,7 +24,9 @@ python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q ".[test,ray,distill]"
+# mujoco: the wheels of libmujoco and Gymnasium's MuJoCo envs (seconds to install), so the native
+# MuJoCo envs are tested against Gymnasium's (tests/python/test_mujoco_envs.py; skipped without it).
+python -m pip install -q ".[test,ray,distill,mujoco]"
 
 cmake --workflow --preset dev
 # The C++ units only: a few minutes on two cores (the pytest suite ran above).

@@ -236,8 +236,15 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
 def register_envs() -> None:
     """Registers the ``treevo/`` ids with Gymnasium (again is a no-op)."""
     for cls in NATIVE_ENVS:
-        native = _core.NativeEnv(cls.native_id)
-        _register(cls.native_id, f"{__name__}:{cls.__name__}", native.max_episode_steps, native.reward_threshold)
+        if issubclass(cls, NativeMujocoEnv):
+            # Gymnasium's registration, which the native env repeats (tested): making one here would
+            # compile its model on every import.
+            spec = gym.spec(cls.native_id)
+            limit, threshold = spec.max_episode_steps, spec.reward_threshold
+        else:
+            native = _core.NativeEnv(cls.native_id)
+            limit, threshold = native.max_episode_steps, native.reward_threshold
+        _register(cls.native_id, f"{__name__}:{cls.__name__}", limit, threshold)
     swingup = _core.NativeEnv("CartPoleSwingUp-v1")
     _register(
         "CartPoleSwingUpPy-v1", "treevo.swingup:CartPoleSwingUpEnv", swingup.max_episode_steps, swingup.reward_threshold

@@ -83,8 +83,10 @@ def test_the_gymnasium_env_has_gymnasiums_spaces_and_registration(env_id):
     env, reference = gym.make(f"treevo/{env_id}"), gym.make(env_id)
     assert env.observation_space.shape == reference.observation_space.shape
     assert env.action_space == reference.action_space
+    native = _core.NativeEnv(env_id)
     assert (env.spec.max_episode_steps, env.spec.reward_threshold) == (
-        reference.spec.max_episode_steps, reference.spec.reward_threshold)
+        reference.spec.max_episode_steps, reference.spec.reward_threshold) == (
+        native.max_episode_steps, native.reward_threshold)
     obs, _ = env.reset(seed=1)
     assert obs.dtype == np.float32 and env.observation_space.contains(obs)
     np.testing.assert_array_equal(env.reset(seed=1)[0], obs)
@@ -147,3 +149,16 @@ def test_clones_continue_exactly_and_states_are_checked():
                                   [env.step(np.full(8, -0.3))[0] for _ in range(20)])
     with pytest.raises(ValueError, match=r"Ant-v5: a state has 29 values \(qpos, qvel\), got 3"):
         env.set_state([0.0, 0.0, 0.0])
+
+
+def test_a_library_that_does_not_load_leaves_the_envs_out_with_a_warning():
+    import os
+    import subprocess
+    import sys
+
+    script = ("import gymnasium as gym, treevo; from treevo import _core; "
+              "print('Hopper-v5' in _core.native_env_ids(), 'treevo/Hopper-v5' in gym.registry)")
+    env = {**os.environ, "TREEVO_MUJOCO_LIB": "/nonexistent/libmujoco.so.4.2.0"}
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["False", "False"]
+    assert "the MuJoCo envs are unavailable: cannot open libmujoco at /nonexistent/libmujoco.so.4.2.0" in done.stderr

@@ -269,5 +269,6 @@ def test_gymnasium_env_pickles():
 
 def test_benchmark_runs_in_cpp():
     for name in _core.native_env_ids():
-        seconds = _core.NativeEnv(name).benchmark_random_steps(10_000, seed=1)
+        steps = 1_000 if name.endswith("-v5") else 10_000  # a MuJoCo step costs 100x a classic one
+        seconds = _core.NativeEnv(name).benchmark_random_steps(steps, seed=1)
         assert 0.0 < seconds < 5.0
