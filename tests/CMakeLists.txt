@@ -18,6 +18,21 @@ add_executable(treevo_tests
 target_link_libraries(treevo_tests PRIVATE treevo::core GTest::gtest_main treevo_warnings)
 gtest_discover_tests(treevo_tests)
 
+# The units once more with libmujoco loaded, when the Python configuring this has the mujoco wheel
+# (tests/run_all.sh installs it): the env contract tests then cover the MuJoCo envs too.
+find_package(Python 3.9 COMPONENTS Interpreter QUIET)
+if(Python_Interpreter_FOUND)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c "import importlib.util, pathlib; s = importlib.util.find_spec('mujoco'); \
+print(min(pathlib.Path(s.submodule_search_locations[0]).glob('libmujoco.so.*')) if s else '')"
+    OUTPUT_VARIABLE _treevo_libmujoco OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_treevo_libmujoco)
+    add_test(NAME treevo_tests_with_mujoco COMMAND treevo_tests)
+    set_tests_properties(treevo_tests_with_mujoco PROPERTIES ENVIRONMENT "TREEVO_MUJOCO_LIB=${_treevo_libmujoco}")
+    message(STATUS "treevo: the units run once more on ${_treevo_libmujoco}")
+  endif()
+endif()
+
 # Its own binary: it replaces global operator new to count allocations.
 add_executable(treevo_allocation_tests cpp/test_no_allocation.cpp)
 target_link_libraries(treevo_allocation_tests PRIVATE treevo::core GTest::gtest_main treevo_warnings)

@@ -12,6 +12,7 @@
 
 #include "treevo/env.hpp"
 #include "treevo/envs/cartpole.hpp"
+#include "treevo/envs/mujoco.hpp"
 
 namespace treevo {
 namespace {
@@ -176,6 +177,8 @@ TEST(NativeEnvIds, ListsTheSixEnvsAndTheWalkerWithBox2D) {
   std::vector<std::string> expected{"CartPole-v1",    "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0",
                                     "Pendulum-v1", "CartPoleSwingUp-v1"};
   if (has_walker()) expected.emplace_back(kWalker);
+  if (mujoco_loaded())
+    for (std::string_view id : mujoco_env_ids()) expected.emplace_back(id);
   EXPECT_EQ(native_env_ids(), expected);
 }
 
