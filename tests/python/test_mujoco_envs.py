@@ -162,3 +162,14 @@ def test_a_library_that_does_not_load_leaves_the_envs_out_with_a_warning():
     done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
     assert done.stdout.split() == ["False", "False"]
     assert "the MuJoCo envs are unavailable: cannot open libmujoco at /nonexistent/libmujoco.so.4.2.0" in done.stderr
+
+
+@needs_mujoco
+def test_a_population_plays_the_same_episodes_on_any_number_of_threads():
+    tree = treevo.Tree(11, 3, leaf="linear", seed=1)
+    population = tree.get_weights() + 0.1 * np.random.default_rng(0).standard_normal((4, tree.num_weights))
+    one = _core.native_population(tree, "treevo/Hopper-v5", population, [0, 1], threads=1)
+    two = _core.native_population(tree, "treevo/Hopper-v5", population, [0, 1], threads=2)
+    np.testing.assert_array_equal(one[0], two[0])
+    np.testing.assert_array_equal(one[1], two[1])
+    assert len(set(one[0].ravel())) == 8  # eight different episodes

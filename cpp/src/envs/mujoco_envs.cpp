@@ -122,6 +122,7 @@ std::shared_ptr<const mjModel> compiled_model(const Task& task) {
   const Api& mj = library();
   const auto file = std::find_if(std::begin(kModelFiles), std::end(kModelFiles),
                                  [&](const auto& f) { return f.first == task.model_file; });
+  if (file == std::end(kModelFiles)) throw std::logic_error(std::string(task.model_file) + " is not embedded");
   mjVFS vfs;
   mj.mj_defaultVFS(&vfs);
   const std::string name(task.model_file);
