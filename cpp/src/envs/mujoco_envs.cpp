@@ -73,12 +73,26 @@ struct Task {
 };
 
 constexpr std::array kTasks = {
-    Task{"Swimmer-v5", "swimmer.xml", 4, 2, kInf, 1.0, 1e-4, 0.0, nullptr, 0.1, false, -1, 0.0, 360.0},
-    Task{"Hopper-v5", "hopper.xml", 4, 1, 10.0, 1.0, 1e-3, 1.0, &hopper_healthy, 5e-3, false, -1, 0.0, 3800.0},
-    Task{"HalfCheetah-v5", "half_cheetah.xml", 5, 1, kInf, 1.0, 0.1, 0.0, nullptr, 0.1, true, -1, 0.0, 4800.0},
-    Task{"Walker2d-v5", "walker2d_v5.xml", 4, 1, 10.0, 1.0, 1e-3, 1.0, &walker_healthy, 5e-3, false, -1, 0.0,
-         std::nullopt},
-    Task{"Ant-v5", "ant.xml", 5, 2, kInf, 1.0, 0.5, 1.0, &ant_healthy, 0.1, true, 1, 5e-4, 6000.0},
+    Task{.id = "Swimmer-v5", .model_file = "swimmer.xml", .frame_skip = 4, .skipped_qpos = 2,
+         .velocity_clip = kInf, .forward_reward_weight = 1.0, .ctrl_cost_weight = 1e-4, .healthy_reward = 0.0,
+         .healthy = nullptr, .reset_noise_scale = 0.1, .normal_velocity_noise = false, .main_body = -1,
+         .contact_cost_weight = 0.0, .reward_threshold = 360.0},
+    Task{.id = "Hopper-v5", .model_file = "hopper.xml", .frame_skip = 4, .skipped_qpos = 1,
+         .velocity_clip = 10.0, .forward_reward_weight = 1.0, .ctrl_cost_weight = 1e-3, .healthy_reward = 1.0,
+         .healthy = &hopper_healthy, .reset_noise_scale = 5e-3, .normal_velocity_noise = false, .main_body = -1,
+         .contact_cost_weight = 0.0, .reward_threshold = 3800.0},
+    Task{.id = "HalfCheetah-v5", .model_file = "half_cheetah.xml", .frame_skip = 5, .skipped_qpos = 1,
+         .velocity_clip = kInf, .forward_reward_weight = 1.0, .ctrl_cost_weight = 0.1, .healthy_reward = 0.0,
+         .healthy = nullptr, .reset_noise_scale = 0.1, .normal_velocity_noise = true, .main_body = -1,
+         .contact_cost_weight = 0.0, .reward_threshold = 4800.0},
+    Task{.id = "Walker2d-v5", .model_file = "walker2d_v5.xml", .frame_skip = 4, .skipped_qpos = 1,
+         .velocity_clip = 10.0, .forward_reward_weight = 1.0, .ctrl_cost_weight = 1e-3, .healthy_reward = 1.0,
+         .healthy = &walker_healthy, .reset_noise_scale = 5e-3, .normal_velocity_noise = false, .main_body = -1,
+         .contact_cost_weight = 0.0, .reward_threshold = std::nullopt},
+    Task{.id = "Ant-v5", .model_file = "ant.xml", .frame_skip = 5, .skipped_qpos = 2,
+         .velocity_clip = kInf, .forward_reward_weight = 1.0, .ctrl_cost_weight = 0.5, .healthy_reward = 1.0,
+         .healthy = &ant_healthy, .reset_noise_scale = 0.1, .normal_velocity_noise = true, .main_body = 1,
+         .contact_cost_weight = 5e-4, .reward_threshold = 6000.0},
 };
 
 constexpr int kMaxEpisodeSteps = 1000;  // every v5 locomotion env's registered time limit
