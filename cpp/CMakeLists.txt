@@ -61,6 +61,9 @@ if(NOT _treevo_old_inc STREQUAL _treevo_models_inc)  # rewritten only when chang
   file(WRITE "${_treevo_generated}/mujoco_models.inc" "${_treevo_models_inc}")
 endif()
 target_sources(treevo_core PRIVATE src/envs/mujoco_envs.cpp src/envs/mujoco_library.cpp)
+# Its rewards are NumPy's to the bit: no fused multiply-adds either.
+set_source_files_properties(src/envs/mujoco_envs.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off>")
 target_include_directories(treevo_core SYSTEM PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/third_party/mujoco/include")
 target_include_directories(treevo_core PRIVATE "${_treevo_generated}")
 target_link_libraries(treevo_core PRIVATE ${CMAKE_DL_LIBS})
