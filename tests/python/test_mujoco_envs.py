@@ -24,6 +24,13 @@ def test_the_embedded_models_are_gymnasiums_files(name):
     assert (ROOT / "cpp" / "src" / "envs" / "mujoco" / name).read_bytes() == (GYM_ASSETS / name).read_bytes()
 
 
+def test_the_extra_pins_the_release_of_the_compiled_headers():
+    import tomllib
+
+    extra = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]["mujoco"]
+    assert f"mujoco=={_core.mujoco_required_version()}" in extra
+
+
 @needs_mujoco
 def test_the_compiled_headers_are_the_loaded_librarys():
     import mujoco
