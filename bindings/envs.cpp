@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "treevo/envs/bipedal_walker.hpp"
 #include "treevo/rng.hpp"
 
 namespace treevo::bindings {
@@ -164,6 +165,24 @@ gymnasium.make("treevo/<id>").
   cls.def("__repr__", [](const Env& e) { return "NativeEnv('" + std::string(e.id()) + "')"; });
 
   m.def("native_env_ids", &native_env_ids, "The ids of the native environments (without the treevo/ namespace).");
+  m.def(
+      "bipedal_walker_course",
+      [](std::uint64_t seed, bool hardcore) {
+#ifdef TREEVO_NATIVE_WALKER
+        const WalkerCourse course = bipedal_walker_course(seed, hardcore);
+        py::array_t<double> boxes(std::vector<py::ssize_t>{static_cast<py::ssize_t>(course.boxes.size()), 4});
+        std::copy_n(course.boxes.empty() ? nullptr : course.boxes.front().data(), 4 * course.boxes.size(),
+                    boxes.mutable_data());
+        return py::make_tuple(to_array(course.ground_y), boxes);
+#else
+        (void)seed, (void)hardcore;
+        throw std::runtime_error("treevo was built without the native walker (TREEVO_NATIVE_WALKER=OFF)");
+#endif
+      },
+      "seed"_a, "hardcore"_a = true,
+      "The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at "
+      "x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) "
+      "in Gymnasium's units).");
 }
 
 }  // namespace treevo::bindings

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'check_json_text', 'clip_reward', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'bipedal_walker_course', 'check_json_text', 'clip_reward', 'held_out_seeds', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class ActionSpace:
     """
     How a leaf output becomes an action: the index of the largest output for a
@@ -324,6 +324,10 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
+def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, hardcore: bool = True) -> tuple:
+    """
+    The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) in Gymnasium's units).
+    """
 def check_json_text(data: bytes) -> None:
     """
     The checks every policy reader makes on a file's bytes before parsing them: no

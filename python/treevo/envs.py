@@ -27,6 +27,7 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
         "hip2_angle", "hip2_speed", "knee2_angle", "knee2_speed", "leg2_contact",
     ] + [f"lidar{i}" for i in range(10)],
 }
+OBSERVATION_NAMES["BipedalWalkerHardcore-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
 OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
                       if env_id in OBSERVATION_NAMES}

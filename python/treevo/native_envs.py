@@ -2,8 +2,8 @@
 
 Importing treevo registers ``treevo/CartPole-v1``, ``treevo/Acrobot-v1``,
 ``treevo/MountainCar-v0``, ``treevo/MountainCarContinuous-v0``,
-``treevo/Pendulum-v1`` and ``treevo/CartPoleSwingUp-v1`` (C++, see
-``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1`` (the pure-Python
+``treevo/Pendulum-v1``, ``treevo/CartPoleSwingUp-v1``, ``treevo/BipedalWalker-v3`` and
+``treevo/BipedalWalkerHardcore-v3`` (C++, see ``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1`` (the pure-Python
 swing-up in ``treevo.swingup``), each with its time limit and reward threshold.
 
 They behave as Gymnasium's own envs of the same name: the same spaces, the
@@ -158,6 +158,13 @@ class NativeBipedalWalker(NativeGymEnv):
     )
 
 
+class NativeBipedalWalkerHardcore(NativeBipedalWalker):
+    """BipedalWalkerHardcore-v3 in C++: the same walker on Gymnasium's obstacle course (stumps,
+    stairs, pits; _core.bipedal_walker_course(seed) lays out a seed's), 2000 steps."""
+
+    native_id = "BipedalWalkerHardcore-v3"
+
+
 NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeCartPole,
     NativeAcrobot,
@@ -165,7 +172,7 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeMountainCarContinuous,
     NativePendulum,
     NativeCartPoleSwingUp,
-    *((NativeBipedalWalker,) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
+    *((NativeBipedalWalker, NativeBipedalWalkerHardcore) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
 )
 
 

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "treevo/env.hpp"
+#include "treevo/envs/bipedal_walker.hpp"
 
 namespace treevo {
 namespace {
@@ -100,6 +102,41 @@ TEST_F(Walker, HasNoStateVectorAndClonesAFreshWalker) {
     copy->step(action.data(), copy_obs.data());
   }
   EXPECT_EQ(copy_obs, obs);
+}
+
+// The hardcore walker is the same walker on Gymnasium's obstacle course, with its 2000-step limit.
+TEST_F(Walker, HardcoreIsTheSameWalkerOnAnObstacleCourse) {
+  std::unique_ptr<Env> hardcore = make_env("treevo/BipedalWalkerHardcore-v3");
+  EXPECT_EQ(hardcore->id(), "BipedalWalkerHardcore-v3");
+  EXPECT_EQ(hardcore->clone()->id(), "BipedalWalkerHardcore-v3");
+  EXPECT_EQ(hardcore->max_episode_steps(), 2000);
+  EXPECT_EQ(hardcore->reward_threshold(), 300.0);
+  EXPECT_EQ(hardcore->action_space(), env->action_space());
+  // Both start on the flat pad: the same lidar (the start push differs: the course took other numbers).
+  std::array<double, 24> hardcore_obs{};
+  hardcore->reset(4, hardcore_obs.data());
+  env->reset(4, obs.data());
+  for (std::size_t i = 14; i < 22; ++i) EXPECT_EQ(hardcore_obs[i], obs[i]) << i;
+}
+
+// Gymnasium's obstacle shapes, in steps of 14/30: stumps 1x1 or 2x2, pit walls 1 wide and 4 deep,
+// stairs 4 wide and 1 high; none before the start pad's 20 steps; none on the normal course.
+TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
+  constexpr double step = 14.0 / 30.0;
+  int boxes = 0;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    EXPECT_TRUE(bipedal_walker_course(seed, false).boxes.empty()) << seed;
+    const WalkerCourse course = bipedal_walker_course(seed, true);
+    ASSERT_EQ(course.ground_y.size(), 200u);
+    for (const auto& [x0, y0, x1, y1] : course.boxes) {
+      const long w = std::lround((x1 - x0) / step);
+      const long h = std::lround((y1 - y0) / step);
+      EXPECT_TRUE((w == h && (w == 1 || w == 2)) || (w == 1 && h == 4) || (w == 4 && h == 1)) << w << "x" << h;
+      EXPECT_GE(x0, 20 * step - 1e-9) << seed;
+      ++boxes;
+    }
+  }
+  EXPECT_GT(boxes, 50 * 10);  // a dozen obstacles a course, most of one or two boxes
 }
 
 }  // namespace

@@ -1,16 +1,22 @@
-"""treevo/BipedalWalker-v3, the walker on Box2D 2.3 in C++, against Gymnasium's own
-BipedalWalker-v3: the same physics, so trajectories and scores carry over."""
+"""treevo/BipedalWalker-v3 and treevo/BipedalWalkerHardcore-v3, the walker on Box2D 2.3 in C++,
+against Gymnasium's own: the same physics and the same course generator, so trajectories and
+scores carry over."""
 
+from collections import Counter
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.utils import seeding
 
 import treevo
 from treevo import _core
 from treevo.envs import reset_episode
 from treevo.held_out import evaluate_policy
+from treevo.walker_course import gymnasium_boxes, obstacles
+
+ROOT = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.skipif("BipedalWalker-v3" not in _core.native_env_ids(),
                                 reason="built without the native walker (TREEVO_NATIVE_WALKER=OFF)")
@@ -52,3 +58,67 @@ def test_the_gymnasium_env_has_no_state_vector():
     assert obs.shape == (24,) and env.observation_space.contains(obs)
     with pytest.raises(ValueError, match="no state vector"):
         env.unwrapped.get_state()
+
+
+def test_the_hardcore_walker_registers_gymnasiums_limits():
+    env = gym.make("treevo/BipedalWalkerHardcore-v3")
+    assert (env.spec.max_episode_steps, env.spec.reward_threshold) == (2000, 300)
+    assert env.observation_space == gym.make("treevo/BipedalWalker-v3").observation_space
+    obs, _ = env.reset(seed=2)
+    assert env.observation_space.contains(obs)
+    assert len(_core.bipedal_walker_course(2, hardcore=False)[1]) == 0  # the normal course has no obstacles
+
+
+def gymnasium_courses(seeds):
+    """Gymnasium's own hardcore generator, run on a fresh world per seed (no walker: 6 ms a course)."""
+    import Box2D
+
+    core = gym.make("BipedalWalkerHardcore-v3").unwrapped
+    for seed in seeds:
+        core._np_random, _ = seeding.np_random(seed)
+        core.world = Box2D.b2World()
+        core._generate_terrain(True)
+        yield np.array(core.terrain_y), gymnasium_boxes(core)
+
+
+def summary(courses):
+    """Per course: the obstacles of each kind, and the ground's lowest and highest point;
+    over all: how often each (kind, size) occurs."""
+    per_course, sizes = [], Counter()
+    for ground_y, boxes in courses:
+        found = obstacles(boxes)
+        kinds = Counter(o.kind for o in found)
+        per_course.append([kinds["stump"], kinds["pit"], kinds["stairs up"], kinds["stairs down"],
+                           ground_y.min(), ground_y.max()])
+        sizes.update((o.kind, o.size) for o in found)
+    return np.array(per_course), sizes
+
+
+def test_hardcore_courses_follow_gymnasiums_distribution():
+    # The port draws its own numbers (treevo::Rng): the same distribution, not the same courses.
+    seeds = range(200)
+    gymnasium, gymnasium_sizes = summary(gymnasium_courses(seeds))
+    native, native_sizes = summary(_core.bipedal_walker_course(s) for s in seeds)
+    # Gymnasium's sizes: stumps of 1-2 steps, pits 3-4 wide, staircases of 3-4 stairs, up or down.
+    kinds = {(kind, size) for kind in ("stairs up", "stairs down") for size in (3, 4)}
+    assert set(native_sizes) == set(gymnasium_sizes) == kinds | {("stump", 1), ("stump", 2), ("pit", 3), ("pit", 4)}
+    assert gymnasium[:, :4].sum(axis=1).mean() > 10  # a dozen obstacles a course: the counts mean something
+    # Obstacles of each kind per course, the ground's extremes: means within 4 standard errors.
+    error = np.sqrt((gymnasium.var(axis=0) + native.var(axis=0)) / len(seeds))
+    assert (np.abs(native.mean(axis=0) - gymnasium.mean(axis=0)) < 4 * error).all(), (
+        native.mean(axis=0), gymnasium.mean(axis=0))
+    # Each size's share of its kind (about 1/2), within 4 standard errors of a proportion.
+    for kind, size in native_sizes:
+        shares = [sizes[kind, size] / sum(n for (k, _), n in sizes.items() if k == kind)
+                  for sizes in (native_sizes, gymnasium_sizes)]
+        assert abs(shares[0] - shares[1]) < 4 * np.sqrt(0.5 / native_sizes[kind, size]), (kind, size, shares)
+
+
+def test_the_committed_walker_falls_alike_on_both_hardcore_courses():
+    # The normal course's walker (310 there) falls at the obstacles of either course: -88.7 and -91.7
+    # over 30 held-out episodes; these 20 were -85.6 (Gymnasium) and -90.3 (the port).
+    policy = treevo.Policy.load(ROOT / "results/bipedal_walker/ars_linear_leaf/policy.json")
+    scores = {env_id: evaluate_policy(policy, env_id, episodes=20, workers=2).returns.mean()
+              for env_id in ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3")}
+    assert scores["BipedalWalkerHardcore-v3"] < 0  # on the normal course it scores 310: the obstacles are there
+    assert abs(scores["treevo/BipedalWalkerHardcore-v3"] - scores["BipedalWalkerHardcore-v3"]) < 25, scores

@@ -202,7 +202,7 @@ def test_swingup_starts_hanging_down_and_rewards_upright():
 
 
 def test_native_env_api():
-    walker = ["BipedalWalker-v3"] if "BipedalWalker-v3" in _core.native_env_ids() else []
+    walker = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3"] if "BipedalWalker-v3" in _core.native_env_ids() else []
     assert _core.native_env_ids() == [*CLASSIC, "CartPoleSwingUp-v1", *walker]
     env = _core.NativeEnv("treevo/CartPole-v1")
     assert env.id == "CartPole-v1" and repr(env) == "NativeEnv('CartPole-v1')"

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "treevo/rng.hpp"
@@ -88,6 +89,65 @@ class LidarCallback final : public b2RayCastCallback {
   }
 };
 
+// BipedalWalker._generate_terrain: grass whose slope wanders, and on the hardcore
+// course after each stretch of grass one obstacle of a kind drawn uniformly.
+// Sizes are Gymnasium's (its integers(a, b) is a + [0, b - a)); the numbers
+// come from treevo::Rng, in Gymnasium's order of draws.
+WalkerCourse lay_course(Rng& rng, bool hardcore) {
+  enum class Ground { grass, stump, stairs, pit };
+  const auto below = [&rng](int n) { return static_cast<int>(rng.next() % static_cast<std::uint64_t>(n)); };
+  WalkerCourse course;
+  course.ground_y.reserve(kTerrainLength);
+  Ground state = Ground::grass;
+  double velocity = 0.0;
+  double y = kTerrainHeight;
+  int counter = kTerrainStartpad;
+  bool oneshot = false;
+  int stair_steps = 0, stair_width = 0, stair_height = 0;
+  double original_y = 0.0;
+  for (int i = 0; i < kTerrainLength; ++i) {
+    const double x = i * kTerrainStep;
+    if (state == Ground::grass && !oneshot) {
+      velocity = 0.8 * velocity + 0.01 * sign(kTerrainHeight - y);
+      if (i > kTerrainStartpad) velocity += rng.uniform(-1.0, 1.0) / kScale;
+      y += velocity;
+    } else if (state == Ground::pit && oneshot) {
+      counter = 3 + below(2);  // the pit is 3-4 steps wide between two walls 4 steps deep
+      for (const int wall : {0, counter})
+        course.boxes.push_back({x + wall * kTerrainStep, y - 4 * kTerrainStep, x + (wall + 1) * kTerrainStep, y});
+      counter += 2;
+      original_y = y;
+    } else if (state == Ground::pit) {
+      y = original_y;
+      if (counter > 1) y -= 4 * kTerrainStep;
+    } else if (state == Ground::stump && oneshot) {
+      counter = 1 + below(2);  // a square of 1-2 steps
+      course.boxes.push_back({x, y, x + counter * kTerrainStep, y + counter * kTerrainStep});
+    } else if (state == Ground::stairs && oneshot) {
+      stair_height = rng.uniform01() > 0.5 ? 1 : -1;  // up or down, one step a stair
+      stair_width = 4;
+      stair_steps = 3 + below(2);
+      original_y = y;
+      for (int s = 0; s < stair_steps; ++s)
+        course.boxes.push_back({x + s * stair_width * kTerrainStep, y + (s * stair_height - 1) * kTerrainStep,
+                                x + (s + 1) * stair_width * kTerrainStep, y + s * stair_height * kTerrainStep});
+      counter = stair_steps * stair_width;
+    } else if (state == Ground::stairs) {
+      const double s = stair_steps * stair_width - counter - stair_height;
+      y = original_y + s / stair_width * stair_height * kTerrainStep;
+    }
+    oneshot = false;
+    course.ground_y.push_back(y);
+    if (--counter == 0) {
+      // One step keeps its height, then 5-9 steps of grass or (hardcore, after grass) an obstacle.
+      counter = kTerrainGrass / 2 + below(kTerrainGrass - kTerrainGrass / 2);
+      state = (state == Ground::grass && hardcore) ? static_cast<Ground>(1 + below(3)) : Ground::grass;
+      oneshot = true;
+    }
+  }
+  return course;
+}
+
 }  // namespace
 
 struct BipedalWalker::World {
@@ -100,41 +160,31 @@ struct BipedalWalker::World {
 
   World() { world.SetContactListener(&contacts); }
 
-  void build(Rng& rng) {
-    build_terrain(rng);
+  void build(Rng& rng, bool hardcore) {
+    build_terrain(lay_course(rng, hardcore));
     build_walker(rng);
   }
 
-  void build_terrain(Rng& rng) {
-    std::vector<double> terrain_y;
-    terrain_y.reserve(kTerrainLength);
-    double velocity = 0.0;
-    double y = kTerrainHeight;
-    int counter = kTerrainStartpad;
-    bool oneshot = false;
-    for (int i = 0; i < kTerrainLength; ++i) {
-      // Grass only: after each stretch of 5-9 steps one step keeps its height.
-      if (!oneshot) {
-        velocity = 0.8 * velocity + 0.01 * sign(kTerrainHeight - y);
-        if (i > kTerrainStartpad) velocity += rng.uniform(-1.0, 1.0) / kScale;
-        y += velocity;
-      }
-      oneshot = false;
-      terrain_y.push_back(y);
-      if (--counter == 0) {
-        counter = kTerrainGrass / 2 + static_cast<int>(rng.next() % (kTerrainGrass - kTerrainGrass / 2));
-        oneshot = true;
-      }
+  // The obstacles first, then the ground's edges: Gymnasium's order of bodies.
+  void build_terrain(const WalkerCourse& course) {
+    b2FixtureDef fixture;
+    fixture.friction = static_cast<float>(kFriction);
+    fixture.filter.categoryBits = kGroundCategory;
+    for (const auto& [x0, y0, x1, y1] : course.boxes) {
+      b2PolygonShape box;
+      const std::array<b2Vec2, 4> corners = {vec(x0, y0), vec(x1, y0), vec(x1, y1), vec(x0, y1)};
+      box.Set(corners.data(), static_cast<int>(corners.size()));
+      fixture.shape = &box;
+      b2BodyDef body;  // static
+      world.CreateBody(&body)->CreateFixture(&fixture);
     }
-    b2FixtureDef edge_fixture;
-    edge_fixture.friction = static_cast<float>(kFriction);
-    edge_fixture.filter.categoryBits = kGroundCategory;
+    const std::vector<double>& terrain_y = course.ground_y;
     for (int i = 0; i + 1 < kTerrainLength; ++i) {
       b2EdgeShape edge;
       edge.Set(vec(i * kTerrainStep, terrain_y[i]), vec((i + 1) * kTerrainStep, terrain_y[i + 1]));
-      edge_fixture.shape = &edge;
+      fixture.shape = &edge;
       b2BodyDef body;  // static
-      world.CreateBody(&body)->CreateFixture(&edge_fixture);
+      world.CreateBody(&body)->CreateFixture(&fixture);
     }
   }
 
@@ -257,7 +307,12 @@ struct BipedalWalker::World {
   }
 };
 
-BipedalWalker::BipedalWalker() = default;
+WalkerCourse bipedal_walker_course(std::uint64_t seed, bool hardcore) {
+  Rng rng(seed);
+  return lay_course(rng, hardcore);
+}
+
+BipedalWalker::BipedalWalker(bool hardcore) : hardcore_(hardcore) {}
 BipedalWalker::~BipedalWalker() = default;
 
 ActionSpace BipedalWalker::action_space() const { return ActionSpace::box({-1, -1, -1, -1}, {1, 1, 1, 1}); }
@@ -267,25 +322,25 @@ void BipedalWalker::reset(std::uint64_t seed, double* obs) {
   // (as envs.reset_episode does for Gymnasium's walker).
   world_ = std::make_unique<World>();
   Rng rng(seed);
-  world_->build(rng);
+  world_->build(rng, hardcore_);
   world_->advance({0, 0, 0, 0}, obs, true);
 }
 
 StepResult BipedalWalker::step(const double* action, double* obs) {
-  if (!world_) throw std::logic_error("BipedalWalker-v3: step before reset");
+  if (!world_) throw std::logic_error(std::string(id()) + ": step before reset");
   std::array<float, 4> a{};
   for (std::size_t i = 0; i < 4; ++i) a[i] = static_cast<float>(action[i]);  // Gymnasium's float32 action
   return world_->advance(a, obs, false);
 }
 
 std::vector<double> BipedalWalker::get_state() const {
-  throw std::invalid_argument("BipedalWalker-v3: a Box2D world has no state vector to get");
+  throw std::invalid_argument(std::string(id()) + ": a Box2D world has no state vector to get");
 }
 
 void BipedalWalker::set_state(std::span<const double>, double*) {
-  throw std::invalid_argument("BipedalWalker-v3: a Box2D world has no state vector to set");
+  throw std::invalid_argument(std::string(id()) + ": a Box2D world has no state vector to set");
 }
 
-std::unique_ptr<Env> BipedalWalker::clone() const { return std::make_unique<BipedalWalker>(); }
+std::unique_ptr<Env> BipedalWalker::clone() const { return std::make_unique<BipedalWalker>(hardcore_); }
 
 }  // namespace treevo

@@ -37,6 +37,7 @@ constexpr std::array kEntries = {
     Entry{CartPoleSwingUp::kTraits.id, &make<CartPoleSwingUp>},
 #ifdef TREEVO_NATIVE_WALKER
     Entry{BipedalWalker::kId, &make<BipedalWalker>},
+    Entry{BipedalWalker::kHardcoreId, [] { return std::unique_ptr<Env>(std::make_unique<BipedalWalker>(true)); }},
 #endif
 };
 

@@ -1,8 +1,10 @@
 #pragma once
 // BipedalWalker-v3 on Box2D in C++: Gymnasium 1.x's walker (gymnasium/envs/
-// box2d/bipedal_walker.py, the normal course, not hardcore) with the same
-// bodies, joints, motors, lidar, terrain generator, reward and termination,
-// run without Python: 3.9x the steps per second of Gymnasium's (benchmarks/native_envs.py).
+// box2d/bipedal_walker.py) with the same bodies, joints, motors, lidar, terrain
+// generator, reward and termination, run without Python: 3.9x the steps per
+// second of Gymnasium's (benchmarks/native_envs.py). BipedalWalker(true) is
+// BipedalWalkerHardcore-v3: the course has stumps, stairs and pits (Gymnasium's
+// hardcore generator and its sizes) and the time limit is 2000.
 //
 // Unlike the classic-control envs this is a port, not a bit-exact mirror. It
 // runs on Box2D 2.3.2, the engine Gymnasium's pybox2d bundles (built from
@@ -21,28 +23,43 @@
 // Reward: 130 per course unit of forward progress of the hull, minus 5 per
 //   radian of hull tilt change, minus 0.028 per unit of |a| per motor; -100
 //   and the end when the hull touches the ground or leaves the course on the
-//   left; the end at the course's far end. Time limit 1600, threshold 300.
+//   left; the end at the course's far end. Time limit 1600 (hardcore 2000), threshold 300.
 // State: a Box2D world, which no vector describes: get_state and set_state
 //   throw, and clone() is a fresh walker (reset before stepping).
+#include <array>
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "treevo/env.hpp"
 
 namespace treevo {
 
+// The course a seed lays (reset draws it first, so it is the seed's alone), in
+// Gymnasium's units: for tests against Gymnasium's terrain and for telling
+// which obstacle a walker fell at.
+struct WalkerCourse {
+  std::vector<double> ground_y;  // the ground's height at x = i * 14 / 30, i < 200
+  // The hardcore obstacles, each an axis-aligned box (x_left, y_bottom, x_right, y_top), in the order
+  // Gymnasium lays them: a stump is one box, a pit two walls, a staircase one box per step.
+  std::vector<std::array<double, 4>> boxes;
+};
+WalkerCourse bipedal_walker_course(std::uint64_t seed, bool hardcore);
+
 class BipedalWalker final : public Env {
  public:
   static constexpr std::string_view kId = "BipedalWalker-v3";
+  static constexpr std::string_view kHardcoreId = "BipedalWalkerHardcore-v3";
 
-  BipedalWalker();
+  explicit BipedalWalker(bool hardcore = false);
   ~BipedalWalker() override;
   BipedalWalker(const BipedalWalker&) = delete;
   BipedalWalker& operator=(const BipedalWalker&) = delete;
 
-  std::string_view id() const override { return kId; }
+  std::string_view id() const override { return hardcore_ ? kHardcoreId : kId; }
   int observation_dim() const override { return 24; }
   ActionSpace action_space() const override;
-  int max_episode_steps() const override { return 1600; }
+  int max_episode_steps() const override { return hardcore_ ? 2000 : 1600; }
   std::optional<double> reward_threshold() const override { return 300.0; }
 
   void reset(std::uint64_t seed, double* obs) override;
@@ -54,6 +71,7 @@ class BipedalWalker final : public Env {
 
  private:
   struct World;  // the Box2D world and its bodies, kept out of this header
+  bool hardcore_;
   std::unique_ptr<World> world_;
 };
 
