@@ -45,6 +45,20 @@ OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartP
 ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
                  "treevo/CartPoleSwingUpPy-v1": ACTION_NAMES["CartPole-v1"]}
 
+# Envs whose policies play another's as they are: the same body, observations and actions on
+# another course (a walker trained on the normal course starts the hardcore one with tree.init).
+SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3"}
+
+
+def same_agent(a: str, b: str) -> bool:
+    """Whether a policy for env `a` is one for env `b`: the same id up to SAME_AGENT, namespace kept."""
+    def agent(env_id: str) -> str:
+        namespace, slash, name = env_id.rpartition("/")
+        return namespace + slash + SAME_AGENT.get(name, name)
+
+    return agent(a) == agent(b)
+
+
 Shaping = Callable[[float, bool, np.ndarray], float]
 
 

@@ -14,7 +14,7 @@ import numpy as np
 from ._core import Tree
 from .config import Config, ConfigError
 from . import seeds as streams
-from .envs import env_spaces
+from .envs import env_spaces, same_agent
 from .evaluation import Evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
@@ -52,7 +52,7 @@ def initial_tree(config: Config, inputs: int, outputs: int) -> Tree:
         return tree
     policy = Policy.load(config.tree.init)  # ValueError names the file and the field
     problem = f"tree.init: {config.tree.init} "
-    if policy.env_id is not None and policy.env_id != config.env.id:
+    if policy.env_id is not None and not same_agent(policy.env_id, config.env.id):
         raise ConfigError(problem + f"is a policy for {policy.env_id}, the config trains on {config.env.id}")
     tree = policy.tree
     check_fits(tree, inputs, outputs, config, problem)

@@ -116,8 +116,8 @@ workers = 0
 
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
-    assert shipped == ["acrobot.toml", "bipedal_walker.toml", "cartpole.toml", "cartpole_native.toml",
-                       "cartpole_swingup.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
+    assert shipped == ["acrobot.toml", "bipedal_walker.toml", "bipedal_walker_hardcore.toml", "cartpole.toml",
+                       "cartpole_native.toml", "cartpole_swingup.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
                        "lunar_lander_axis_distilled.toml", "mountain_car.toml", "mountain_car_continuous.toml",
                        "pendulum.toml"]
 
@@ -164,6 +164,20 @@ def test_bipedal_walker_config():
     budget = config.budget
     assert (budget.target, budget.confirm_episodes, budget.confirm_stage, budget.seconds) == (310.0, 50, 10, 900.0)
     assert (budget.mean_average, budget.confirm_best) == (0.97, False)
+
+
+def test_bipedal_walker_hardcore_config_continues_the_normal_courses_walker(monkeypatch):
+    from treevo.search import initial_tree
+
+    config = load_config(CONFIGS / "bipedal_walker_hardcore.toml")
+    walker = load_config(CONFIGS / "bipedal_walker.toml")
+    assert config.env == walker.env.replace(id="treevo/BipedalWalkerHardcore-v3", max_steps=2000)
+    assert config.optimizer.replace(x0_range=walker.optimizer.x0_range) == walker.optimizer
+    assert (config.budget.target, config.budget.seconds, config.evaluation.workers) == (300.0, 2400.0, 1)
+    monkeypatch.chdir(REPO)  # tree.init is relative to the repository
+    committed = Policy.load(config.tree.init)
+    assert committed.env_id == "treevo/BipedalWalker-v3"  # the other course's policy is taken: the same walker
+    assert initial_tree(config, 24, 4).to_dict() == committed.tree.to_dict()
 
 
 @pytest.mark.parametrize("name, target", [("acrobot", -100.0), ("mountain_car", -110.0),
