@@ -135,7 +135,8 @@ class TreeConfig(_Model):
         "random leaves before training, weights drawn from optimizer.x0_range (with growth.strategy = \"none\": a "
         "tree of fixed size); at most growth.max_nodes, and 1 with tree.init")
     init: Text = Field("", description="a policy file to continue from: its tree, and the optimiser starts at its "
-        'weights (checked against the env and the config); "" = a new tree. With optimizer.normalize_observations it '
+        'weights (checked against the env, where the walker on its other course counts as the same, and the config); '
+        '"" = a new tree. With optimizer.normalize_observations it '
         "first plays one generation's episodes to start the normaliser, so the search starts at the policy itself")
     keep_zeros: bool = Field(False, description="with tree.init and growth.strategy = \"none\": the input weights and "
         "biases that are 0 in the init policy stay 0, to re-train a `treevo simplify` result on the terms it kept")

@@ -122,3 +122,18 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
     assert again.returncode == 0, again.stderr
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
+
+
+def test_walker_falls_sorts_every_episode_into_one_end():
+    from treevo import _core
+
+    if "BipedalWalkerHardcore-v3" not in _core.native_env_ids():
+        pytest.skip("built without the native walker")
+    policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "walker_falls.py"), str(policy), "--episodes", "4",
+                             "--env", "treevo/BipedalWalkerHardcore-v3"], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert re.search(r"^treevo/BipedalWalkerHardcore-v3: -?\d+\.\d ± \d+\.\d over 4 held-out episodes", result.stdout,
+                     re.M), result.stdout
+    ends = re.findall(r"^\| (?:fall: )?[a-z ]+ \| (\d+) \|", result.stdout, re.M)
+    assert len(ends) == 7 and sum(map(int, ends)) == 4, result.stdout

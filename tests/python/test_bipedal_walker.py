@@ -14,7 +14,7 @@ import treevo
 from treevo import _core
 from treevo.envs import reset_episode
 from treevo.held_out import evaluate_policy
-from treevo.walker_course import gymnasium_boxes, obstacles
+from treevo.walker_course import STEP, Obstacle, gymnasium_boxes, obstacle_at, obstacles
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -122,3 +122,16 @@ def test_the_committed_walker_falls_alike_on_both_hardcore_courses():
               for env_id in ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3")}
     assert scores["BipedalWalkerHardcore-v3"] < 0  # on the normal course it scores 310: the obstacles are there
     assert abs(scores["treevo/BipedalWalkerHardcore-v3"] - scores["BipedalWalkerHardcore-v3"]) < 25, scores
+
+
+def test_a_fall_is_put_at_the_obstacle_the_hull_is_over_or_just_before():
+    # One course of each kind, in steps: a 2-step stump at 30, a pit of 3 at 50, 3 stairs down at 70.
+    boxes = np.array([[30, 5, 32, 7], [50, 1, 51, 5], [53, 1, 54, 5], [70, 4, 74, 5], [74, 3, 78, 4],
+                      [78, 2, 82, 3]]) * STEP
+    course = obstacles(boxes[::-1])  # any order: read left to right
+    assert course == [Obstacle("stump", 30 * STEP, 32 * STEP, 2), Obstacle("pit", 50 * STEP, 54 * STEP, 3),
+                      Obstacle("stairs down", 70 * STEP, 82 * STEP, 3)]
+    assert [getattr(obstacle_at(course, x * STEP), "kind", None) for x in (20, 26, 33, 40, 52, 75, 90)] == [
+        None, "stump", "stump", None, "pit", "stairs down", None]
+    with pytest.raises(ValueError, match="a box 3 x 1 steps at x = 4.67 is no obstacle"):
+        obstacles(np.array([[10, 0, 13, 1]]) * STEP)
