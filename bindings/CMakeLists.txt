@@ -10,8 +10,5 @@ pybind11_add_module(_core MODULE
   rollout.cpp
   tree.cpp)
 target_link_libraries(_core PRIVATE treevo::core treevo_warnings)
-if(TREEVO_NATIVE_WALKER)
-  target_compile_definitions(_core PRIVATE TREEVO_NATIVE_WALKER)  # bipedal_walker_course is there
-endif()
 # scikit-build-core places this relative to the wheel's platlib.
 install(TARGETS _core LIBRARY DESTINATION treevo)

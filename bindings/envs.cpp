@@ -168,16 +168,11 @@ gymnasium.make("treevo/<id>").
   m.def(
       "bipedal_walker_course",
       [](std::uint64_t seed, bool hardcore) {
-#ifdef TREEVO_NATIVE_WALKER
         const WalkerCourse course = bipedal_walker_course(seed, hardcore);
         py::array_t<double> boxes(std::vector<py::ssize_t>{static_cast<py::ssize_t>(course.boxes.size()), 4});
         std::copy_n(course.boxes.empty() ? nullptr : course.boxes.front().data(), 4 * course.boxes.size(),
                     boxes.mutable_data());
         return py::make_tuple(to_array(course.ground_y), boxes);
-#else
-        (void)seed, (void)hardcore;
-        throw std::runtime_error("treevo was built without the native walker (TREEVO_NATIVE_WALKER=OFF)");
-#endif
       },
       "seed"_a, "hardcore"_a = true,
       "The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at "

@@ -5,9 +5,7 @@
 
 #include "treevo/env.hpp"
 #include "treevo/envs/acrobot.hpp"
-#ifdef TREEVO_NATIVE_WALKER
 #include "treevo/envs/bipedal_walker.hpp"
-#endif
 #include "treevo/envs/cartpole.hpp"
 #include "treevo/envs/cartpole_swingup.hpp"
 #include "treevo/envs/mountain_car.hpp"
@@ -56,6 +54,13 @@ std::unique_ptr<Env> make_env(std::string_view id) {
   throw std::invalid_argument("no native environment \"" + std::string(id) + "\": expected one of " + known +
                               " (optionally prefixed by \"treevo/\")");
 }
+
+#ifndef TREEVO_NATIVE_WALKER
+// Built without Box2D there is no walker (bipedal_walker.cpp is left out), so no course either.
+WalkerCourse bipedal_walker_course(std::uint64_t, bool) {
+  throw std::invalid_argument("no native BipedalWalker-v3: treevo was built with TREEVO_NATIVE_WALKER=OFF");
+}
+#endif
 
 std::vector<std::string> native_env_ids() {
   std::vector<std::string> ids;

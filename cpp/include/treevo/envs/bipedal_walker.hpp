@@ -44,6 +44,7 @@ struct WalkerCourse {
   // Gymnasium lays them: a stump is one box, a pit two walls, a staircase one box per step.
   std::vector<std::array<double, 4>> boxes;
 };
+// Throws std::invalid_argument when built without the walker (TREEVO_NATIVE_WALKER=OFF).
 WalkerCourse bipedal_walker_course(std::uint64_t seed, bool hardcore);
 
 class BipedalWalker final : public Env {
