@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "treevo/envs/bipedal_walker.hpp"
 #include "treevo/envs/mujoco.hpp"
 #include "treevo/rng.hpp"
 
@@ -174,6 +175,19 @@ gymnasium.make("treevo/<id>").
   m.def("mujoco_loaded", &mujoco_loaded, "Whether libmujoco is loaded (the MuJoCo envs are available).");
   m.def("mujoco_required_version", &mujoco_required_version,
         "The MuJoCo release treevo is compiled against; only its libmujoco loads.");
+  m.def(
+      "bipedal_walker_course",
+      [](std::uint64_t seed, bool hardcore) {
+        const WalkerCourse course = bipedal_walker_course(seed, hardcore);
+        py::array_t<double> boxes(std::vector<py::ssize_t>{static_cast<py::ssize_t>(course.boxes.size()), 4});
+        std::copy_n(course.boxes.empty() ? nullptr : course.boxes.front().data(), 4 * course.boxes.size(),
+                    boxes.mutable_data());
+        return py::make_tuple(to_array(course.ground_y), boxes);
+      },
+      "seed"_a, "hardcore"_a = true,
+      "The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at "
+      "x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) "
+      "in Gymnasium's units).");
 }
 
 }  // namespace treevo::bindings

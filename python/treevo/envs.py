@@ -27,6 +27,7 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
         "hip2_angle", "hip2_speed", "knee2_angle", "knee2_speed", "leg2_contact",
     ] + [f"lidar{i}" for i in range(10)],
 }
+OBSERVATION_NAMES["BipedalWalkerHardcore-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
 OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
                       if env_id in OBSERVATION_NAMES}
@@ -43,6 +44,20 @@ _SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "p
 OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
 ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
                  "treevo/CartPoleSwingUpPy-v1": ACTION_NAMES["CartPole-v1"]}
+
+# Envs whose policies play another's as they are: the same body, observations and actions on
+# another course (a walker trained on the normal course starts the hardcore one with tree.init).
+SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3"}
+
+
+def same_agent(a: str, b: str) -> bool:
+    """Whether a policy for env `a` is one for env `b`: the same id up to SAME_AGENT, namespace kept."""
+    def agent(env_id: str) -> str:
+        namespace, slash, name = env_id.rpartition("/")
+        return namespace + slash + SAME_AGENT.get(name, name)
+
+    return agent(a) == agent(b)
+
 
 Shaping = Callable[[float, bool, np.ndarray], float]
 

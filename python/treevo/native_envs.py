@@ -2,9 +2,9 @@
 
 Importing treevo registers ``treevo/CartPole-v1``, ``treevo/Acrobot-v1``,
 ``treevo/MountainCar-v0``, ``treevo/MountainCarContinuous-v0``,
-``treevo/Pendulum-v1`` and ``treevo/CartPoleSwingUp-v1`` (C++, see
-``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1`` (the pure-Python
-swing-up in ``treevo.swingup``), each with its time limit and reward threshold;
+``treevo/Pendulum-v1``, ``treevo/CartPoleSwingUp-v1``, ``treevo/BipedalWalker-v3`` and
+``treevo/BipedalWalkerHardcore-v3`` (C++, see ``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1``
+(the pure-Python swing-up in ``treevo.swingup``), each with its time limit and reward threshold;
 with MuJoCo installed (``pip install treevo[mujoco]``) also ``treevo/Swimmer-v5``,
 ``treevo/Hopper-v5``, ``treevo/HalfCheetah-v5``, ``treevo/Walker2d-v5`` and
 ``treevo/Ant-v5``, stepped by the mujoco wheel's libmujoco from C++.
@@ -165,6 +165,13 @@ class NativeBipedalWalker(NativeGymEnv):
     )
 
 
+class NativeBipedalWalkerHardcore(NativeBipedalWalker):
+    """BipedalWalkerHardcore-v3 in C++: the same walker on Gymnasium's obstacle course (stumps,
+    stairs, pits; _core.bipedal_walker_course(seed) lays out a seed's), 2000 steps."""
+
+    native_id = "BipedalWalkerHardcore-v3"
+
+
 class NativeMujocoEnv(NativeGymEnv):
     """A Gymnasium MuJoCo v5 env in C++ on libmujoco (cpp/include/treevo/envs/mujoco.hpp): Gymnasium's
     model, observation, reward and termination; state (qpos, qvel); observations float32, as for every
@@ -228,7 +235,7 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeMountainCarContinuous,
     NativePendulum,
     NativeCartPoleSwingUp,
-    *((NativeBipedalWalker,) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
+    *((NativeBipedalWalker, NativeBipedalWalkerHardcore) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
     *(MUJOCO_ENVS if load_mujoco() else ()),
 )
 
