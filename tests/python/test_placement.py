@@ -70,9 +70,8 @@ def test_the_split_parts_the_worse_episodes_states_from_the_others():
     good = [(10.0 + i, rng.normal([2, 0, 0], 0.5, (40, 3))) for i in range(3)]
     leaf, split = failure_split(tree, episodes(good + bad))
     assert leaf == 0 and split.shape == (4,) and np.max(np.abs(split)) == 1.0
-    side = lambda s: s @ split[:3] + split[3]  # noqa: E731
-    assert all((side(s) > 0).mean() > 0.95 for _, s in bad)
-    assert all((side(s) < 0).mean() > 0.95 for _, s in good)
+    assert all(((s @ split[:3] + split[3]) > 0).mean() > 0.95 for _, s in bad)
+    assert all(((s @ split[:3] + split[3]) < 0).mean() > 0.95 for _, s in good)
     assert abs(split[0]) == 1.0  # the feature that tells them apart carries the split
 
 
@@ -85,14 +84,16 @@ def test_the_leaf_that_grows_is_the_one_the_worse_episodes_reach_most():
     rng = np.random.default_rng(1)
     right, left = tree.leaf_index(np.array([1.0, 0.0])), tree.leaf_index(np.array([-1.0, 0.0]))
     # The worse half spends most of its time on x0 > 0, the better half on x0 < 0; both visit both.
-    mixed = lambda share: np.vstack([rng.normal([3, 0], 0.5, (share, 2)), rng.normal([-3, 0], 0.5, (50 - share, 2))])  # noqa: E731
+    def mixed(share):
+        return np.vstack([rng.normal([3, 0], 0.5, (share, 2)), rng.normal([-3, 0], 0.5, (50 - share, 2))])
     leaf, _ = failure_split(tree, episodes([(-50.0, mixed(40)), (-60.0, mixed(45)), (5.0, mixed(10)), (8.0, mixed(5))]))
     assert leaf == right != left
     assert failure_split(tree, episodes([(-1.0, mixed(25))])) is None  # one episode: nothing to compare
 
 
 def test_a_run_that_grows_at_its_failures_keeps_its_best_and_counts_the_episodes_it_played(tmp_path):
-    config = load_config("configs/pendulum.toml", ["growth.strategy=failures", "growth.failure_episodes=6",
+    config = load_config("configs/pendulum.toml", ["growth.strategy=failures", "growth.cma=warm",
+                                                   "growth.failure_episodes=6",
                                                    "budget.target=none", "optimizer.popsize=6",
                                                    "evaluation.backend=serial"])
     trainer = Trainer(config, tmp_path)
