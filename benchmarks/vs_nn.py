@@ -1,0 +1,353 @@
+"""Tree against network, side by side: treevo's default config against rl-baselines3-zoo's network (issue #39).
+
+    python benchmarks/vs_nn.py [--tasks pendulum] [--methods net tree] [--seeds 0 1 2] [--steps N]
+                               [--episodes 100] [--set KEY=VALUE ...] [--out results/vs_nn] [--runs runs/vs_nn]
+
+Needs the baselines extra for the network (`pip install .[baselines]`: stable-baselines3, sb3-contrib, torch);
+`--methods tree` runs without it. For each task, method and seed:
+
+- net: the zoo's best algorithm for the task with the zoo's tuned hyperparameters (ZOO, copied from the zoo's
+  hyperparams/*.yml, not fetched), trained on Gymnasium's env for the zoo's budget in env steps (or --steps).
+  Every `check` env steps a callback plays CHECK_EPISODES deterministic episodes on training-range seeds; at a
+  mean >= the threshold it confirms on CONFIRM_EPISODES more, and the first confirmed check gives the env steps
+  and seconds to the threshold (seconds of training: the checks' own time is left out). Training goes on to the
+  budget.
+- tree: the task's default config (configs/*.toml) with `seed`, `evaluation.workers=1` and any --set, trained
+  until its confirmed target or budget; its steps and seconds to the threshold are the run's at a stop on target.
+
+Both are then scored on --episodes held-out episodes of Gymnasium's env (treevo's held-out seeds, 2^31 + i,
+the ones `treevo eval` plays; the network deterministic), their trainable parameters counted (the network's
+deployed actor; the critics it trains beside it in `trained_params`), and their time per action measured at
+batch 1 on one thread: the tree's `Policy.act` and `treevo-eval --bench`, the network's `model.predict` (what a
+Python controller calls) and its bare forward pass under `torch.no_grad`. Rows go to OUT.md and OUT.json
+(atomically, after every run: an interrupted benchmark keeps what finished, and a row already there is not
+run again). Run it niced, nothing else on the machine: the times are this machine's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from treevo import Policy, held_out_seeds
+from treevo.atomic import atomic_write_text
+from treevo.config import load_config
+from treevo.held_out import evaluate_policy
+from treevo.rundir import RunDir, read_metrics
+from treevo.seeds import draw
+from treevo.train import train
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "benchmarks"))
+from export import find_treevo_eval  # noqa: E402  one way to find treevo-eval
+
+# rl-baselines3-zoo's tuned entries (hyperparams/td3.yml, tqc.yml, ppo.yml; the zoo names the v2 Box2D envs
+# and Pendulum-v0 where Gymnasium has v3 and v1). "lin_X" is the zoo's linear schedule from X to 0.
+ZOO = {
+    "pendulum": ("TD3", {"n_timesteps": 20_000, "gamma": 0.98, "buffer_size": 200_000, "learning_starts": 10_000,
+                         "noise_type": "normal", "noise_std": 0.1, "gradient_steps": -1, "train_freq": (1, "episode"),
+                         "learning_rate": 1e-3, "policy_kwargs": {"net_arch": [400, 300]}}),
+    "lunar_lander": ("PPO", {"n_envs": 16, "n_timesteps": 1_000_000, "n_steps": 1024, "batch_size": 64,
+                             "gae_lambda": 0.98, "gamma": 0.999, "n_epochs": 4, "ent_coef": 0.01}),
+    "lunar_lander_continuous": ("TQC", {"n_timesteps": 500_000, "learning_rate": "lin_7.3e-4",
+                                        "buffer_size": 1_000_000, "batch_size": 256, "ent_coef": "auto",
+                                        "gamma": 0.99, "tau": 0.01, "train_freq": 1, "gradient_steps": 1,
+                                        "learning_starts": 10_000, "policy_kwargs": {"net_arch": [400, 300]}}),
+    "bipedal_walker": ("TQC", {"n_timesteps": 500_000, "learning_rate": 7.3e-4, "buffer_size": 300_000,
+                               "batch_size": 256, "ent_coef": "auto", "gamma": 0.98, "tau": 0.02, "train_freq": 64,
+                               "gradient_steps": 64, "learning_starts": 10_000, "use_sde": True,
+                               "policy_kwargs": {"log_std_init": -3, "net_arch": [400, 300]}}),
+}
+# Per task: treevo's default config, Gymnasium's env both are scored on, and the threshold ("solved"; Pendulum
+# registers none: -160 is the held-out mean its config aims at, beside the zoo's best, TD3's -151.9).
+TASKS = {
+    "pendulum": ("configs/pendulum.toml", "Pendulum-v1", -160.0),
+    "lunar_lander": ("configs/lunar_lander.toml", "LunarLander-v3", 200.0),
+    "lunar_lander_continuous": ("configs/lunar_lander_continuous.toml", "LunarLanderContinuous-v3", 200.0),
+    "bipedal_walker": ("configs/bipedal_walker.toml", "BipedalWalker-v3", 300.0),
+}
+METHODS = ("net", "tree")
+CHECK_EPISODES, CONFIRM_EPISODES, CHECKS_PER_BUDGET, MIN_CHECK_EVERY = 10, 50, 40, 200
+TIMING_OBSERVATIONS, TIMING_SECONDS = 256, 0.5
+
+
+def fail(message: str) -> None:
+    raise SystemExit(f"benchmarks/vs_nn.py: {message}")
+
+
+def per_call_seconds(act, observations: list[np.ndarray], seconds: float) -> float:
+    """Seconds per call of act(obs), passing over `observations` until `seconds` are spent (after one warm pass)."""
+    for obs in observations:
+        act(obs)
+    calls, start = 0, time.perf_counter()
+    while (elapsed := time.perf_counter() - start) < seconds:
+        for obs in observations:
+            act(obs)
+        calls += len(observations)
+    return elapsed / calls
+
+
+def observations_of(env_id: str, count: int) -> list[np.ndarray]:
+    """Real observations (a random policy's, on training-range seeds) to time the policies on."""
+    import gymnasium as gym
+
+    env, found = gym.make(env_id), []
+    for seed in draw([0, 39], count):
+        obs, _ = env.reset(seed=seed)
+        for _ in range(np.random.default_rng(seed).integers(0, 50)):
+            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            if terminated or truncated:
+                obs, _ = env.reset(seed=seed)
+        found.append(np.asarray(obs, dtype=np.float32))
+        if len(found) == count:
+            break
+    env.close()
+    return found
+
+
+# --- the network ---------------------------------------------------------------------------------------------
+
+def sb3():
+    try:
+        import sb3_contrib
+        import stable_baselines3
+        import torch
+    except ImportError as error:
+        fail(f"the network side needs the baselines extra (pip install .[baselines]): {error}")
+    return stable_baselines3, sb3_contrib, torch
+
+
+def make_model(task: str, seed: int):
+    """The zoo's algorithm and hyperparameters for `task`, on Gymnasium's env, seeded."""
+    stable_baselines3, sb3_contrib, _ = sb3()
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    algo, zoo = ZOO[task]
+    kwargs = {k: v for k, v in zoo.items() if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std")}
+    if isinstance(kwargs.get("learning_rate"), str):
+        start = float(kwargs["learning_rate"].removeprefix("lin_"))
+        kwargs["learning_rate"] = lambda progress: progress * start  # progress runs from 1 to 0
+    env = make_vec_env(TASKS[task][1], n_envs=zoo.get("n_envs", 1), seed=seed)
+    if zoo.get("noise_type") == "normal":
+        actions = env.action_space.shape[0]
+        kwargs["action_noise"] = NormalActionNoise(np.zeros(actions), zoo["noise_std"] * np.ones(actions))
+    cls = getattr(sb3_contrib, algo, None) or getattr(stable_baselines3, algo)
+    return cls("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **kwargs)
+
+
+def deterministic_returns(model, env_id: str, seeds: list[int]) -> np.ndarray:
+    import gymnasium as gym
+
+    env, returns = gym.make(env_id), []
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        total, done = 0.0, False
+        while not done:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total, done = total + float(reward), terminated or truncated
+        returns.append(total)
+    env.close()
+    return np.asarray(returns)
+
+
+def threshold_callback(task: str, seed: int, every: int):
+    """A callback that records the first env step count (and training seconds) at a confirmed threshold."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    _, env_id, threshold = TASKS[task]
+
+    class Threshold(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.next_check, self.checks, self.check_seconds = every, 0, 0.0
+            self.reached: tuple[int, float] | None = None
+            self.start = time.perf_counter()
+
+        def _on_step(self) -> bool:
+            if self.reached is None and self.num_timesteps >= self.next_check:
+                began = time.perf_counter()
+                self.checks += 1
+                self.next_check += every
+                mean = deterministic_returns(self.model, env_id, draw([seed, 39, self.checks], CHECK_EPISODES)).mean()
+                if mean >= threshold:
+                    confirm = draw([seed, 40, self.checks], CONFIRM_EPISODES)
+                    if deterministic_returns(self.model, env_id, confirm).mean() >= threshold:
+                        self.reached = (self.num_timesteps, began - self.start - self.check_seconds)
+                self.check_seconds += time.perf_counter() - began
+            return True
+
+    return Threshold()
+
+
+def run_net(task: str, seed: int, steps: int | None, episodes: int) -> dict:
+    _, _, torch = sb3()
+    torch.set_num_threads(1)
+    _, env_id, threshold = TASKS[task]
+    algo, zoo = ZOO[task]
+    budget = steps or zoo["n_timesteps"]
+    model = make_model(task, seed)
+    callback = threshold_callback(task, seed, max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY))
+    start = time.perf_counter()
+    model.learn(total_timesteps=budget, callback=callback)
+    seconds = time.perf_counter() - start - callback.check_seconds
+    returns = deterministic_returns(model, env_id, held_out_seeds(0, episodes))
+    policy = model.policy
+    actor = [p for name, p in policy.named_parameters()
+             if "target" not in name and not name.startswith(("critic", "value_net", "mlp_extractor.value_net"))]
+    observations = observations_of(env_id, TIMING_OBSERVATIONS)
+    policy.set_training_mode(False)
+
+    def forward(obs):
+        with torch.no_grad():
+            policy._predict(torch.as_tensor(obs[None, :]), deterministic=True)
+
+    return {**score_row(task, f"{algo} (net)", seed, returns, threshold), "budget_steps": budget,
+            "env_steps": int(model.num_timesteps), "seconds": seconds,
+            "steps_to_threshold": callback.reached[0] if callback.reached else None,
+            "seconds_to_threshold": callback.reached[1] if callback.reached else None,
+            "params": sum(p.numel() for p in actor),
+            "trained_params": sum(p.numel() for name, p in policy.named_parameters() if "target" not in name),
+            "us_python": 1e6 * per_call_seconds(lambda o: model.predict(o, deterministic=True), observations,
+                                                TIMING_SECONDS),
+            "us_native": 1e6 * per_call_seconds(forward, observations, TIMING_SECONDS)}
+
+
+# --- the tree ------------------------------------------------------------------------------------------------
+
+def run_tree(task: str, seed: int, overrides: list[str], episodes: int, runs: Path) -> dict:
+    config_path, env_id, threshold = TASKS[task]
+    run_dir = runs / f"{task}-tree-seed{seed}"
+    try:
+        finished = RunDir(run_dir).load_checkpoint().stop_reason is not None
+    except ValueError:
+        finished = False
+    if not finished:
+        config = load_config(REPO / config_path, [f"seed={seed}", "evaluation.workers=1", *overrides])
+        run_dir.mkdir(parents=True, exist_ok=True)
+        train(config, run_dir)
+    last = read_metrics(run_dir)[-1]
+    state = RunDir(run_dir).load_checkpoint()
+    policy_path = run_dir / "policies" / "best.json"
+    policy = Policy.load(policy_path)
+    report = evaluate_policy(policy, env_id, episodes=episodes, workers=1)
+    on_target = state.stop_reason == "target"
+    observations = observations_of(env_id, TIMING_OBSERVATIONS)
+    bench = subprocess.run([str(find_treevo_eval()), str(policy_path), "--bench", "--seconds", str(TIMING_SECONDS),
+                            "--json"], capture_output=True, text=True, check=True).stdout
+    return {**score_row(task, "tree", seed, report.returns, threshold), "budget_steps": None,
+            "env_steps": last["env_steps"], "seconds": last["elapsed_s"],
+            "steps_to_threshold": last["env_steps"] if on_target else None,
+            "seconds_to_threshold": last["elapsed_s"] if on_target else None,
+            "params": int(policy.tree.num_weights), "trained_params": int(policy.tree.num_weights),
+            "nodes": int(policy.tree.num_nodes),
+            "us_python": 1e6 * per_call_seconds(policy.act, observations, TIMING_SECONDS),
+            "us_native": 1e-3 * json.loads(bench)["ns_per_activation"]}
+
+
+# --- the table -----------------------------------------------------------------------------------------------
+
+def score_row(task: str, method: str, seed: int, returns: np.ndarray, threshold: float) -> dict:
+    return {"task": task, "env_id": TASKS[task][1], "method": method, "seed": seed, "episodes": len(returns),
+            "mean": float(np.mean(returns)), "std": float(np.std(returns)), "min": float(np.min(returns)),
+            "threshold": threshold, "share_above": float(np.mean(returns >= threshold))}
+
+
+def cell(value, fmt: str, missing: str = "not reached") -> str:
+    return missing if value is None else format(value, fmt)
+
+
+def table(rows: list[dict], note: str) -> str:
+    """The markdown page: one row per run, then per task and method the medians over seeds."""
+    lines = ["# Tree against network (benchmarks/vs_nn.py)", "", note, "",
+             "| task | method | seed | held-out | min | share >= threshold | env steps to threshold | "
+             "seconds to threshold | env steps | seconds | params | µs/action (Python) | µs/action (native) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['env_id']} | {r['method']} | {r['seed']} | {r['mean']:.1f} ± {r['std']:.1f} | "
+                     f"{r['min']:.1f} | {100 * r['share_above']:.0f} % | {cell(r['steps_to_threshold'], ',')} | "
+                     f"{cell(r['seconds_to_threshold'], '.1f')} | {r['env_steps']:,} | {r['seconds']:.1f} | "
+                     f"{r['params']:,} | {r['us_python']:.1f} | {r['us_native']:.2f} |")
+    lines += ["", "| task | method | runs | median held-out | reached | median env steps to threshold | "
+              "median seconds to threshold | params | µs/action (Python) | µs/action (native) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["env_id"], r["method"]), []).append(r)
+    for (env_id, method), mine in groups.items():
+        reached = [r for r in mine if r["steps_to_threshold"] is not None]
+        median = lambda key, rs=mine: statistics.median(r[key] for r in rs)  # noqa: E731
+        lines.append(f"| {env_id} | {method} | {len(mine)} | {median('mean'):.1f} | {len(reached)}/{len(mine)} | "
+                     f"{cell(median('steps_to_threshold', reached) if reached else None, ',.0f')} | "
+                     f"{cell(median('seconds_to_threshold', reached) if reached else None, '.1f')} | "
+                     f"{median('params'):,.0f} | {median('us_python'):.1f} | {median('us_native'):.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write(rows: list[dict], out: Path, note: str) -> None:
+    atomic_write_text(out.parent / f"{out.name}.md", table(rows, note))  # not with_suffix: a dot may be in a name
+    atomic_write_text(out.parent / f"{out.name}.json", json.dumps(rows, indent=1) + "\n")
+
+
+def parse(argv: list[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--tasks", nargs="+", default=["pendulum"], help=f"of {sorted(TASKS)}")
+    parser.add_argument("--methods", nargs="+", default=list(METHODS), help=f"of {list(METHODS)}")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--steps", type=int, help="the network's budget in env steps instead of the zoo's")
+    parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a tree config override")
+    parser.add_argument("--out", default="results/vs_nn", help="writes OUT.md and OUT.json")
+    parser.add_argument("--runs", default="runs/vs_nn", help="the tree's run folders (RUNS/TASK-tree-seedS)")
+    args = parser.parse_args(argv)
+    for name, given, allowed in (("--tasks", args.tasks, TASKS), ("--methods", args.methods, METHODS)):
+        unknown = [x for x in given if x not in allowed]
+        if unknown:
+            fail(f"{name}: unknown {unknown}, expected some of {sorted(allowed)}")
+    if args.steps is not None and args.steps < 1:
+        fail(f"--steps: expected a positive number of env steps, got {args.steps}")
+    if args.episodes < 1:
+        fail(f"--episodes: expected at least 1, got {args.episodes}")
+    return args
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse(argv)
+    out = Path(args.out)
+    if "net" in args.methods:
+        sb3()  # say at once, not after the first tree run, that the extra is missing
+    saved = out.parent / f"{out.name}.json"
+    rows = json.loads(saved.read_text()) if saved.exists() else []
+    note = (f"{platform.node()}, {platform.machine()}, {os.cpu_count()} cores; one thread per run; held-out: "
+            f"{args.episodes} episodes on treevo's held-out seeds; network budget: "
+            f"{f'{args.steps:,} env steps (reduced, not the zoo budget)' if args.steps else 'the zoo budget'}.")
+    for task in args.tasks:
+        for method in args.methods:
+            for seed in args.seeds:
+                done = [r for r in rows if r["task"] == task and (r["method"] == "tree") == (method == "tree")
+                        and r["seed"] == seed and r["episodes"] == args.episodes
+                        and (method == "tree" or r["budget_steps"] == (args.steps or ZOO[task][1]["n_timesteps"]))]
+                if done:
+                    continue
+                row = (run_net(task, seed, args.steps, args.episodes) if method == "net"
+                       else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
+                rows.append(row)
+                write(rows, out, note)
+                print(f"{row['env_id']} {row['method']} seed {seed}: {row['mean']:.1f} ± {row['std']:.1f}, "
+                      f"threshold at {row['steps_to_threshold']} steps, {row['params']} params, "
+                      f"{row['us_python']:.1f} / {row['us_native']:.2f} µs per action", flush=True)
+    write(rows, out, note)
+
+
+if __name__ == "__main__":
+    main()

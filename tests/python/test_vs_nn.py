@@ -1,0 +1,91 @@
+"""benchmarks/vs_nn.py: its table, its argument errors, the tree side end to end, and (with the baselines
+extra: stable-baselines3, sb3-contrib, torch) a network smoke run. Its numbers are not checked."""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "benchmarks" / "vs_nn.py"
+spec = importlib.util.spec_from_file_location("vs_nn", SCRIPT)
+vs_nn = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(vs_nn)
+
+HAS_SB3 = all(importlib.util.find_spec(m) for m in ("stable_baselines3", "sb3_contrib", "torch"))
+
+
+def row(method, seed, mean, reached, params=4):
+    return {"task": "pendulum", "env_id": "Pendulum-v1", "method": method, "seed": seed, "episodes": 100,
+            "mean": mean, "std": 10.0, "min": mean - 30, "threshold": -160.0, "share_above": 0.5,
+            "budget_steps": None, "env_steps": 1_000_000, "seconds": 12.34,
+            "steps_to_threshold": 500_000 if reached else None, "seconds_to_threshold": 6.0 if reached else None,
+            "params": params, "trained_params": params, "us_python": 0.6, "us_native": 0.02}
+
+
+def test_table_has_a_row_per_run_and_medians_per_method_with_unreached_thresholds_said():
+    rows = [row("tree", 0, -150.0, True), row("tree", 1, -170.0, False), row("tree", 2, -155.0, True),
+            row("TD3 (net)", 0, -145.0, True, params=244_402)]
+    text = vs_nn.table(rows, "a note")
+    assert "a note" in text
+    assert "| Pendulum-v1 | tree | 1 | -170.0 ± 10.0 | -200.0 | 50 % | not reached | not reached | 1,000,000 |" in text
+    # medians: held-out over all three seeds, steps and seconds over the two that reached the threshold
+    assert "| Pendulum-v1 | tree | 3 | -155.0 | 2/3 | 500,000 | 6.0 | 4 | 0.6 | 0.02 |" in text
+    assert "| Pendulum-v1 | TD3 (net) | 1 | -145.0 | 1/1 | 500,000 | 6.0 | 244,402 |" in text
+
+
+@pytest.mark.parametrize("argv, said", [(["--tasks", "hopper"], "--tasks: unknown ['hopper']"),
+                                        (["--methods", "ppo"], "--methods: unknown ['ppo']"),
+                                        (["--steps", "0"], "--steps: expected a positive number"),
+                                        (["--episodes", "0"], "--episodes: expected at least 1")])
+def test_bad_arguments_are_refused_by_name(argv, said):
+    with pytest.raises(SystemExit, match=said.replace("[", r"\[").replace("]", r"\]")):
+        vs_nn.parse(argv)
+
+
+def test_every_task_has_a_config_and_a_zoo_entry_with_a_budget():
+    assert set(vs_nn.TASKS) == set(vs_nn.ZOO)
+    for task, (config, env_id, _) in vs_nn.TASKS.items():
+        assert (ROOT / config).is_file(), config
+        assert vs_nn.ZOO[task][1]["n_timesteps"] > 0
+
+
+@pytest.mark.skipif(HAS_SB3, reason="the baselines extra is installed")
+def test_the_network_side_without_the_extra_says_how_to_install_it(tmp_path):
+    with pytest.raises(SystemExit, match=r"pip install \.\[baselines\]"):
+        vs_nn.main(["--methods", "net", "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs")])
+
+
+def run(tmp_path, treevo_eval, *argv):
+    env = {**os.environ, **({"TREEVO_EVAL": str(treevo_eval)} if treevo_eval else {})}
+    result = subprocess.run([sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "3",
+                             "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs"), *argv],
+                            capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    return json.loads((tmp_path / "t.json").read_text())
+
+
+def test_the_tree_side_scores_a_run_and_does_not_run_a_finished_row_again(tmp_path, treevo_eval):
+    if treevo_eval is None:
+        pytest.skip("no treevo-eval built")
+    rows = run(tmp_path, treevo_eval, "--methods", "tree", "--set", "budget.env_steps=4000")
+    assert [(r["method"], r["seed"], r["episodes"]) for r in rows] == [("tree", 0, 3)]
+    assert rows[0]["env_steps"] >= 4000 and rows[0]["params"] >= 3  # at least one linear leaf: 3 inputs + bias
+    assert rows[0]["us_python"] > 0 and rows[0]["us_native"] > 0
+    assert "| Pendulum-v1 | tree | 0 |" in (tmp_path / "t.md").read_text()
+    assert run(tmp_path, treevo_eval, "--methods", "tree", "--set", "budget.env_steps=4000") == rows
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_the_network_side_trains_scores_and_times_a_smoke_run(tmp_path, treevo_eval):
+    rows = run(tmp_path, treevo_eval, "--methods", "net", "--steps", "300")
+    (net,) = rows
+    # TD3 trains once per episode (the zoo's train_freq), so it stops at the end of the episode past the budget
+    assert net["method"] == "TD3 (net)" and net["budget_steps"] == 300 and 300 <= net["env_steps"] <= 500
+    assert net["params"] == (3 * 400 + 400) + (400 * 300 + 300) + (300 * 1 + 1)  # the zoo's [400, 300] actor
+    assert net["trained_params"] > net["params"]  # the twin critics train beside it
+    assert net["us_python"] > net["us_native"] > 0
