@@ -212,7 +212,8 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int) -> dict:
         with torch.no_grad():
             policy._predict(torch.as_tensor(obs[None, :]), deterministic=True)
 
-    return {**score_row(task, f"{algo} (net)", seed, returns, threshold), "budget_steps": budget,
+    label = f"{algo} (net)" if budget == zoo["n_timesteps"] else f"{algo} (net, {budget:,} steps: reduced)"
+    return {**score_row(task, label, seed, returns, threshold), "budget_steps": budget,
             "env_steps": int(model.num_timesteps), "seconds": seconds,
             "steps_to_threshold": callback.reached[0] if callback.reached else None,
             "seconds_to_threshold": callback.reached[1] if callback.reached else None,

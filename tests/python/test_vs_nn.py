@@ -85,7 +85,7 @@ def test_the_network_side_trains_scores_and_times_a_smoke_run(tmp_path, treevo_e
     rows = run(tmp_path, treevo_eval, "--methods", "net", "--steps", "300")
     (net,) = rows
     # TD3 trains once per episode (the zoo's train_freq), so it stops at the end of the episode past the budget
-    assert net["method"] == "TD3 (net)" and net["budget_steps"] == 300 and 300 <= net["env_steps"] <= 500
+    assert net["method"] == "TD3 (net, 300 steps: reduced)" and net["budget_steps"] == 300 and 300 <= net["env_steps"] <= 500
     assert net["params"] == (3 * 400 + 400) + (400 * 300 + 300) + (300 * 1 + 1)  # the zoo's [400, 300] actor
     assert net["trained_params"] > net["params"]  # the twin critics train beside it
     assert net["us_python"] > net["us_native"] > 0
