@@ -330,8 +330,8 @@ def main(argv: list[str] | None = None) -> None:
     saved = out.parent / f"{out.name}.json"
     rows = json.loads(saved.read_text()) if saved.exists() else []
     note = (f"{platform.node()}, {platform.machine()}, {os.cpu_count()} cores; one thread per run; held-out: "
-            f"{args.episodes} episodes on treevo's held-out seeds; network budget: "
-            f"{f'{args.steps:,} env steps (reduced, not the zoo budget)' if args.steps else 'the zoo budget'}.")
+            f"{args.episodes} episodes on treevo's held-out seeds; the network's budget is the zoo's where its row does "
+            f"not say reduced.")
     for task in args.tasks:
         for method in args.methods:
             for seed in args.seeds:
