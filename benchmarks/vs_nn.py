@@ -101,7 +101,7 @@ def observations_of(env_id: str, count: int) -> list[np.ndarray]:
     import gymnasium as gym
 
     env, found = gym.make(env_id), []
-    for seed in draw([0, 39], count):
+    for seed in draw([0, 39], count):  # 39, 40: this benchmark's training-range keys, apart from seeds.py's tools
         obs, _ = env.reset(seed=seed)
         for _ in range(np.random.default_rng(seed).integers(0, 50)):
             obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
