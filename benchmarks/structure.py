@@ -5,10 +5,11 @@
 
 On each task of the suite (`SUITE`: its config and env-step budget), every method (`methods`) runs
 every seed at the same env-step budget: the best single leaf (CMA-ES with IPOP restarts, and ARS
-for box actions), fixed trees of 3, 7 and 15 nodes (with restarts), and growth from one leaf with
-the warm start and with the thesis' reset. Each run's best policy then plays --held-out episodes on
-seeds from 2^31. Per task it writes OUT/TASK.md and OUT/TASK.json (OUT/TASK_seedsA-B.* for seeds
-other than 0-9), rewritten after every seed so an interrupted suite leaves the seeds it finished.
+for box actions), fixed trees of 3, 7 and 15 nodes (with restarts), growth from one leaf with the
+warm start and with the thesis' reset, and the task's config as it is (`default`). Each run's best
+policy then plays --held-out episodes on seeds from 2^31. Per task it writes OUT/TASK.md and
+OUT/TASK.json (OUT/TASK_seedsA-B.* for seeds other than 0-9), rewritten after every seed so an
+interrupted suite leaves the seeds it finished.
 The runs themselves are compare.py's (`run_variant`): a run folder RUNS/TASK/METHOD-seedS that
 holds a finished run of the same config is read, not run again.
 """
@@ -55,7 +56,8 @@ def methods(box: bool) -> list[tuple[str, list[str]]]:
             *([("leaf-ars", [*FIXED, "tree.nodes=1", *ARS])] if box else []),
             *[(f"fixed-{n}", [*FIXED, f"tree.nodes={n}"]) for n in (3, 7, 15)],
             ("grow-warm", ["growth.strategy=random", "growth.cma=warm", "optimizer.restarts=9"]),
-            ("grow-reset", ["growth.strategy=random", "growth.cma=reset", "optimizer.restarts=9"])]
+            ("grow-reset", ["growth.strategy=random", "growth.cma=reset", "optimizer.restarts=9"]),
+            ("default", [])]  # the task's config as it is: what a user who never chooses a size gets
 
 
 def best_fixed(runs: list[dict], names: list[str]) -> str:
@@ -87,7 +89,8 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
                      f"{statistics.median(nodes):g} [{min(nodes)}, {max(nodes)}] |")
     fixed = best_fixed(runs, names)
     pairs = [(name, names[0]) for name in names[1:]]
-    pairs += [(g, fixed) for g in ("grow-warm", "grow-reset") if fixed != names[0]] + [("grow-warm", "grow-reset")]
+    pairs += [(g, fixed) for g in ("grow-warm", "grow-reset", "default") if fixed != names[0]]
+    pairs += [("grow-warm", "grow-reset")]
     pairs = [(a, b) for a, b in dict.fromkeys(pairs) if a in names and b in names]  # --methods may leave some out
     lines += ["", f"Paired per seed on env steps to the target (a run that never reached it counted as infinitely "
                   f"slow: a per-seed 0.00 where only the method reached it; nan where the baseline missed on half the "

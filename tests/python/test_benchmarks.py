@@ -108,7 +108,7 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     table = (tmp_path / "out" / "pendulum_seeds3-3.md").read_text()  # seeds other than 0-9 name the file
     assert "| method | reached target | env steps to target: median [q1, q3] | wall s to target | held-out mean: " \
            "median [min] | nodes of the best policy: median [min, max] |" in table
-    methods = ["leaf-cma", "leaf-ars", "fixed-3", "fixed-7", "fixed-15", "grow-warm", "grow-reset"]  # box: ARS too
+    methods = ["leaf-cma", "leaf-ars", "fixed-3", "fixed-7", "fixed-15", "grow-warm", "grow-reset", "default"]  # box: ARS
     for method in methods:
         row = re.search(rf"^\| {method} \| [01]/1 \| [^|]+ \| [^|]+ \| -?[\d.]+ \[-?[\d.]+\] \| (\d+) \[\d+, \d+\] \|$",
                         table, re.M)
