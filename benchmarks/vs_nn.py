@@ -43,7 +43,7 @@ from treevo.atomic import atomic_write_text
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.rundir import RunDir, read_metrics
-from treevo.seeds import draw
+from treevo import seeds
 from treevo.train import train
 
 REPO = Path(__file__).resolve().parents[1]
@@ -101,7 +101,7 @@ def observations_of(env_id: str, count: int) -> list[np.ndarray]:
     import gymnasium as gym
 
     env, found = gym.make(env_id), []
-    for seed in draw([0, 39], count):  # 39, 40: this benchmark's training-range keys, apart from seeds.py's tools
+    for seed in seeds.draw(seeds.timing(0), count):
         obs, _ = env.reset(seed=seed)
         for _ in range(np.random.default_rng(seed).integers(0, 50)):
             obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
@@ -145,11 +145,11 @@ def make_model(task: str, seed: int):
     return cls("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **kwargs)
 
 
-def deterministic_returns(model, env_id: str, seeds: list[int]) -> np.ndarray:
+def deterministic_returns(model, env_id: str, episode_seeds: list[int]) -> np.ndarray:
     import gymnasium as gym
 
     env, returns = gym.make(env_id), []
-    for seed in seeds:
+    for seed in episode_seeds:
         obs, _ = env.reset(seed=seed)
         total, done = 0.0, False
         while not done:
@@ -179,9 +179,10 @@ def threshold_callback(task: str, seed: int, every: int):
                 began = time.perf_counter()
                 self.checks += 1
                 self.next_check += every
-                mean = deterministic_returns(self.model, env_id, draw([seed, 39, self.checks], CHECK_EPISODES)).mean()
+                checked = seeds.draw(seeds.net_check(seed, self.checks), CHECK_EPISODES)
+                mean = deterministic_returns(self.model, env_id, checked).mean()
                 if mean >= threshold:
-                    confirm = draw([seed, 40, self.checks], CONFIRM_EPISODES)
+                    confirm = seeds.draw(seeds.net_confirmation(seed, self.checks), CONFIRM_EPISODES)
                     if deterministic_returns(self.model, env_id, confirm).mean() >= threshold:
                         self.reached = (self.num_timesteps, began - self.start - self.check_seconds)
                 self.check_seconds += time.perf_counter() - began

@@ -85,3 +85,15 @@ def refine_ties(seed: int, round_: int) -> list[int]:
 def refine_labels(seed: int, round_: int) -> list[int]:
     return [seed, 8, round_ + 1]  # the episodes whose states a round labels or places (feature moves)
 
+
+# The benchmarks' (benchmarks/vs_nn.py): training-range episodes, apart from every run's and tool's.
+def net_check(seed: int, check: int) -> list[int]:
+    return [seed, 39, check]  # a network's threshold check `check` >= 1 while it trains
+
+
+def net_confirmation(seed: int, check: int) -> list[int]:
+    return [seed, 40, check]  # the confirmation of a check that reached the threshold
+
+
+def timing(seed: int) -> list[int]:
+    return [seed, 41, 1]  # the start of each observation a policy is timed on

@@ -20,17 +20,22 @@ def grown_tree(inputs, growths, seed):
     return tree
 
 
+def preorder(tree):
+    """The tree's node dicts in pre-order, left first (read from its dict, not from placement.py)."""
+    nodes, stack = [], [tree.to_dict()]
+    while stack:
+        node = stack.pop()
+        nodes.append(node)
+        stack += [node[k] for k in ("right", "left") if k in node]
+    return nodes
+
+
 @given(inputs=st.integers(1, 6), growths=st.integers(0, 6), seed=st.integers(0, 2**31))
 def test_node_offset_is_where_each_node_s_weights_start(inputs, growths, seed):
     tree = grown_tree(inputs, growths, seed)
     tree.set_weights(np.arange(tree.num_weights, dtype=np.float64))
-    nodes, stack = [], [tree.to_dict()]
-    while stack:  # pre-order, left first
-        node = stack.pop()
-        nodes.append(node["weights"])
-        stack += [node[k] for k in ("right", "left") if k in node]
-    for index, weights in enumerate(nodes):
-        assert weights[0] == node_offset(tree, index)
+    for index, node in enumerate(preorder(tree)):
+        assert node["weights"][0] == node_offset(tree, index)
     with pytest.raises(IndexError, match="node 99"):
         node_offset(tree, 99)
 
@@ -41,22 +46,13 @@ def test_any_split_at_a_grown_leaf_keeps_the_policy_bit_for_bit(inputs, growths,
     tree = grown_tree(inputs, growths, seed)
     obs = np.random.default_rng(seed).standard_normal((64, inputs)) * 3
     before = np.stack([tree.activate(o) for o in obs])
-    leaf = data.draw(st.sampled_from([i for i in range(tree.num_nodes) if _is_leaf(tree, i)]))
+    leaf = data.draw(st.sampled_from([i for i, node in enumerate(preorder(tree)) if "left" not in node]))
     growth_map = tree.add_node_at(leaf, seed)
     weights, at = tree.get_weights(), node_offset(tree, leaf)
     weights[at:at + inputs + 1] = np.random.default_rng(seed + 1).uniform(-5, 5, inputs + 1)
     tree.set_weights(weights)
     np.testing.assert_array_equal(np.stack([tree.activate(o) for o in obs]), before)
     assert growth_map.size == tree.num_weights
-
-
-def _is_leaf(tree, index):
-    nodes, stack = [], [tree.to_dict()]
-    while stack:
-        node = stack.pop()
-        nodes.append("left" not in node)
-        stack += [node[k] for k in ("right", "left") if k in node]
-    return nodes[index]
 
 
 def episodes(states_by_return):

@@ -62,6 +62,9 @@ INDICES = {
     "refine_stage": [(r, k) for r in range(1_000) for k in range(40)],
     "refine_ties": [(r,) for r in range(1_000)],
     "refine_labels": [(r,) for r in range(1_000)],
+    "net_check": [(k,) for k in range(1, 1_000)],  # checks count from 1
+    "net_confirmation": [(k,) for k in range(1, 1_000)],
+    "timing": [()],
 }
 # Keys that must stay shared, each with why; any other shared key fails the test.
 KEPT = {
