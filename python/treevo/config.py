@@ -118,6 +118,10 @@ class EnvConfig(_Model):
     shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only (never "
         'in `treevo eval`): "none" (the plain episode return), "bipedal" (no -100 for a fall), "clip" (each reward '
         "clipped to [-1, 1], in native episodes too)")
+    reward_shift: float = Field(0.0, description="added to every step's reward in what the "
+        "optimiser is told, nowhere else (the best, the target and confirmations keep the returns): ARS's shift, "
+        "-1 on Hopper, Walker2d and Ant, takes away the bonus for staying alive, which otherwise pays a policy for "
+        "standing still; 0 = none")
 
 
 class TreeConfig(_Model):
@@ -316,8 +320,8 @@ def _expected(f: FieldInfo, value: Any = None) -> str:
             return f"{kind} >= {bound['ge']}"
         return f"{kind} from {bound['ge']} to {high}"
     if t is float:
-        low = f">= {bound['ge']:g}" if "ge" in bound else f"> {bound['gt']:g}"
-        return f"a finite number {low}" + (f" and < {bound['lt']:g}" if "lt" in bound else "")
+        low = f" >= {bound['ge']:g}" if "ge" in bound else f" > {bound['gt']:g}" if "gt" in bound else ""
+        return f"a finite number{low}" + (f" and < {bound['lt']:g}" if "lt" in bound else "")
     if type(None) in get_args(t):
         return 'a finite number, or "none" for no target'
     return "two finite numbers [low, high] with low < high"

@@ -266,7 +266,8 @@ class Trainer:
         episodes = self.evaluator.evaluate(rows, seeds)
         f_all = fitness(episodes)
         f = f_all[:len(population)]
-        s.optimizer.tell(points, f)
+        shift = self.config.env.reward_shift  # the optimiser's signal only: f stays the returns
+        s.optimizer.tell(points, f + shift * episodes.lengths[:len(population)].mean(axis=1) if shift else f)
         s.space.observe(episodes)
         s.evaluations += len(rows)
         s.env_steps += episodes.steps

@@ -56,7 +56,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
     assert config_to_dict(config) == {
         "name": "lunar_lander",
         "seed": 0,
-        "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none"},
+        "env": {"id": "LunarLander-v3", "max_steps": 1000, "episodes": 3, "shaping": "none",
+                "reward_shift": 0.0},
         "tree": {"leaf": "perceptron", "split": "linear", "box_leaves": "centred", "nodes": 1, "init": "",
                  "keep_zeros": False},
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,

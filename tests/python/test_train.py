@@ -432,6 +432,26 @@ def test_every_individual_of_a_generation_plays_its_seeds_and_each_generation_ne
     assert all(0 <= s < 2**31 for s in generation_seeds(0, 5, 3))
 
 
+@pytest.mark.parametrize("kind", ["ars", "cma"])
+def test_a_reward_shift_changes_what_the_optimiser_is_told_and_nothing_else(tmp_path, monkeypatch, kind):
+    shifted = [f"optimizer.kind={kind}", "growth.strategy=none", "tree.leaf=linear"]
+    trainer = Trainer(config(*shifted, "env.reward_shift=-0.75", generations=4), tmp_path / "shifted")
+    calls = recording(trainer)
+    told = []
+    tell = type(trainer.state.optimizer).tell  # on the class: the checkpoint pickles the instance
+    monkeypatch.setattr(type(trainer.state.optimizer), "tell",
+                        lambda self, points, f: (told.append(np.array(f)), tell(self, points, f)))
+    trainer.run_loop()
+    monkeypatch.undo()
+    for (_, _, episodes, _), f in zip(calls, told, strict=True):
+        np.testing.assert_array_equal(f, fitness(episodes) - 0.75 * episodes.lengths.mean(axis=1))
+    # The best, and so the metrics, stay the returns: the plain run's first generation, which plays the same.
+    plain = Trainer(config(*shifted, generations=1), tmp_path / "plain")
+    plain.run_loop()
+    assert trainer.state.best.score >= plain.state.best.score == max(fitness(calls[0][2]))
+    assert read_metrics(tmp_path / "shifted")[0]["best"] == read_metrics(tmp_path / "plain")[0]["best"]
+
+
 def test_evaluations_budget(tmp_path):
     summary = train(config("budget.evaluations=20", generations=100), tmp_path)
     assert summary.stop_reason == "evaluations" and summary.evaluations == 24  # whole generations of 6
