@@ -83,6 +83,19 @@ def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_00
             f"{len(ratios)} | {of_medians:.2f} |")
 
 
+def paired_difference(runs: list[dict], variant: str, baseline: str, key: str = "held_out",
+                      resamples: int = 10_000) -> str:
+    """`variant` minus `baseline` on `key` (a score: more is better) seed by seed: the median per-seed
+    difference with a bootstrap 95 % interval over seeds, and the seeds where `variant` is ahead."""
+    by = {(r["seed"], r["variant"]): r for r in runs}
+    diffs = [by[s, variant][key] - by[s, baseline][key] for s in sorted({r["seed"] for r in runs})]
+    rng = np.random.default_rng(0)
+    boot = np.sort([np.median(rng.choice(diffs, len(diffs))) for _ in range(resamples)])
+    low, high = boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+    return (f"| {variant} - {baseline} | {statistics.median(diffs):+.1f} [{low:+.1f}, {high:+.1f}] | "
+            f"{sum(d > 0 for d in diffs)}/{len(diffs)} |")
+
+
 def finished_state(run_dir: Path) -> TrainState | None:
     """The final state of a finished run in `run_dir`, or None."""
     try:

@@ -23,7 +23,7 @@ import statistics
 import time
 from pathlib import Path
 
-from compare import paired, run_variant, spread
+from compare import paired, paired_difference, run_variant, spread
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
@@ -98,6 +98,9 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
               "| ratio | median per-seed ratio [bootstrap 95 %] | seeds | ratio of median env steps |",
               "|---|---|---|---|"]
     lines += [paired(runs, a, b, key="env_steps") for a, b in pairs]
+    lines += ["", "Paired per seed on the held-out mean (the score at the stop, target or budget):", "",
+              "| difference | median per-seed difference [bootstrap 95 %] | seeds ahead |", "|---|---|---|"]
+    lines += [paired_difference(runs, a, b) for a, b in pairs]
     lines += ["", "| seed | method | reached | env steps | seconds | nodes at the end | best policy's nodes | growths "
                   "| restarts | held-out |", "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [f"| {r['seed']} | {r['variant']} | {'yes' if r['reached'] else 'no'} | {r['env_steps']:,} | "

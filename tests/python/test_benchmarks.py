@@ -136,6 +136,8 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
     assert [r["variant"] for r in runs] == ["leaf-cma", "fixed-3"]
     table = (tmp_path / "out" / "acrobot_seeds4-4.md").read_text()
     assert "| fixed-3 / leaf-cma |" in table and "grow-" not in table
+    ahead = runs[1]["held_out"] - runs[0]["held_out"]  # one seed: the difference is the median and its interval
+    assert f"| fixed-3 - leaf-cma | {ahead:+.1f} [{ahead:+.1f}, {ahead:+.1f}] | {int(ahead > 0)}/1 |" in table
     wrong = subprocess.run([*command[:6], "--methods", "leaf"], capture_output=True, text=True, cwd=BENCHMARKS.parent)
     assert wrong.returncode == 2 and "invalid choice: 'leaf'" in wrong.stderr
 
