@@ -1,6 +1,7 @@
 """Steps per second: treevo's native C++ envs against Gymnasium's Python envs.
 
     python benchmarks/native_envs.py [--repeats 5]
+    python benchmarks/native_envs.py --training [--workers 2] [--min-seconds 2] [--envs Hopper-v5 ...]
 
 For each env, three loops with random actions, resetting on termination and
 at the time limit (resets included in the time):
@@ -23,20 +24,36 @@ MuJoCo's; the ``mujoco`` column is that bound's denominator: MuJoCo's own steps
 alone (frame_skip x ``mj_step`` in Python's loop-free ``mj_step(nstep=)``).
 Prints medians over repeats; the machine is noisy, so compare ratios measured in
 this one run rather than absolute numbers across runs. Goal (issue #4): >= 50x on every classic-control env.
+
+``--training`` (the MuJoCo envs) times how training plays a generation instead: its config's
+population of one linear leaf (ARS's noise around zero) on NativeEvaluator, on one C++ thread, on
+one thread in each of --workers processes at once (the machine's own parallel ceiling: nothing is
+shared), and on --workers threads in one process (how a run plays it). Goal (issue #38): threads
+at least 0.9 of processes.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import platform
 import statistics
 import time
+from multiprocessing.connection import Connection
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 import treevo  # noqa: F401  registers the treevo/ ids
 from treevo import _core
+from treevo._core import Tree
+from treevo.config import load_config
+from treevo.envs import env_spaces
+from treevo.evaluation import NativeEvaluator
+from treevo.runner import EpisodeSettings
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 
 # (native id, reference Gymnasium id)
 PAIRS = [
@@ -94,6 +111,73 @@ def median_rate(measure, steps: int, repeats: int) -> float:
     return steps / statistics.median(measure(steps, seed) for seed in range(repeats))
 
 
+# --training: a generation as a MuJoCo config trains it, in C++ threads, against the machine's ceiling.
+TRAINING_CONFIGS = {"Swimmer-v5": "swimmer", "Hopper-v5": "hopper", "HalfCheetah-v5": "half_cheetah",
+                    "Walker2d-v5": "walker2d", "Ant-v5": "ant"}
+
+
+def generation(env_id: str) -> tuple[EpisodeSettings, Tree, np.ndarray, list[int]]:
+    """The config's population of one linear leaf (ARS's noise around zero weights) and its seeds."""
+    config = load_config(CONFIGS / f"{TRAINING_CONFIGS[env_id]}.toml")
+    observations, actions = env_spaces(config.env.id)
+    tree = Tree(int(np.prod(observations.shape)), int(np.prod(actions.shape)), leaf="linear", seed=0)
+    rng = np.random.default_rng(0)
+    population = config.optimizer.sigma0 * rng.standard_normal((config.optimizer.popsize, tree.num_weights))
+    return EpisodeSettings(config.env.id, config.env.max_steps), tree, population, list(range(config.env.episodes))
+
+
+def generation_rate(env_id: str, threads: int, min_seconds: float) -> float:
+    """Env steps per second of NativeEvaluator on `threads` C++ threads, generation after generation."""
+    settings, tree, population, seeds = generation(env_id)
+    evaluator = NativeEvaluator(settings, threads)
+    evaluator.set_tree(tree)
+    steps, start = 0, time.perf_counter()
+    while (elapsed := time.perf_counter() - start) < min_seconds or steps == 0:
+        steps += evaluator.evaluate(population, seeds).steps
+    return steps / elapsed
+
+
+def _one_thread_main(conn: Connection, env_id: str) -> None:
+    while (min_seconds := conn.recv()) is not None:
+        conn.send(generation_rate(env_id, 1, min_seconds))
+
+
+def training_rates(env_id: str, workers: int, min_seconds: float, repeats: int) -> tuple[float, float, float]:
+    """Median steps/s of one thread, of one thread in each of `workers` processes at once (the machine's
+    ceiling: nothing shared), and of `workers` threads in one process (how training runs); interleaved."""
+    context = mp.get_context("spawn")
+    pipes = [context.Pipe() for _ in range(workers)]
+    processes = [context.Process(target=_one_thread_main, args=(child, env_id), daemon=True) for _, child in pipes]
+    for process in processes:
+        process.start()
+    one, apart, together = [], [], []
+    try:
+        for _ in range(repeats):
+            one.append(generation_rate(env_id, 1, min_seconds))
+            for conn, _ in pipes:
+                conn.send(min_seconds)
+            apart.append(sum(conn.recv() for conn, _ in pipes))
+            together.append(generation_rate(env_id, workers, min_seconds))
+    finally:
+        for (conn, _), process in zip(pipes, processes):
+            conn.send(None)
+            process.join(timeout=10)
+    return statistics.median(one), statistics.median(apart), statistics.median(together)
+
+
+def print_training(args: argparse.Namespace) -> None:
+    print(f"\nTraining's generations (the config's population, one linear leaf) in {args.workers} C++ threads "
+          f"against one thread in each of {args.workers} processes at once; medians of {args.repeats}, "
+          f"{args.min_seconds:g} s each")
+    header = f"{'env':16} {'1 thread':>12} {f'{args.workers} processes':>13} {f'{args.workers} threads':>12} " \
+             f"{'threads/processes':>18}"
+    print(header)
+    print("-" * len(header))
+    for env_id in args.envs or MUJOCO:
+        one, apart, together = training_rates(env_id, args.workers, args.min_seconds, args.repeats)
+        print(f"{env_id:16} {one:10,.0f}/s {apart:11,.0f}/s {together:10,.0f}/s {together / apart:17.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
@@ -101,7 +185,16 @@ def main() -> None:
     parser.add_argument("--native-steps", type=int, default=2_000_000, help="steps per timing of the C++ loop")
     parser.add_argument("--mujoco-steps", type=int, default=5_000, help="steps per timing of a MuJoCo env, each loop")
     parser.add_argument("--unseeded-resets", action="store_true", help="Python loops reset without a seed")
+    parser.add_argument("--training", action="store_true", help="only the MuJoCo envs' training generations")
+    parser.add_argument("--workers", type=int, default=2, help="with --training: threads and processes")
+    parser.add_argument("--min-seconds", type=float, default=2.0, help="with --training: seconds per timing")
+    parser.add_argument("--envs", nargs="+", choices=list(TRAINING_CONFIGS), help="with --training: only these")
     args = parser.parse_args()
+    if args.training:
+        if not MUJOCO:
+            parser.error("--training measures the MuJoCo envs: pip install .[mujoco]")
+        print_training(args)
+        return
     seeded = not args.unseeded_resets
 
     print(f"{platform.python_implementation()} {platform.python_version()}, gymnasium {gym.__version__}, "

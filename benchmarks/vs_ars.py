@@ -1,19 +1,20 @@
-"""BipedalWalker: the default config against ARS on a one-leaf linear tree, same seeds, side by side.
+"""A task's default config against the reference ARS on a one-leaf linear tree, same seeds, side by side.
 
-    python benchmarks/vs_ars.py [--seeds 0 1 2] [--modes default ars] [--seconds 900] [--episodes 100]
-                                [--out runs/vs_ars]
+    python benchmarks/vs_ars.py [--task bipedal_walker] [--seeds 0 1 2] [--modes default ars] [--seconds S]
+                                [--episodes 100] [--out runs/vs_ars]
 
-For each seed, trains `configs/bipedal_walker.toml` as it is ("default") and
-the same config as plain ARS ("ars": optimizer.kind = "ars" on one linear
-leaf that never grows, observations normalised, rewards clipped while
-training, 16 antithetic directions, step 0.02, noise 0.03: Mania et al.'s
-V2-t as the reference run used it), one after the other on the same machine,
-each until its confirmed target or --seconds. Then each run's best policy is scored on --episodes
-held-out episodes of Gymnasium's own BipedalWalker-v3 (the config trains on treevo's native port).
-Prints and writes (OUT.md, OUT.json) per run: wall time and env steps at the stop,
-held-out mean ± std, min, share of episodes >= 300; and per mode: the success rate (held-out mean >= 300) and the medians.
+For each seed, trains the task's config as it is ("default") and the reference ARS ("ars":
+Mania, Guy and Recht's V2-t on one linear leaf that never grows, observations normalised, with the
+task's published hyperparameters), one after the other on the same machine, each until its confirmed
+target or --seconds (default: the config's own budget). Then each run's best policy is scored on
+--episodes held-out episodes of Gymnasium's own env (the configs train on treevo's native ports).
+Prints and writes (OUT.md, OUT.json) per run: wall time, env steps and training episodes at the
+stop (each direction's episode and the mean's, as ARS counts them; confirmations not counted),
+held-out mean ± std, min, share of episodes at the threshold; and per mode the runs that reached
+the threshold held-out and the medians, beside ARS's published average episodes to it.
+The MuJoCo configs are the reference ARS themselves (their "ars" mode adds nothing to "default").
 A run folder that already holds a finished run is read, not run again.
-The committed run is results/bipedal_walker/vs_ars/ (OUT.md, OUT.json, each run's best policy).
+The committed runs are results/bipedal_walker/vs_ars/ and results/mujoco/vs_ars/.
 """
 
 from __future__ import annotations
@@ -22,7 +23,10 @@ import argparse
 import json
 import platform
 import statistics
+from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
@@ -31,17 +35,36 @@ from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
 from treevo.train import train
 
-CONFIG = Path(__file__).resolve().parent.parent / "configs" / "bipedal_walker.toml"
-ARS = ["optimizer.kind=ars", "tree.leaf=linear", "tree.box_leaves=centred", "growth.strategy=none",
-       "optimizer.popsize=32", "optimizer.sigma0=0.03", "optimizer.step_size=0.02", "optimizer.top_directions=0",
-       "optimizer.normalize_observations=true", "optimizer.x0_range=[-1e-6, 1e-6]", "env.shaping=clip",
-       "env.episodes=1", "budget.mean_average=0", "budget.confirm_best=true"]  # theta itself, and the best sample
-MODES = {"default": [], "ars": ARS}
-SOLVED = 300.0
-HELD_OUT_ENV = "BipedalWalker-v3"  # Gymnasium's own walker, whichever env the runs trained on
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+# BipedalWalker's reference ARS as the reference run used it; its default differs (8 directions, averaged theta).
+WALKER_ARS = ["optimizer.kind=ars", "tree.leaf=linear", "tree.box_leaves=centred", "growth.strategy=none",
+              "optimizer.popsize=32", "optimizer.sigma0=0.03", "optimizer.step_size=0.02",
+              "optimizer.top_directions=0", "optimizer.normalize_observations=true", "optimizer.x0_range=[-1e-6, 1e-6]",
+              "env.shaping=clip", "env.episodes=1", "budget.mean_average=0", "budget.confirm_best=true"]
 
 
-def run_once(mode: str, seed: int, seconds: float, episodes: int, out: Path) -> dict:
+@dataclass(frozen=True)
+class Task:
+    config: str
+    held_out_env: str  # Gymnasium's own env, whichever env the runs trained on
+    threshold: float  # "solved" (the walker) or ARS's threshold (MuJoCo)
+    ars: list[str]  # the reference ARS as overrides of the config
+    published_episodes: int | None = None  # ARS's V2-t average episodes to the threshold (Mania et al., Table 1)
+
+
+TASKS = {
+    "bipedal_walker": Task("bipedal_walker.toml", "BipedalWalker-v3", 300.0, WALKER_ARS),
+    # The MuJoCo configs are the reference ARS (N, b, step, noise and shift of the paper's Table 3).
+    "swimmer": Task("swimmer.toml", "Swimmer-v5", 325.0, [], 427),
+    "hopper": Task("hopper.toml", "Hopper-v5", 3120.0, [], 1973),
+    "half_cheetah": Task("half_cheetah.toml", "HalfCheetah-v5", 3430.0, [], 1707),
+    "walker2d": Task("walker2d.toml", "Walker2d-v5", 4390.0, [], 24000),
+    "ant": Task("ant.toml", "Ant-v5", 3580.0, [], 20800),
+}
+MODES = ("default", "ars")
+
+
+def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: int, out: Path) -> dict:
     run_dir = out / "runs" / f"{mode}-seed{seed}"
     try:
         state = RunDir(run_dir).load_checkpoint()
@@ -49,45 +72,54 @@ def run_once(mode: str, seed: int, seconds: float, episodes: int, out: Path) -> 
     except ValueError:
         finished = False
     if not finished:
-        config = load_config(CONFIG, MODES[mode] + [f"seed={seed}", f"budget.seconds={seconds}",
-                                                    "budget.generations=1000000", "budget.env_steps=0"])
+        budget = [] if seconds is None else [f"budget.seconds={seconds}", "budget.generations=1000000",
+                                             "budget.env_steps=0"]
+        config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), f"seed={seed}", *budget])
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
+        state = RunDir(run_dir).load_checkpoint()
     last = read_metrics(run_dir)[-1]
-    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), HELD_OUT_ENV, episodes=episodes,
-                             workers=0)
-    held_out = report.as_dict()
+    returns = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), task.held_out_env, episodes=episodes,
+                              workers=0).returns
     return {"mode": mode, "seed": seed, "seconds": last["elapsed_s"], "env_steps": last["env_steps"],
-            "nodes": last["nodes"], "weights": last["weights"], "held_out": held_out["mean"], "std": held_out["std"],
-            "min": held_out["min"], "share_300": held_out["share_above_threshold"],
-            "solved": held_out["mean"] >= SOLVED}
+            "episodes": last["evaluations"], "on_target": state.stop_reason == "target", "nodes": last["nodes"],
+            "weights": last["weights"], "held_out": float(returns.mean()), "std": float(returns.std()),
+            "min": float(returns.min()), "share": float(np.mean(returns >= task.threshold)),
+            "solved": float(returns.mean()) >= task.threshold}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--task", choices=sorted(TASKS), default="bipedal_walker")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    parser.add_argument("--modes", nargs="+", choices=sorted(MODES), default=list(MODES))
-    parser.add_argument("--seconds", type=float, default=900.0, help="wall-time budget per run")
+    parser.add_argument("--modes", nargs="+", choices=MODES, default=list(MODES))
+    parser.add_argument("--seconds", type=float, default=None, help="wall-time budget per run (default: the config's)")
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
     parser.add_argument("--out", default="runs/vs_ars")
     args = parser.parse_args()
-    out = Path(args.out)
-    rows = [run_once(mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in args.modes]
-    lines = [f"# BipedalWalker-v3: default config vs ARS on a linear leaf ({platform.node()}, "
-             f"{args.seconds:.0f} s per run, {args.episodes} held-out episodes)", "",
-             "| mode | seed | solved | held-out | min | share >= 300 | nodes | weights | seconds | env steps |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    task, out = TASKS[args.task], Path(args.out)
+    rows = [run_once(task, mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in args.modes]
+    at = f"{task.threshold:g}"
+    budget = "the config's budget" if args.seconds is None else f"{args.seconds:.0f} s"
+    lines = [f"# {task.held_out_env}: `configs/{task.config}` against ARS on a linear leaf ({platform.node()}, "
+             f"{budget} per run, {args.episodes} held-out episodes, threshold {at})", "",
+             f"| mode | seed | held-out >= {at} | held-out | min | share >= {at} | nodes | weights | seconds | "
+             "env steps | training episodes | stopped on target |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['mode']} | {r['seed']} | {'yes' if r['solved'] else 'no'} | {r['held_out']:.1f} ± "
-                     f"{r['std']:.1f} | {r['min']:.1f} | {100 * r['share_300']:.0f} % | {r['nodes']} | {r['weights']} | "
-                     f"{r['seconds']:.0f} | {r['env_steps']:,} |")
-    lines += ["", "| mode | solved | median held-out | median seconds | median env steps |", "|---|---|---|---|---|"]
+                     f"{r['std']:.1f} | {r['min']:.1f} | {100 * r['share']:.0f} % | {r['nodes']} | {r['weights']} | "
+                     f"{r['seconds']:.0f} | {r['env_steps']:,} | {r['episodes']:,} | "
+                     f"{'yes' if r['on_target'] else 'no'} |")
+    published = "-" if task.published_episodes is None else f"{task.published_episodes:,}"
+    lines += ["", f"| mode | held-out >= {at} | median held-out | median seconds | median env steps | "
+                  "median training episodes | ARS's published V2-t average |", "|---|---|---|---|---|---|---|"]
     for mode in args.modes:
         mine = [r for r in rows if r["mode"] == mode]
         lines.append(f"| {mode} | {sum(r['solved'] for r in mine)}/{len(mine)} | "
                      f"{statistics.median(r['held_out'] for r in mine):.1f} | "
                      f"{statistics.median(r['seconds'] for r in mine):.0f} | "
-                     f"{statistics.median(r['env_steps'] for r in mine):,.0f} |")
+                     f"{statistics.median(r['env_steps'] for r in mine):,.0f} | "
+                     f"{statistics.median(r['episodes'] for r in mine):,.0f} | {published} |")
     text = "\n".join(lines) + "\n"
     print(text)
     atomic_write_text(out.parent / f"{out.name}.md", text)  # not with_suffix: "sf0.75" is a name

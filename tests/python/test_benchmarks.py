@@ -168,3 +168,35 @@ def test_walker_falls_sorts_every_episode_into_one_end():
                      re.M), result.stdout
     ends = re.findall(r"^\| (?:fall: )?[a-z ]+ \| (\d+) \|", result.stdout, re.M)
     assert len(ends) == 7 and sum(map(int, ends)) == 4, result.stdout
+
+
+def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
+    from treevo import _core
+    if not _core.mujoco_loaded():
+        pytest.skip("MuJoCo is not installed (pip install .[mujoco])")
+    command = [sys.executable, str(BENCHMARKS / "vs_ars.py"), "--task", "swimmer", "--seeds", "4", "--modes", "ars",
+               "--seconds", "1", "--episodes", "2", "--out", str(tmp_path / "sw")]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert result.returncode == 0, result.stderr
+    [run] = json.loads((tmp_path / "sw.json").read_text())
+    metrics = [json.loads(line) for line in (tmp_path / "sw" / "runs" / "ars-seed4" / "metrics.jsonl").open()]
+    # ARS's count: every direction's episode and the mean's, 2 + 1 a generation on Swimmer (N = 1)
+    assert run["episodes"] == metrics[-1]["evaluations"] == 3 * len(metrics) and not run["on_target"]
+    table = (tmp_path / "sw.md").read_text()
+    assert "# Swimmer-v5: `configs/swimmer.toml` against ARS" in table and "| ars | 0/1 |" in table
+    assert re.search(r"\| ars \| 0/1 \| -?[\d.]+ \| \d+ \| [\d,]+ \| [\d,]+ \| 427 \|", table), table
+
+
+def test_native_envs_training_prints_each_mujoco_env_s_rates_and_their_ratio():
+    from treevo import _core
+    if not _core.mujoco_loaded():
+        pytest.skip("MuJoCo is not installed (pip install .[mujoco])")
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "native_envs.py"), "--training", "--repeats", "1",
+                             "--min-seconds", "0.01", "--envs", "Swimmer-v5", "Hopper-v5"], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "Ant-v5" not in result.stdout  # only the envs asked for (Ant's generation alone is seconds)
+    for env_id in ("Swimmer-v5", "Hopper-v5"):
+        row = re.search(rf"^{env_id}\s+([\d,]+)/s\s+([\d,]+)/s\s+([\d,]+)/s\s+(\d+\.\d\d)$", result.stdout, re.M)
+        assert row, f"no row for {env_id}:\n{result.stdout}"
+        one, apart, together = (float(x.replace(",", "")) for x in row.groups()[:3])
+        assert min(one, apart, together) > 0 and row.group(4) == f"{together / apart:.2f}"
