@@ -85,7 +85,10 @@ SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping
 def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
     """The environment for an id, with a clear error for an unknown id."""
     try:
-        return gym.make(env_id, render_mode=render_mode)
+        # Gymnasium's MuJoCo models have a camera that follows the body; its default camera stays where the
+        # episode began (it sets trackbodyid on a free camera, which ignores it), so a hopper walks out of view.
+        follow = render_mode is not None and "mujoco" in str(gym.spec(env_id).entry_point)
+        return gym.make(env_id, render_mode=render_mode, **({"camera_name": "track"} if follow else {}))
     except (gym.error.Error, ImportError) as e:  # ImportError: a namespace whose package is missing (phys2d: jax)
         raise ValueError(f"cannot make environment {env_id!r}: {e}") from None
 

@@ -180,3 +180,17 @@ def test_a_population_plays_the_same_episodes_on_any_number_of_threads():
     np.testing.assert_array_equal(one[0], two[0])
     np.testing.assert_array_equal(one[1], two[1])
     assert len(set(one[0].ravel())) == 8  # eight different episodes
+
+
+@needs_mujoco
+@pytest.mark.parametrize("env_id", IDS)
+def test_a_rendered_episode_follows_the_body_with_the_models_tracking_camera(env_id):
+    import mujoco
+
+    from treevo.envs import make_env
+
+    env = make_env(env_id, render_mode="rgb_array")  # nothing is drawn: the renderer opens GL on its first frame
+    core = env.unwrapped
+    assert core.mujoco_renderer.camera_id == mujoco.mj_name2id(core.model, mujoco.mjtObj.mjOBJ_CAMERA, "track") >= 0
+    assert core.model.cam_mode[core.mujoco_renderer.camera_id] == mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM
+    env.close()
