@@ -37,6 +37,7 @@ SUITE = {
     "pendulum": ("configs/pendulum.toml", 20_000_000),
     "acrobot": ("configs/acrobot.toml", 5_000_000),
     "mountain_car": ("configs/mountain_car.toml", 5_000_000),
+    "mountain_car_100": ("configs/mountain_car_100.toml", 10_000_000),  # a stricter target, where a leaf stops short
     "mountain_car_continuous": ("configs/mountain_car_continuous.toml", 5_000_000),
     # Box2D in Python: a run is minutes, not seconds (LunarLander-v3's default reaches 230 in 1.6 M steps).
     "lunar_lander": ("configs/lunar_lander.toml", 5_000_000),

@@ -117,10 +117,28 @@ workers = 0
 
 def test_shipped_configs_are_all_tested():
     shipped = sorted(p.name for p in CONFIGS.glob("*.toml"))
-    assert shipped == ["acrobot.toml", "bipedal_walker.toml", "bipedal_walker_hardcore.toml", "cartpole.toml",
-                       "cartpole_native.toml", "cartpole_swingup.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
+    assert shipped == ["acrobot.toml", "ant.toml", "bipedal_walker.toml", "bipedal_walker_hardcore.toml",
+                       "cartpole.toml", "cartpole_native.toml", "cartpole_swingup.toml", "half_cheetah.toml",
+                       "hopper.toml", "lunar_lander.toml", "lunar_lander_axis.toml",
                        "lunar_lander_axis_distilled.toml", "lunar_lander_continuous.toml", "mountain_car.toml",
-                       "mountain_car_continuous.toml", "pendulum.toml"]
+                       "mountain_car_100.toml", "mountain_car_continuous.toml", "pendulum.toml", "swimmer.toml",
+                       "walker2d.toml"]
+
+
+# Mania, Guy and Recht (2018), Table 3 (V2-t): directions N, best b, step alpha, noise nu, alive-bonus shift.
+ARS_PAPER = {"swimmer": (1, 1, 0.02, 0.01, 0.0), "hopper": (8, 4, 0.01, 0.025, -1.0),
+             "half_cheetah": (32, 4, 0.02, 0.03, 0.0), "walker2d": (40, 30, 0.03, 0.025, -1.0),
+             "ant": (60, 20, 0.015, 0.025, -1.0)}
+
+
+@pytest.mark.parametrize("name", sorted(ARS_PAPER))
+def test_mujoco_configs_are_ars_on_a_linear_leaf_with_the_papers_hyperparameters(name):
+    config = load_config(CONFIGS / f"{name}.toml")
+    n, b, alpha, nu, shift = ARS_PAPER[name]
+    opt = config.optimizer
+    assert (opt.kind, opt.popsize, opt.top_directions, opt.step_size, opt.sigma0) == ("ars", 2 * n, b, alpha, nu)
+    assert config.env.reward_shift == shift and config.env.episodes == 1 and opt.normalize_observations
+    assert config.tree.leaf == "linear" and config.env.id.startswith("treevo/") and config.budget.target > 0
 
 
 @pytest.mark.parametrize("path", COMMITTED, ids=[str(p.relative_to(REPO)) for p in COMMITTED])
@@ -181,15 +199,16 @@ def test_bipedal_walker_hardcore_config_continues_the_normal_courses_walker(monk
     assert initial_tree(config, 24, 4).to_dict() == committed.tree.to_dict()
 
 
-@pytest.mark.parametrize("name, target", [("acrobot", -100.0), ("mountain_car", -110.0),
+@pytest.mark.parametrize("name, target", [("acrobot", -100.0), ("mountain_car", -110.0), ("mountain_car_100", -100.0),
                                           ("mountain_car_continuous", 90.0), ("pendulum", -150.0)])
 def test_structure_suite_configs_are_native_with_restarts_and_a_staged_confirmation(name, target):
     # benchmarks/structure.py compares methods as overrides of these; where Gymnasium registers a
-    # threshold, the target is it (Pendulum has none: -150 in training, see the file).
+    # threshold, the target is it or, named so, stricter (Pendulum has none: -150 in training, see the file).
     config = load_config(CONFIGS / f"{name}.toml")
     spec = gym.spec(config.env.id)
     assert config.env.id.startswith("treevo/") and config.env.max_steps == spec.max_episode_steps
-    assert config.budget.target == target and target == (spec.reward_threshold or target)
+    registered = spec.reward_threshold or target
+    assert config.budget.target == target and (target == registered or target > registered == -110.0)
     assert config.budget.confirm_episodes >= 30 and config.budget.confirm_stage == 10
     assert config.optimizer.restarts == 9 and config.growth.max_nodes == 15
     # the MountainCars' velocity is too small a number for raw weights to read (every pilot run scored -200)
