@@ -64,6 +64,13 @@ def cost(run: dict, key: str = "evaluations") -> float:
     return run[key] if run["reached"] else math.inf
 
 
+def median_interval(values: list[float], resamples: int) -> tuple[float, float]:
+    """A bootstrap 95 % interval of the median of `values` (resampled with a fixed seed)."""
+    rng = np.random.default_rng(0)
+    boot = np.sort([np.median(rng.choice(values, len(values))) for _ in range(resamples)])
+    return boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+
+
 def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_000, key: str = "evaluations") -> str:
     """`variant` against `baseline` seed by seed: the median of the per-seed ratios of `cost`
     with a bootstrap 95 % interval over seeds (both censored, inf/inf, is left out), and the
@@ -76,9 +83,7 @@ def paired(runs: list[dict], variant: str, baseline: str, resamples: int = 10_00
     of_medians = medians[variant] / medians[baseline] if math.isfinite(medians[baseline]) else math.nan
     if not ratios:
         return f"| {variant} / {baseline} | - | - | {of_medians:.2f} |"
-    rng = np.random.default_rng(0)
-    boot = np.sort([np.median(rng.choice(ratios, len(ratios))) for _ in range(resamples)])
-    low, high = boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+    low, high = median_interval(ratios, resamples)
     return (f"| {variant} / {baseline} | {statistics.median(ratios):.2f} [{low:.2f}, {high:.2f}] | "
             f"{len(ratios)} | {of_medians:.2f} |")
 
@@ -89,9 +94,7 @@ def paired_difference(runs: list[dict], variant: str, baseline: str, key: str = 
     difference with a bootstrap 95 % interval over seeds, and the seeds where `variant` is ahead."""
     by = {(r["seed"], r["variant"]): r for r in runs}
     diffs = [by[s, variant][key] - by[s, baseline][key] for s in sorted({r["seed"] for r in runs})]
-    rng = np.random.default_rng(0)
-    boot = np.sort([np.median(rng.choice(diffs, len(diffs))) for _ in range(resamples)])
-    low, high = boot[int(0.025 * resamples)], boot[int(0.975 * resamples) - 1]
+    low, high = median_interval(diffs, resamples)
     return (f"| {variant} - {baseline} | {statistics.median(diffs):+.1f} [{low:+.1f}, {high:+.1f}] | "
             f"{sum(d > 0 for d in diffs)}/{len(diffs)} |")
 

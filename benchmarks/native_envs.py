@@ -116,30 +116,34 @@ TRAINING_CONFIGS = {"Swimmer-v5": "swimmer", "Hopper-v5": "hopper", "HalfCheetah
                     "Walker2d-v5": "walker2d", "Ant-v5": "ant"}
 
 
-def generation(env_id: str) -> tuple[EpisodeSettings, Tree, np.ndarray, list[int]]:
-    """The config's population of one linear leaf (ARS's noise around zero weights) and its seeds."""
-    config = load_config(CONFIGS / f"{TRAINING_CONFIGS[env_id]}.toml")
-    observations, actions = env_spaces(config.env.id)
-    tree = Tree(int(np.prod(observations.shape)), int(np.prod(actions.shape)), leaf="linear", seed=0)
-    rng = np.random.default_rng(0)
-    population = config.optimizer.sigma0 * rng.standard_normal((config.optimizer.popsize, tree.num_weights))
-    return EpisodeSettings(config.env.id, config.env.max_steps), tree, population, list(range(config.env.episodes))
+class Generation:
+    """The config's population of one linear leaf (ARS's noise around zero weights) and its seeds, on a
+    NativeEvaluator built once, so that a timing holds generations only."""
 
+    def __init__(self, env_id: str, threads: int) -> None:
+        config = load_config(CONFIGS / f"{TRAINING_CONFIGS[env_id]}.toml")
+        observations, actions = env_spaces(config.env.id)
+        tree = Tree(int(np.prod(observations.shape)), int(np.prod(actions.shape)), leaf="linear", seed=0)
+        rng = np.random.default_rng(0)
+        self.population = config.optimizer.sigma0 * rng.standard_normal((config.optimizer.popsize, tree.num_weights))
+        self.seeds = list(range(config.env.episodes))
+        self.evaluator = NativeEvaluator(EpisodeSettings(config.env.id, config.env.max_steps), threads)
+        self.evaluator.set_tree(tree)
+        self.evaluator.evaluate(self.population, self.seeds)  # the first generation builds the envs
 
-def generation_rate(env_id: str, threads: int, min_seconds: float) -> float:
-    """Env steps per second of NativeEvaluator on `threads` C++ threads, generation after generation."""
-    settings, tree, population, seeds = generation(env_id)
-    evaluator = NativeEvaluator(settings, threads)
-    evaluator.set_tree(tree)
-    steps, start = 0, time.perf_counter()
-    while (elapsed := time.perf_counter() - start) < min_seconds or steps == 0:
-        steps += evaluator.evaluate(population, seeds).steps
-    return steps / elapsed
+    def rate(self, min_seconds: float) -> float:
+        """Env steps per second, generation after generation for at least `min_seconds`."""
+        steps, start = 0, time.perf_counter()
+        while (elapsed := time.perf_counter() - start) < min_seconds or steps == 0:
+            steps += self.evaluator.evaluate(self.population, self.seeds).steps
+        return steps / elapsed
 
 
 def _one_thread_main(conn: Connection, env_id: str) -> None:
+    generation = Generation(env_id, 1)
+    conn.send("ready")  # built: the parent starts no timing while a child still imports
     while (min_seconds := conn.recv()) is not None:
-        conn.send(generation_rate(env_id, 1, min_seconds))
+        conn.send(generation.rate(min_seconds))
 
 
 def training_rates(env_id: str, workers: int, min_seconds: float, repeats: int) -> tuple[float, float, float]:
@@ -150,19 +154,22 @@ def training_rates(env_id: str, workers: int, min_seconds: float, repeats: int) 
     processes = [context.Process(target=_one_thread_main, args=(child, env_id), daemon=True) for _, child in pipes]
     for process in processes:
         process.start()
-    one, apart, together = [], [], []
     try:
+        for conn, _ in pipes:
+            conn.recv()
+        alone, together = Generation(env_id, 1), Generation(env_id, workers)
+        one, apart, threads = [], [], []
         for _ in range(repeats):
-            one.append(generation_rate(env_id, 1, min_seconds))
+            one.append(alone.rate(min_seconds))
             for conn, _ in pipes:
                 conn.send(min_seconds)
             apart.append(sum(conn.recv() for conn, _ in pipes))
-            together.append(generation_rate(env_id, workers, min_seconds))
+            threads.append(together.rate(min_seconds))
     finally:
         for (conn, _), process in zip(pipes, processes):
             conn.send(None)
             process.join(timeout=10)
-    return statistics.median(one), statistics.median(apart), statistics.median(together)
+    return statistics.median(one), statistics.median(apart), statistics.median(threads)
 
 
 def print_training(args: argparse.Namespace) -> None:
@@ -191,6 +198,8 @@ def main() -> None:
     parser.add_argument("--envs", nargs="+", choices=list(TRAINING_CONFIGS), help="with --training: only these")
     args = parser.parse_args()
     if args.training:
+        if args.workers < 1:
+            parser.error(f"--workers: expected at least 1, got {args.workers}")
         if not MUJOCO:
             parser.error("--training measures the MuJoCo envs: pip install .[mujoco]")
         print_training(args)

@@ -9,12 +9,12 @@ task's published hyperparameters), one after the other on the same machine, each
 target or --seconds (default: the config's own budget). Then each run's best policy is scored on
 --episodes held-out episodes of Gymnasium's own env (the configs train on treevo's native ports).
 Prints and writes (OUT.md, OUT.json) per run: wall time, env steps and training episodes at the
-stop (each direction's episode and the mean's, as ARS counts them; confirmations not counted),
+stop (the directions' episodes, as ARS counts them: not the optimiser's mean nor confirmations),
 held-out mean ± std, min, share of episodes at the threshold; and per mode the runs that reached
 the threshold held-out and the medians, beside ARS's published average episodes to it.
 The MuJoCo configs are the reference ARS themselves (their "ars" mode adds nothing to "default").
 A run folder that already holds a finished run is read, not run again.
-The committed runs are results/bipedal_walker/vs_ars/ and results/mujoco/vs_ars/.
+The committed runs are results/TASK/vs_ars/ (bipedal_walker: `--seconds 900`, its config's budget).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ import numpy as np
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
+from treevo.confirmation import plays_mean
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -78,11 +79,14 @@ def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: 
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
         state = RunDir(run_dir).load_checkpoint()
-    last = read_metrics(run_dir)[-1]
+    rows = read_metrics(run_dir)
+    last, trained = rows[-1], load_config(run_dir / "config.toml")
+    # ARS counts its directions' episodes: not the optimiser's mean, which plays one row a generation here
+    means = len(rows) if plays_mean(trained, trained.optimizer.kind) else 0
     returns = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), task.held_out_env, episodes=episodes,
                               workers=0).returns
     return {"mode": mode, "seed": seed, "seconds": last["elapsed_s"], "env_steps": last["env_steps"],
-            "episodes": last["evaluations"], "on_target": state.stop_reason == "target", "nodes": last["nodes"],
+            "episodes": (last["evaluations"] - means) * trained.env.episodes, "on_target": state.stop_reason == "target", "nodes": last["nodes"],
             "weights": last["weights"], "held_out": float(returns.mean()), "std": float(returns.std()),
             "min": float(returns.min()), "share": float(np.mean(returns >= task.threshold)),
             "solved": float(returns.mean()) >= task.threshold}

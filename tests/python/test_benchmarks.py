@@ -180,8 +180,8 @@ def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
     assert result.returncode == 0, result.stderr
     [run] = json.loads((tmp_path / "sw.json").read_text())
     metrics = [json.loads(line) for line in (tmp_path / "sw" / "runs" / "ars-seed4" / "metrics.jsonl").open()]
-    # ARS's count: every direction's episode and the mean's, 2 + 1 a generation on Swimmer (N = 1)
-    assert run["episodes"] == metrics[-1]["evaluations"] == 3 * len(metrics) and not run["on_target"]
+    # ARS's count: its directions' episodes, without the optimiser's mean (one a generation), restarts or not
+    assert run["episodes"] == metrics[-1]["evaluations"] - len(metrics) > 0 and not run["on_target"]
     table = (tmp_path / "sw.md").read_text()
     assert "# Swimmer-v5: `configs/swimmer.toml` against ARS" in table and "| ars | 0/1 |" in table
     assert re.search(r"\| ars \| 0/1 \| -?[\d.]+ \| \d+ \| [\d,]+ \| [\d,]+ \| 427 \|", table), table
@@ -199,4 +199,4 @@ def test_native_envs_training_prints_each_mujoco_env_s_rates_and_their_ratio():
         row = re.search(rf"^{env_id}\s+([\d,]+)/s\s+([\d,]+)/s\s+([\d,]+)/s\s+(\d+\.\d\d)$", result.stdout, re.M)
         assert row, f"no row for {env_id}:\n{result.stdout}"
         one, apart, together = (float(x.replace(",", "")) for x in row.groups()[:3])
-        assert min(one, apart, together) > 0 and row.group(4) == f"{together / apart:.2f}"
+        assert min(one, apart, together) > 0 and float(row.group(4)) == pytest.approx(together / apart, abs=0.011)

@@ -432,9 +432,11 @@ def test_every_individual_of_a_generation_plays_its_seeds_and_each_generation_ne
     assert all(0 <= s < 2**31 for s in generation_seeds(0, 5, 3))
 
 
-@pytest.mark.parametrize("kind", ["ars", "cma"])
-def test_a_reward_shift_changes_what_the_optimiser_is_told_and_nothing_else(tmp_path, monkeypatch, kind):
-    shifted = [f"optimizer.kind={kind}", "growth.strategy=none", "tree.leaf=linear"]
+@pytest.mark.parametrize("kind, mean", [("ars", []), ("cma", []),
+                                        ("ars", ["budget.target=1000", "budget.confirm_episodes=2"])])
+def test_a_reward_shift_changes_what_the_optimiser_is_told_and_nothing_else(tmp_path, monkeypatch, kind, mean):
+    # with a target the optimiser's mean plays one more row each generation, which is not told
+    shifted = [f"optimizer.kind={kind}", "growth.strategy=none", "tree.leaf=linear", *mean]
     trainer = Trainer(config(*shifted, "env.reward_shift=-0.75", generations=4), tmp_path / "shifted")
     calls = recording(trainer)
     told = []
@@ -443,13 +445,12 @@ def test_a_reward_shift_changes_what_the_optimiser_is_told_and_nothing_else(tmp_
                         lambda self, points, f: (told.append(np.array(f)), tell(self, points, f)))
     trainer.run_loop()
     monkeypatch.undo()
-    for (_, _, episodes, _), f in zip(calls, told, strict=True):
-        np.testing.assert_array_equal(f, fitness(episodes) - 0.75 * episodes.lengths.mean(axis=1))
-    # The best, and so the metrics, stay the returns: the plain run's first generation, which plays the same.
-    plain = Trainer(config(*shifted, generations=1), tmp_path / "plain")
-    plain.run_loop()
-    assert trainer.state.best.score >= plain.state.best.score == max(fitness(calls[0][2]))
-    assert read_metrics(tmp_path / "shifted")[0]["best"] == read_metrics(tmp_path / "plain")[0]["best"]
+    generations = [episodes for rows, _, episodes, _ in calls if len(rows) == 6 + bool(mean)]  # not confirmations
+    for episodes, f in zip(generations, told, strict=True):
+        np.testing.assert_array_equal(f, fitness(episodes)[:6] - 0.75 * episodes.lengths[:6].mean(axis=1))
+    # What the metrics (and the best) see stays the returns.
+    rows = read_metrics(tmp_path / "shifted")
+    assert [r["generation_best"] for r in rows] == [max(fitness(episodes)[:6]) for episodes in generations]
 
 
 def test_evaluations_budget(tmp_path):
