@@ -23,10 +23,8 @@ import argparse
 import json
 import platform
 import statistics
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-
-import numpy as np
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
@@ -83,13 +81,14 @@ def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: 
     last, trained = rows[-1], load_config(run_dir / "config.toml")
     # ARS counts its directions' episodes: not the optimiser's mean, which plays one row a generation here
     means = len(rows) if plays_mean(trained, trained.optimizer.kind) else 0
-    returns = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), task.held_out_env, episodes=episodes,
-                              workers=0).returns
+    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), task.held_out_env, episodes=episodes,
+                             workers=0)
+    held_out = replace(report, threshold=task.threshold).as_dict()  # ARS's threshold, not the registered one
     return {"mode": mode, "seed": seed, "seconds": last["elapsed_s"], "env_steps": last["env_steps"],
-            "episodes": (last["evaluations"] - means) * trained.env.episodes, "on_target": state.stop_reason == "target", "nodes": last["nodes"],
-            "weights": last["weights"], "held_out": float(returns.mean()), "std": float(returns.std()),
-            "min": float(returns.min()), "share": float(np.mean(returns >= task.threshold)),
-            "solved": float(returns.mean()) >= task.threshold}
+            "episodes": (last["evaluations"] - means) * trained.env.episodes,
+            "on_target": state.stop_reason == "target", "nodes": last["nodes"], "weights": last["weights"],
+            "held_out": held_out["mean"], "std": held_out["std"], "min": held_out["min"],
+            "share": held_out["share_above_threshold"], "solved": held_out["mean"] >= task.threshold}
 
 
 def main() -> None:
