@@ -5,6 +5,7 @@ Every random choice derives from `config.seed`, through the seed streams named i
 
 from __future__ import annotations
 
+import copy
 import math
 import signal
 import threading
@@ -71,6 +72,7 @@ class TrainState:
     env_steps: int = 0
     elapsed_s: float = 0.0
     stop_reason: str | None = None
+    searched: TrainState | None = None  # before a stop's last confirmation: what a larger budget continues
 
 
 @dataclass
@@ -116,7 +118,10 @@ def _resumed(run: RunDir, config: Config, inputs: int, outputs: int) -> TrainSta
     state = run.load_checkpoint()
     if not isinstance(getattr(state, "best", None), Candidate):  # a pickle of older field names
         raise ValueError(f"{run.path / CHECKPOINT}: not a readable checkpoint (from another treevo version)")
-    state.stop_reason = None  # the budget may have been raised; the loop checks it again
+    searched = getattr(state, "searched", None)  # None in a checkpoint of an older treevo
+    if searched is not None and budget_spent(searched, config) is None:
+        state = searched  # the budget was raised: the search goes on as if it had never stopped
+    state.stop_reason, state.searched = None, None  # the budget may have been raised; the loop checks it again
     check_fits(Tree.from_dict(state.tree), inputs, outputs, config, f"{run.path}: the run ")
     return state
 
@@ -237,6 +242,8 @@ class Trainer:
                 final = spent is not None and self.plays_mean
                 mean = -math.inf if row.get("restarted") else row.get("centre", -math.inf)  # the ended search's
                 if s.stop_reason is None and confirmation.due(config, s.best.score, mean, final):
+                    if final:  # the stop's, not the search's: a resume with a larger budget continues without it
+                        s.searched = self._snapshot()
                     row["confirmed"] = score = self._confirm(final=final)
                     s.stop_reason = "target" if score >= target else None
                 s.stop_reason = s.stop_reason or spent or budget_spent(s, config)  # a confirmation's steps count
@@ -395,6 +402,11 @@ class Trainer:
         if best.score > (-math.inf if confirmed else self.state.overall.score):
             self.state.overall = replace(best, policy=self.policy.to_dict())
             self.policy.save(self.run.best_policy)
+
+    def _snapshot(self) -> TrainState:
+        """The state as a checkpoint would hold it now."""
+        self.state.tree = self.tree.to_dict()
+        return copy.deepcopy(self.state)
 
     def _checkpoint(self, started: float) -> None:
         self.state.elapsed_s = time.monotonic() - started

@@ -215,7 +215,9 @@ def test_reset_growth_forgets_the_best(tmp_path):
 
 
 @pytest.mark.parametrize("stagnation", [[], ["growth.stagnation=median", "growth.stagnation_window=4"],
-                                        ["growth.max_nodes=3", "optimizer.restarts=3"]])
+                                        ["growth.max_nodes=3", "optimizer.restarts=3"],
+                                        # a stop short of the target confirms best and mean: the stop's, not the search's
+                                        ["budget.target=1e9", "budget.confirm_episodes=3"]])
 def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     whole, part = tmp_path / "whole", tmp_path / "part"
     train(config(*stagnation, generations=16), whole)
@@ -231,10 +233,17 @@ def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (profiled if r["generation"] == 6 else 0)
                                                    for r in whole_rows]
     steps = {"elapsed_s", "env_steps"}
-    assert [{k: v for k, v in r.items() if k not in steps} for r in part_rows] == [
-        {k: v for k, v in r.items() if k not in steps} for r in whole_rows]
+    assert [{k: v for k, v in r.items() if k not in steps and (k, r["generation"]) != ("confirmed", 6)}
+            for r in part_rows] == [{k: v for k, v in r.items() if k not in steps} for r in whole_rows]
     assert json.loads((part / "policies/best.json").read_text()) == json.loads(
         (whole / "policies/best.json").read_text())
+
+
+def test_a_stopped_run_resumed_with_its_own_budget_keeps_the_stop_s_confirmation(tmp_path):
+    stopped = train(config("budget.target=1e9", "budget.confirm_episodes=3", generations=5), tmp_path)
+    assert "confirmed" in read_metrics(tmp_path)[-1]
+    again = train(load_config(tmp_path / "config.toml"), tmp_path, resume=True)
+    assert (again.generations, again.best) == (stopped.generations, stopped.best) and len(read_metrics(tmp_path)) == 5
 
 
 def split_kinds(node):
