@@ -108,12 +108,14 @@ def finished_state(run_dir: Path) -> TrainState | None:
     return state if state.stop_reason is not None else None
 
 
-def held_out(run_dir: Path, episodes: int) -> dict:
-    """The run's best policy on `episodes` held-out episodes (cached in the run folder)."""
-    cached = run_dir / f"held_out_{episodes}.json"
+def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:
+    """The run's best policy on `episodes` held-out episodes of `env_id` (None: the env it was trained
+    on), cached in the run folder."""
+    on = "" if env_id is None else "_" + env_id.replace("/", "_")
+    cached = run_dir / f"held_out_{episodes}{on}.json"
     if cached.exists():
         return json.loads(cached.read_text())
-    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), episodes=episodes, workers=0)
+    report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), env_id, episodes=episodes, workers=0)
     atomic_write_text(cached, json.dumps(report.as_dict(), indent=1) + "\n")
     return report.as_dict()
 
@@ -138,7 +140,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
            "best": state.overall.score}
     if args.held_out:
-        run["held_out"] = held_out(run_dir, args.held_out)["mean"]
+        run["held_out"] = held_out(run_dir, args.held_out, args.held_out_env)["mean"]
     return run
 
 
@@ -201,6 +203,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=1800.0, help="wall-time safety cap per run")
     parser.add_argument("--held-out", type=int, default=0, metavar="N",
                         help="play each run's final policy on N held-out episodes")
+    parser.add_argument("--held-out-env", metavar="ENV", help="of this env (e.g. Gymnasium's twin of a treevo/ "
+                        "env, where claims are made); default: the env trained on")
     parser.add_argument("--set", action="append", default=[], help="config overrides for every variant")
     parser.add_argument("--out", required=True, help="OUT.md, OUT.json and OUT/runs/VARIANT-seedS")
     args = parser.parse_args()

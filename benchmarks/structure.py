@@ -76,7 +76,8 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
     lines = [f"# Structure suite: {task} (`{config}`)", "",
              f"{platform.node()} ({platform.machine()}), {time.strftime('%Y-%m-%d')}; seeds {seeds}; "
              f"{args.budget:,} env steps per run; target and confirmation as in the config; "
-             f"{args.held_out} held-out episodes per run; overrides for all: {args.set or 'none'}.", "",
+             f"{args.held_out} held-out episodes per run{' of ' + args.held_out_env if args.held_out_env else ''}; "
+             f"overrides for all: {args.set or 'none'}.", "",
              "| method | reached target | env steps to target: median [q1, q3] | wall s to target | "
              "held-out mean: median [min] | nodes of the best policy: median [min, max] |",
              "|---|---|---|---|---|---|"]
@@ -116,7 +117,7 @@ def run_task(task: str, args: argparse.Namespace) -> None:
     config, budget = SUITE[task]
     args.budget = args.env_steps or budget
     run_args = argparse.Namespace(set=[*args.set, f"budget.env_steps={args.budget}"], evaluations=0,
-                                  seconds=args.seconds, held_out=args.held_out)
+                                  seconds=args.seconds, held_out=args.held_out, held_out_env=args.held_out_env)
     box = not hasattr(env_spaces(load_config(config).env.id)[1], "n")
     variants = [(m, o) for m, o in methods(box) if not args.methods or m in args.methods]
     name = task if args.seeds == list(range(10)) else f"{task}_seeds{args.seeds[0]}-{args.seeds[-1]}"
@@ -137,6 +138,7 @@ def run_task(task: str, args: argparse.Namespace) -> None:
         atomic_write_text(out / f"{name}.md", text)
         atomic_write_text(out / f"{name}.json", json.dumps(
             {"task": task, "config": config, "env_steps": args.budget, "held_out": args.held_out,
+             "held_out_env": args.held_out_env,
              "methods": dict(variants), "overrides": args.set, "runs": runs}, indent=1) + "\n")
     print(text)
 
@@ -150,6 +152,8 @@ def main() -> None:
     parser.add_argument("--env-steps", type=int, default=0, help="env steps per run; 0 = the task's budget in SUITE")
     parser.add_argument("--seconds", type=float, default=1800.0, help="wall-time safety cap per run")
     parser.add_argument("--held-out", type=int, default=100, metavar="N", help="held-out episodes per run")
+    parser.add_argument("--held-out-env", metavar="ENV", help="of this env (e.g. Pendulum-v1, Gymnasium's twin of "
+                        "the native env trained on); default: the env trained on")
     parser.add_argument("--set", action="append", default=[], help="config overrides for every method")
     parser.add_argument("--runs", default="runs/structure", help="run folders: RUNS/TASK/METHOD-seedS")
     parser.add_argument("--out", default="results/structure", help="tables: OUT/TASK.md and OUT/TASK.json")

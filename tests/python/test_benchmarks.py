@@ -11,6 +11,9 @@ from pathlib import Path
 
 import pytest
 
+from treevo.held_out import evaluate_policy
+from treevo.policy import Policy
+
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
@@ -124,6 +127,18 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
     assert again.returncode == 0, again.stderr
     assert [p.stat().st_mtime_ns for p in checkpoints] == written  # read back, not run again
+    # The same runs scored on Gymnasium's own Pendulum-v1: read back, not run again, and played there.
+    gymnasium = subprocess.run([*command, "--methods", "fixed-3", "default", "--held-out-env", "Pendulum-v1"],
+                               capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert gymnasium.returncode == 0, gymnasium.stderr
+    assert [p.stat().st_mtime_ns for p in checkpoints] == written
+    scored = json.loads((tmp_path / "out" / "pendulum_seeds3-3.json").read_text())
+    assert scored["held_out_env"] == "Pendulum-v1"
+    for run in scored["runs"]:
+        policy = Policy.load(tmp_path / "runs" / "pendulum" / f"{run['variant']}-seed3" / "policies" / "best.json")
+        assert run["held_out"] == evaluate_policy(policy, "Pendulum-v1", episodes=3).returns.mean()
+        assert run["held_out"] != evaluate_policy(policy, episodes=3).returns.mean()  # the twin's starts are other
+    assert "3 held-out episodes per run of Pendulum-v1;" in (tmp_path / "out" / "pendulum_seeds3-3.md").read_text()
 
 
 def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first(tmp_path):

@@ -200,10 +200,10 @@ def test_bipedal_walker_hardcore_config_continues_the_normal_courses_walker(monk
 
 
 @pytest.mark.parametrize("name, target", [("acrobot", -100.0), ("mountain_car", -110.0), ("mountain_car_100", -100.0),
-                                          ("mountain_car_continuous", 90.0), ("pendulum", -150.0)])
+                                          ("mountain_car_continuous", 90.0), ("pendulum", -145.0)])
 def test_structure_suite_configs_are_native_with_restarts_and_a_staged_confirmation(name, target):
     # benchmarks/structure.py compares methods as overrides of these; where Gymnasium registers a
-    # threshold, the target is it or, named so, stricter (Pendulum has none: -150 in training, see the file).
+    # threshold, the target is it or, named so, stricter (Pendulum has none: -145 in training, see the file).
     config = load_config(CONFIGS / f"{name}.toml")
     spec = gym.spec(config.env.id)
     assert config.env.id.startswith("treevo/") and config.env.max_steps == spec.max_episode_steps
