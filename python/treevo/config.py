@@ -208,9 +208,6 @@ class BudgetConfig(_Model):
         "target must reach it on too, else that score becomes its fitness (a few lucky episodes are no solution); 0 = no confirmation")
     confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: a candidate whose mean so "
         "far is below the target drops out after each stage, so a pass needs the target at every stage; 0 = one stage")
-    confirm_floor: Target = Field(None, description="a confirmation episode below this return fails the candidate, "
-        "whatever its mean (its score becomes at most the floor): a rare fall or a start it never recovers from is "
-        'no solution; below the target; "none" = no floor')
     confirm_mean: bool = Field(True, description="the optimiser's mean (CMA-ES's mean, ARS's theta: its estimate of "
         "the optimum, where a best sample is partly luck) plays each generation's episodes too (`centre` in "
         "metrics.jsonl) and is confirmed on target; a confirmation plays both and keeps the better (rwg: no mean)")
@@ -262,10 +259,6 @@ class Config(_Model):
             raise ConfigError(f"budget.confirm_best: false leaves the confirmation only the optimiser's mean; "
                               f"expected budget.confirm_mean = true and an optimizer with a mean, {why}",
                               key="budget.confirm_best")
-        if budget.confirm_floor is not None and (budget.target is None or budget.confirm_floor >= budget.target):
-            raise ConfigError(f"budget.confirm_floor: a floor fails a candidate by scoring it below the target; expected "
-                              f"less than budget.target, got {budget.confirm_floor:g} and target {budget.target}",
-                              key="budget.confirm_floor")
         if tree.keep_zeros and (not tree.init or growth.strategy != "none"):
             why = "tree.init is empty" if not tree.init else f"growth.strategy = {growth.strategy!r}"
             raise ConfigError("tree.keep_zeros: keeps the zeros of a tree.init policy that does not grow; "
@@ -330,7 +323,7 @@ def _expected(f: FieldInfo, value: Any = None) -> str:
         low = f" >= {bound['ge']:g}" if "ge" in bound else f" > {bound['gt']:g}" if "gt" in bound else ""
         return f"a finite number{low}" + (f" and < {bound['lt']:g}" if "lt" in bound else "")
     if type(None) in get_args(t):
-        return 'a finite number, or "none"'
+        return 'a finite number, or "none" for no target'
     return "two finite numbers [low, high] with low < high"
 
 

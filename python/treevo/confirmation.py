@@ -1,9 +1,7 @@
 """Staged confirmation: a generation's few episodes may have been lucky, so before a run stops on its
 target the best sample (`confirm_best`) and the optimiser's mean (`confirm_mean`; with `mean_average`,
 its moving average) play `confirm_episodes` fresh ones, scored by their mean raw return (shaping only
-guides the search); with `confirm_stage`, in stages, a candidate below the target so far dropping out;
-with `confirm_floor`, one episode below the floor fails a candidate whatever its mean (a rare fall or
-a start it never swings up from is what a mean over a few hundred episodes forgives).
+guides the search); with `confirm_stage`, in stages, a candidate below the target so far dropping out.
 """
 
 from __future__ import annotations
@@ -42,30 +40,24 @@ def moving_average(average: np.ndarray | None, latest: np.ndarray, decay: float)
 
 
 def play(evaluator: Evaluator, candidates: dict[str, np.ndarray], seeds: list[int], target: float,
-         stage: int, floor: float | None = None) -> tuple[Candidate, int, str]:
+         stage: int) -> tuple[Candidate, int, str]:
     """The named candidates' weights on `seeds`, in stages of `stage` (0: all at once). The one
-    that stayed in longest wins, the better score among those, the first on a tie: its score, its
-    weights and the seeds it played; with the env steps played and a note of every score. A score
-    is the mean return, and with an episode below `floor` at most the floor: below the target."""
+    that stayed in longest wins, the better mean among those, the first on a tie: its score, its
+    weights and the seeds it played; with the env steps played and a note of every score."""
     weights = list(candidates.values())
     returns: list[list[float]] = [[] for _ in weights]
     playing, steps = list(range(len(weights))), 0
     stage = stage or len(seeds)
-
-    def score(i: int) -> float:
-        mean = float(np.mean(returns[i]))
-        return min(mean, floor) if floor is not None and min(returns[i]) < floor else mean
-
     for start in range(0, len(seeds), stage):
         if start:
-            playing = [i for i in playing if score(i) >= target]
+            playing = [i for i in playing if np.mean(returns[i]) >= target]
             if not playing:
                 break
         played = evaluator.evaluate(np.stack([weights[i] for i in playing]), seeds[start:start + stage])
         steps += played.steps
         for i, row in zip(playing, played.raw_returns):
             returns[i].extend(row.tolist())
-    scores = [score(i) for i in range(len(weights))]
+    scores = [float(np.mean(r)) for r in returns]
     pick = max(range(len(weights)), key=lambda i: (len(returns[i]), scores[i], -i))
     note = ", ".join(f"{name} scored {score:.1f} on {len(r)}" for name, score, r in zip(candidates, scores, returns))
     return Candidate(scores[pick], weights[pick], seeds[:len(returns[pick])]), steps, note + " fresh episodes"

@@ -66,7 +66,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "sigma_floor": 0.0,
                    "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
-                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_floor": "none", "confirm_mean": True, "confirm_best": True,
+                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
                    "mean_average": 0.0},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
     }
@@ -274,9 +274,9 @@ BAD_VALUES = [
     ("[growth]\nstagnation_factor = 0.0", "growth.stagnation_factor", "a finite number > 0", "0.0"),
     ("[growth]\nmax_nodes = 4", "growth.max_nodes", "an odd integer from 1 to 1023", "4"),
     ("[growth]\nmax_nodes = -1", "growth.max_nodes", "an odd integer from 1 to 1023", "-1"),
-    ('[budget]\ntarget = "high"', "budget.target", 'a finite number, or "none"', '"high"'),
-    ("[budget]\ntarget = true", "budget.target", 'a finite number, or "none"', "true"),
-    ("[budget]\ntarget = inf", "budget.target", 'a finite number, or "none"', "inf"),
+    ('[budget]\ntarget = "high"', "budget.target", 'a finite number, or "none" for no target', '"high"'),
+    ("[budget]\ntarget = true", "budget.target", 'a finite number, or "none" for no target', "true"),
+    ("[budget]\ntarget = inf", "budget.target", 'a finite number, or "none" for no target', "inf"),
     ("[budget]\ngenerations = 0", "budget.generations", "an integer >= 1", "0"),
     ("[budget]\nevaluations = -1", "budget.evaluations", "an integer >= 0", "-1"),
     ("[budget]\nenv_steps = 1e6", "budget.env_steps", "an integer >= 0", "1000000.0"),
@@ -413,13 +413,6 @@ def test_a_string_key_takes_unquoted_text_as_is():
 def test_target_none_override():
     assert cartpole("budget.target=none").budget.target is None
     assert cartpole("budget.target=none", "budget.target=10").budget.target == 10.0
-
-
-@pytest.mark.parametrize("target", ["100", "none"])
-def test_a_confirmation_floor_must_lie_below_the_target(target):
-    with pytest.raises(ConfigError, match="budget.confirm_floor: .*expected less than budget.target, got 100 "):
-        cartpole(f"budget.target={target}", "budget.confirm_floor=100")
-    assert cartpole("budget.target=100", "budget.confirm_floor=-1000").budget.confirm_floor == -1000.0
 
 
 def test_a_later_override_wins_and_whitespace_is_ignored():
@@ -681,7 +674,7 @@ def test_the_reference_lists_every_key_with_what_it_takes_and_its_default():
     for section, keys in SECTIONS.items():
         assert f"## [{section}]" in text and all(f"| `{k}` | " in text for k in keys)
     assert "| `popsize` | an integer from 2 to 100000 | `15` | individuals evaluated per generation" in text
-    assert '| `target` | a finite number, or "none" | `200.0` |' in text
+    assert '| `target` | a finite number, or "none" for no target | `200.0` |' in text
     assert '| `strategy` | one of "random", "most-activated", "failures", "none" | `"random"` |' in text
     assert "| `x0_range` | two finite numbers [low, high] with low < high | `[-1.0, 1.0]` |" in text
 

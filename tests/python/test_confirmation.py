@@ -29,9 +29,9 @@ def returns(*stages):
     return np.repeat(np.array(stages, dtype=float), 3)
 
 
-def play(candidates, stage=3, floor=None):
+def play(candidates, stage=3):
     evaluator = FakeEvaluator()
-    return (*confirmation.play(evaluator, candidates, SEEDS, TARGET, stage, floor), evaluator.calls)
+    return (*confirmation.play(evaluator, candidates, SEEDS, TARGET, stage), evaluator.calls)
 
 
 def test_a_candidate_below_the_target_at_the_first_stage_drops_out_after_its_first_episodes():
@@ -60,20 +60,6 @@ def test_of_two_that_play_every_episode_the_better_mean_wins_and_the_best_sample
     tied = returns(240, 240, 240)
     winner = play({"best": tied, "mean": mean})[0]
     assert winner.policy is tied and winner.score == 240.0
-
-
-def test_one_episode_below_the_floor_fails_a_candidate_whose_mean_passes():
-    fell = returns(300, 300, 300)
-    fell[4] = -50.0  # one fall in the second stage; the mean stays 261
-    winner, steps, note, calls = play({"best": fell, "mean": returns(210, 210, 210)}, floor=0.0)
-    assert [len(rows) for rows, _ in calls] == [2, 2, 1]  # out after the stage it fell in
-    assert winner.policy is not fell and winner.score == 210.0 and steps == 7 * (6 + 6 + 3)
-    assert note.startswith("best scored 0.0 on 6")  # at most the floor: below the target
-    unstaged, _, _, _ = play({"best": fell}, stage=0, floor=0.0)
-    assert unstaged.score == 0.0 and unstaged.seeds == SEEDS
-    assert play({"best": fell}, floor=-100.0)[0].score == pytest.approx(np.mean(fell))  # the fall is above it
-    worse = returns(-400, -400, -400)
-    assert play({"best": worse}, floor=-100.0)[0].score == -400.0  # a mean below the floor stays as it is
 
 
 def test_without_stages_everyone_plays_every_episode_in_one_call():

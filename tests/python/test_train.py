@@ -12,7 +12,6 @@ import pytest
 from threadpoolctl import threadpool_info
 
 import treevo
-import treevo.confirmation
 import treevo.evaluation
 from treevo.config import ConfigError, load_config
 from treevo.seeds import generation_seeds
@@ -400,16 +399,6 @@ def test_a_staged_confirmation_drops_a_candidate_short_of_the_target_after_each_
         assert score == max(np.mean(r) for r in returns if len(r) == longest)
     assert any(len(r) < 9 for _, returns in confirmations for r in returns), "some candidate must drop out"
     assert trainer.state.stop_reason == "target" and confirmed[-1] >= 150.0
-
-
-def test_every_confirmation_plays_with_the_configured_floor(tmp_path, monkeypatch):
-    run = load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0", "budget.confirm_episodes=3",
-                                 "budget.confirm_floor=120", "optimizer.popsize=6", "budget.generations=40"])
-    floors, play = [], treevo.confirmation.play
-    monkeypatch.setattr(treevo.confirmation, "play", lambda *args: floors.append(args[5]) or play(*args))
-    trainer = Trainer(run, tmp_path)
-    trainer.run_loop()
-    assert floors and set(floors) == {120.0} and trainer.state.stop_reason == "target"
 
 
 def test_a_run_stopped_short_of_its_target_ends_with_the_better_of_best_and_mean(tmp_path):
