@@ -171,7 +171,7 @@ def test_lunar_lander_config_is_the_defaults_with_restarts_on_one_leaf_and_a_sta
     assert config == Config().replace(
         optimizer=OptimizerConfig().replace(restarts=9),
         growth=GrowthConfig().replace(strategy="none", stagnation="median", stagnation_factor=1.0),
-        budget=BudgetConfig().replace(target=260.0, confirm_episodes=100, confirm_stage=10))
+        budget=BudgetConfig().replace(target=260.0, confirm_episodes=200, confirm_stage=10))
 
 
 def test_bipedal_walker_config():
