@@ -230,12 +230,16 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int) -> dict:
 def run_tree(task: str, seed: int, overrides: list[str], episodes: int, runs: Path) -> dict:
     config_path, env_id, threshold = TASKS[task]
     run_dir = runs / f"{task}-tree-seed{seed}"
+    config = load_config(REPO / config_path, [f"seed={seed}", "evaluation.workers=1", *overrides])
     try:
         finished = RunDir(run_dir).load_checkpoint().stop_reason is not None
     except ValueError:
         finished = False
+    if finished and load_config(run_dir / "config.toml") != config:
+        # A finished run of an older config would pass for today's default.
+        raise SystemExit(f"vs_nn.py: {run_dir} holds a finished run of another config than {config_path} with "
+                         f"{overrides}; remove it or choose another --runs")
     if not finished:
-        config = load_config(REPO / config_path, [f"seed={seed}", "evaluation.workers=1", *overrides])
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
     last = read_metrics(run_dir)[-1]

@@ -78,6 +78,11 @@ def test_the_tree_side_scores_a_run_and_does_not_run_a_finished_row_again(tmp_pa
     assert rows[0]["us_python"] > 0 and rows[0]["us_native"] > 0
     assert "| Pendulum-v1 | tree | 0 |" in (tmp_path / "t.md").read_text()
     assert run(tmp_path, treevo_eval, "--methods", "tree", "--set", "budget.env_steps=4000") == rows
+    (tmp_path / "t.json").unlink()  # the row is gone, its finished run of 4,000 steps is not another config's
+    refused = subprocess.run([sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "3",
+                              "--methods", "tree", "--set", "budget.env_steps=5000", "--out", str(tmp_path / "t"),
+                              "--runs", str(tmp_path / "runs")], capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert refused.returncode != 0 and "holds a finished run of another config" in refused.stderr
 
 
 @pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
