@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from treevo.atomic import atomic_write_text
-from treevo.config import load_config
+from treevo.config import Config, load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
@@ -108,6 +108,15 @@ def finished_state(run_dir: Path) -> TrainState | None:
     return state if state.stop_reason is not None else None
 
 
+def finished_run(run_dir: Path, config: Config, refused: str) -> TrainState | None:
+    """`finished_state`, if the run there is of `config`; a finished run of other settings would pass
+    for this one's result, so it is refused with `refused` (which script, which config, which option)."""
+    state = finished_state(run_dir)
+    if state is not None and load_config(run_dir / "config.toml") != config:
+        raise SystemExit(refused.format(run_dir=run_dir))
+    return state
+
+
 def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:
     """The run's best policy on `episodes` held-out episodes of `env_id` (None: the env it was trained
     on), cached in the run folder."""
@@ -124,10 +133,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
                 run_dir: Path) -> dict:
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
-    state = finished_state(run_dir)
-    if state is not None and load_config(run_dir / "config.toml") != config:
-        # A finished run of other settings would pass for this variant's result.
-        raise SystemExit(f"compare.py: {run_dir} holds a finished run of another config than "
+    state = finished_run(run_dir, config, f"compare.py: {{run_dir}} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
     if state is None:
         shutil.rmtree(run_dir, ignore_errors=True)  # an interrupted run: start it again

@@ -48,6 +48,7 @@ from treevo.train import train
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
+from compare import finished_run  # noqa: E402  one rule for reading a finished run back
 from export import find_treevo_eval  # noqa: E402  one way to find treevo-eval
 
 # rl-baselines3-zoo's tuned entries (hyperparams/td3.yml, tqc.yml, ppo.yml; the zoo names the v2 Box2D envs
@@ -231,15 +232,8 @@ def run_tree(task: str, seed: int, overrides: list[str], episodes: int, runs: Pa
     config_path, env_id, threshold = TASKS[task]
     run_dir = runs / f"{task}-tree-seed{seed}"
     config = load_config(REPO / config_path, [f"seed={seed}", "evaluation.workers=1", *overrides])
-    try:
-        finished = RunDir(run_dir).load_checkpoint().stop_reason is not None
-    except ValueError:
-        finished = False
-    if finished and load_config(run_dir / "config.toml") != config:
-        # A finished run of an older config would pass for today's default.
-        raise SystemExit(f"vs_nn.py: {run_dir} holds a finished run of another config than {config_path} with "
-                         f"{overrides}; remove it or choose another --runs")
-    if not finished:
+    if finished_run(run_dir, config, f"vs_nn.py: {{run_dir}} holds a finished run of another config than "
+                    f"{config_path} with {overrides}; remove it or choose another --runs") is None:
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
     last = read_metrics(run_dir)[-1]

@@ -60,11 +60,15 @@ def test_the_network_side_without_the_extra_says_how_to_install_it(tmp_path):
         vs_nn.main(["--methods", "net", "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs")])
 
 
-def run(tmp_path, treevo_eval, *argv):
+def benchmark(tmp_path, treevo_eval, *argv):
     env = {**os.environ, **({"TREEVO_EVAL": str(treevo_eval)} if treevo_eval else {})}
-    result = subprocess.run([sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "3",
-                             "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs"), *argv],
-                            capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
+    return subprocess.run([sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "3",
+                           "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs"), *argv],
+                          capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
+
+
+def run(tmp_path, treevo_eval, *argv):
+    result = benchmark(tmp_path, treevo_eval, *argv)
     assert result.returncode == 0, result.stderr
     return json.loads((tmp_path / "t.json").read_text())
 
@@ -79,9 +83,7 @@ def test_the_tree_side_scores_a_run_and_does_not_run_a_finished_row_again(tmp_pa
     assert "| Pendulum-v1 | tree | 0 |" in (tmp_path / "t.md").read_text()
     assert run(tmp_path, treevo_eval, "--methods", "tree", "--set", "budget.env_steps=4000") == rows
     (tmp_path / "t.json").unlink()  # the row is gone, its finished run of 4,000 steps is not another config's
-    refused = subprocess.run([sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "3",
-                              "--methods", "tree", "--set", "budget.env_steps=5000", "--out", str(tmp_path / "t"),
-                              "--runs", str(tmp_path / "runs")], capture_output=True, text=True, timeout=600, cwd=ROOT)
+    refused = benchmark(tmp_path, treevo_eval, "--methods", "tree", "--set", "budget.env_steps=5000")
     assert refused.returncode != 0 and "holds a finished run of another config" in refused.stderr
 
 
