@@ -13,7 +13,7 @@ stop (the directions' episodes, as ARS counts them: not the optimiser's mean nor
 held-out mean ± std, min, share of episodes at the threshold; and per mode the runs that reached
 the threshold held-out and the medians, beside ARS's published average episodes to it.
 The MuJoCo configs are the reference ARS themselves (their "ars" mode adds nothing to "default").
-A run folder that already holds a finished run is read, not run again.
+A run folder that already holds a finished run is read, not run again (one of another config is refused).
 The committed runs are results/TASK/vs_ars/ (bipedal_walker: `--seconds 900`, its config's budget).
 """
 
@@ -23,6 +23,7 @@ import argparse
 import json
 import platform
 import statistics
+import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -33,6 +34,9 @@ from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
 from treevo.train import train
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from compare import finished_run  # noqa: E402  one rule for reading a finished run back
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 # BipedalWalker's reference ARS as the reference run used it; its default differs (8 directions, averaged theta).
@@ -65,15 +69,12 @@ MODES = ("default", "ars")
 
 def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: int, out: Path) -> dict:
     run_dir = out / "runs" / f"{mode}-seed{seed}"
-    try:
-        state = RunDir(run_dir).load_checkpoint()
-        finished = state.stop_reason is not None
-    except ValueError:
-        finished = False
-    if not finished:
-        budget = [] if seconds is None else [f"budget.seconds={seconds}", "budget.generations=1000000",
-                                             "budget.env_steps=0"]
-        config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), f"seed={seed}", *budget])
+    budget = [] if seconds is None else [f"budget.seconds={seconds}", "budget.generations=1000000",
+                                         "budget.env_steps=0"]
+    config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), f"seed={seed}", *budget])
+    state = finished_run(run_dir, config, f"vs_ars.py: {{run_dir}} holds a finished run of another config than "
+                                          f"{task.config} with this --seconds; move it or give another --out")
+    if state is None:
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
         state = RunDir(run_dir).load_checkpoint()

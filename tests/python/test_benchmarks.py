@@ -200,6 +200,12 @@ def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
     table = (tmp_path / "sw.md").read_text()
     assert "# Swimmer-v5: `configs/swimmer.toml` against ARS" in table and "| ars | 0/1 |" in table
     assert re.search(r"\| ars \| 0/1 \| -?[\d.]+ \| \d+ \| [\d,]+ \| [\d,]+ \| 427 \|", table), table
+    # a finished run is read back, not run again; one of another budget is refused, not passed off as this one
+    again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert again.returncode == 0 and json.loads((tmp_path / "sw.json").read_text()) == [run], again.stderr
+    other = subprocess.run([*command[:-4], "--seconds", "2", *command[-4:]], capture_output=True, text=True,
+                           timeout=600, cwd=BENCHMARKS.parent)
+    assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
 
 
 def test_native_envs_training_prints_each_mujoco_env_s_rates_and_their_ratio():
