@@ -38,13 +38,14 @@ void check_raw_returns(const OptionalOut& raw_returns, py::ssize_t episodes, con
 }
 
 std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<std::uint64_t>& seeds,
-                                   std::optional<int> max_steps, double reward_clip = 0.0,
+                                   std::optional<int> max_steps, const std::string& shaping = "none",
                                    OptionalOut raw_returns = std::nullopt) {
+  const RewardShaping shaped = reward_shaping(shaping);
   check_raw_returns(raw_returns, static_cast<py::ssize_t>(seeds.size()), "(seeds,)");
   std::vector<EpisodeResult> episodes;
   {
     py::gil_scoped_release release;
-    episodes = run_episodes(policy, env, seeds, step_limit(max_steps), reward_clip);
+    episodes = run_episodes(policy, env, seeds, step_limit(max_steps), shaped);
   }
   Returns returns(static_cast<py::ssize_t>(episodes.size()));
   Steps steps(static_cast<py::ssize_t>(episodes.size()));
@@ -59,8 +60,9 @@ std::pair<Returns, Steps> rollouts(Policy& policy, Env& env, const std::vector<s
 std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id,
                                      const py::array_t<double, py::array::c_style | py::array::forcecast>& weights,
                                      const std::vector<std::uint64_t>& seeds, std::optional<int> max_steps,
-                                     int threads, OptionalOut observations, double reward_clip,
+                                     int threads, OptionalOut observations, const std::string& shaping,
                                      OptionalOut raw_returns) {
+  const RewardShaping shaped = reward_shaping(shaping);
   if (weights.ndim() != 2)
     throw std::invalid_argument("the population must be a 2-D array (individuals, num_weights), got shape " +
                                 std::string(py::str(py::tuple(weights.attr("shape")))));
@@ -82,7 +84,7 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
   PopulationResult result;
   {
     py::gil_scoped_release release;
-    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads, sums, reward_clip);
+    result = evaluate_population(structure, *env, matrix, seeds, step_limit(max_steps), threads, sums, shaped);
   }
   if (raw_returns) std::copy_n(result.raw_returns.data(), result.raw_returns.size(), raw_returns->mutable_data());
   const std::vector<py::ssize_t> shape{result.returns.rows(), result.returns.cols()};
@@ -96,8 +98,11 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
 }  // namespace
 
 void init_rollout(py::module_& m) {
-  m.def("clip_reward", &clip_reward, "reward"_a, "bound"_a,
-        "A step's reward clipped into [-bound, bound] (the \"clip\" shaping); bound 0 leaves it.");
+  m.def(
+      "shape_reward", [](double reward, const std::string& shaping) { return shape_reward(reward, reward_shaping(shaping)); },
+      "reward"_a, "shaping"_a,
+      "A step's reward under env.shaping's `shaping`: \"none\" leaves it, \"clip\" clips it into [-1, 1],\n"
+      "\"bipedal\" makes a fall's -100 a 0. ValueError for another name.");
   m.attr("HELD_OUT_SEED_BASE") = kHeldOutSeedBase;
   m.def("held_out_seeds", &held_out_seeds, "seed"_a, "episodes"_a, R"doc(
 The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
@@ -124,18 +129,18 @@ the env (observation width, action space) or max_steps < 1.
   m.def(
       "native_rollouts",
       [](const std::shared_ptr<Tree>& tree, const std::string& env_id, const std::vector<std::uint64_t>& seeds,
-         std::optional<int> max_steps, double reward_clip, OptionalOut raw_returns) {
+         std::optional<int> max_steps, const std::string& shaping, OptionalOut raw_returns) {
         const std::unique_ptr<Env> env = make_env(env_id);
         check_compatible(*tree, *env);
         Policy policy(tree, env->action_space());
-        return rollouts(policy, *env, seeds, max_steps, reward_clip, raw_returns);
+        return rollouts(policy, *env, seeds, max_steps, shaping, raw_returns);
       },
-      "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(), "reward_clip"_a = 0.0,
+      "tree"_a, "env_id"_a, "seeds"_a, "max_steps"_a = py::none(), "shaping"_a = "none",
       "raw_returns"_a = py::none(),
-      "native_rollouts with a bare tree, acting in the env's own action space; `reward_clip` and\n"
+      "native_rollouts with a bare tree, acting in the env's own action space; `shaping` and\n"
       "`raw_returns` (one value per seed) as for native_population.");
   m.def("native_population", &population, "tree"_a, "env_id"_a, "population"_a, "seeds"_a,
-        "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), "reward_clip"_a = 0.0,
+        "max_steps"_a = py::none(), "threads"_a = 0, "observations"_a = py::none(), "shaping"_a = "none",
         "raw_returns"_a = py::none(), R"doc(
 Episodes of a population of weight vectors on the native environment `env_id`,
 in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
@@ -154,12 +159,12 @@ bit. `threads`:
 `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
 1 + 2 * inputs) values, gets each episode's observation sums added: count, the
 sum of each input and the sum of its squares, over the observations acted on.
-`reward_clip` > 0 sums each step's reward clipped into [-reward_clip,
-reward_clip] (clip_reward) into `returns`; `raw_returns`, if given, a
+`shaping` (env.shaping's names: "none", "clip", "bipedal"; shape_reward)
+shapes each step's reward summed into `returns`; `raw_returns`, if given, a
 C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
 ValueError for
 a wrong population shape, a non-finite weight (naming its row and column), no
-seeds, or a tree that does not fit the env.
+seeds, an unknown shaping, or a tree that does not fit the env.
 )doc");
 }
 

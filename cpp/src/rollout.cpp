@@ -60,7 +60,7 @@ std::invalid_argument episode_failure(const Env& env, std::optional<Eigen::Index
 // The episode loop itself; the caller has checked the policy against the env
 // and capped `limit`.
 EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buffers& buffers,
-                   ObservationSums observed = {nullptr, 0}, double reward_clip = 0.0) {
+                   ObservationSums observed = {nullptr, 0}, const RewardShaping& shaping = {}) {
   EpisodeResult result;
   double* obs = buffers.obs.data();
   double* action = buffers.action.data();
@@ -79,17 +79,17 @@ EpisodeResult play(Policy& policy, Env& env, std::uint64_t seed, int limit, Buff
       policy.act_box(seen, action);
     const StepResult step = env.step(action, obs);
     ++result.steps;
-    result.ret += clip_reward(step.reward, reward_clip);
+    result.ret += shape_reward(step.reward, shaping);
     result.raw_ret += step.reward;
     if (step.terminated) break;
   }
   return result;
 }
 
-void check_reward_clip(double reward_clip) {
-  if (!(reward_clip >= 0.0 && std::isfinite(reward_clip)))
-    throw std::invalid_argument("reward_clip must be a finite bound >= 0 (0: no clip), got " +
-                                std::to_string(reward_clip));
+void check_shaping(const RewardShaping& shaping) {
+  if (!(shaping.clip >= 0.0 && std::isfinite(shaping.clip)))
+    throw std::invalid_argument("a reward clip must be a finite bound >= 0 (0: no clip), got " +
+                                std::to_string(shaping.clip));
 }
 
 void check_finite(const Eigen::Ref<const WeightMatrix>& population) {
@@ -123,6 +123,13 @@ int thread_count(int requested, Eigen::Index rows) {
 }
 
 }  // namespace
+
+RewardShaping reward_shaping(std::string_view name) {
+  if (name == "none") return {};
+  if (name == "clip") return {.clip = 1.0};
+  if (name == "bipedal") return {.drop_falls = true};
+  throw std::invalid_argument("unknown shaping \"" + std::string(name) + "\": expected \"none\", \"clip\" or \"bipedal\"");
+}
 
 std::vector<std::uint64_t> held_out_seeds(std::uint64_t seed, int episodes) {
   if (episodes < 0) throw std::invalid_argument("episodes must be >= 0, got " + std::to_string(episodes));
@@ -172,16 +179,16 @@ EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_
 }
 
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
-                                        int max_steps, double reward_clip) {
+                                        int max_steps, const RewardShaping& shaping) {
   check_compatible(policy, env);
-  check_reward_clip(reward_clip);
+  check_shaping(shaping);
   const int limit = episode_limit(env, max_steps);
   Buffers buffers(policy);
   std::vector<EpisodeResult> out;
   out.reserve(seeds.size());
   for (const std::uint64_t seed : seeds) {
     try {
-      out.push_back(play(policy, env, seed, limit, buffers, {nullptr, 0}, reward_clip));
+      out.push_back(play(policy, env, seed, limit, buffers, {nullptr, 0}, shaping));
     } catch (const std::invalid_argument& e) {
       throw episode_failure(env, std::nullopt, seed, e);
     }
@@ -192,7 +199,7 @@ std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<cons
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
                                      std::span<const std::uint64_t> seeds, int max_steps, int threads,
-                                     std::span<double> observations, double reward_clip) {
+                                     std::span<double> observations, const RewardShaping& shaping) {
   // Every check happens here, before any thread starts, so a bad call fails
   // with one clear message and workers can only fail on the unexpected.
   if (seeds.empty()) throw std::invalid_argument("a population evaluation needs at least one episode seed");
@@ -201,7 +208,7 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                 " weights per individual, the tree has " + std::to_string(tree.num_weights()));
   check_finite(population);
   check_compatible(tree, env);
-  check_reward_clip(reward_clip);
+  check_shaping(shaping);
   const std::size_t sums_size = 1 + 2 * static_cast<std::size_t>(tree.inputs());
   const std::size_t episodes = static_cast<std::size_t>(population.rows()) * seeds.size();
   if (!observations.empty() && observations.size() != episodes * sums_size)
@@ -238,7 +245,7 @@ PopulationResult evaluate_population(const Tree& tree, const Env& env,
           const std::uint64_t seed = seeds[static_cast<std::size_t>(k)];
           EpisodeResult episode;
           try {
-            episode = play(policy, *own_env, seed, limit, buffers, observed, reward_clip);
+            episode = play(policy, *own_env, seed, limit, buffers, observed, shaping);
           } catch (const std::invalid_argument& e) {
             throw episode_failure(env, i, seed, e);
           }

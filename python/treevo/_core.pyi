@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'bipedal_walker_course', 'check_json_text', 'clip_reward', 'held_out_seeds', 'load_mujoco', 'mujoco_loaded', 'mujoco_required_version', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'bipedal_walker_course', 'check_json_text', 'held_out_seeds', 'load_mujoco', 'mujoco_loaded', 'mujoco_required_version', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps', 'shape_reward']
 class ActionSpace:
     """
     How a leaf output becomes an action: the index of the largest output for a
@@ -324,7 +324,7 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
-def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, hardcore: bool = True) -> tuple:
+def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, hardcore: bool = True) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) in Gymnasium's units).
     """
@@ -333,10 +333,6 @@ def check_json_text(data: bytes) -> None:
     The checks every policy reader makes on a file's bytes before parsing them: no
     UTF-8 byte order mark, valid UTF-8, objects and arrays nested at most
     MAX_NESTING deep. ValueError names the problem (and the top-level field).
-    """
-def clip_reward(reward: typing.SupportsFloat | typing.SupportsIndex, bound: typing.SupportsFloat | typing.SupportsIndex) -> float:
-    """
-    A step's reward clipped into [-bound, bound] (the "clip" shaping); bound 0 leaves it.
     """
 def held_out_seeds(seed: typing.SupportsInt | typing.SupportsIndex, episodes: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
     """
@@ -360,7 +356,7 @@ def native_env_ids() -> list[str]:
     """
     The ids of the native environments (without the treevo/ namespace); the MuJoCo ones once libmujoco is loaded.
     """
-def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, reward_clip: typing.SupportsFloat | typing.SupportsIndex = 0.0, raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+def native_population(tree: Tree, env_id: str, population: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, shaping: str = 'none', raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
     Episodes of a population of weight vectors on the native environment `env_id`,
     in C++ on a thread pool with the GIL released: treevo.runner's Episodes for a
@@ -379,12 +375,12 @@ def native_population(tree: Tree, env_id: str, population: typing.Annotated[nump
     `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
     1 + 2 * inputs) values, gets each episode's observation sums added: count, the
     sum of each input and the sum of its squares, over the observations acted on.
-    `reward_clip` > 0 sums each step's reward clipped into [-reward_clip,
-    reward_clip] (clip_reward) into `returns`; `raw_returns`, if given, a
+    `shaping` (env.shaping's names: "none", "clip", "bipedal"; shape_reward)
+    shapes each step's reward summed into `returns`; `raw_returns`, if given, a
     C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
     ValueError for
     a wrong population shape, a non-finite weight (naming its row and column), no
-    seeds, or a tree that does not fit the env.
+    seeds, an unknown shaping, or a tree that does not fit the env.
     """
 @typing.overload
 def native_rollouts(policy: Policy, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
@@ -402,9 +398,9 @@ def native_rollouts(policy: Policy, env_id: str, seeds: collections.abc.Sequence
     the env (observation width, action space) or max_steps < 1.
     """
 @typing.overload
-def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, reward_clip: typing.SupportsFloat | typing.SupportsIndex = 0.0, raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
+def native_rollouts(tree: Tree, env_id: str, seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_steps: typing.SupportsInt | typing.SupportsIndex | None = None, shaping: str = 'none', raw_returns: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64]]:
     """
-    native_rollouts with a bare tree, acting in the env's own action space; `reward_clip` and
+    native_rollouts with a bare tree, acting in the env's own action space; `shaping` and
     `raw_returns` (one value per seed) as for native_population.
     """
 def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typing.SupportsInt | typing.SupportsIndex, shaping: typing.Any = None, on_step: typing.Any = None, observations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> tuple[float, int, float]:
@@ -417,6 +413,11 @@ def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typ
     returns are equal. ``observations``, if given (float64, 1 + 2 * inputs values),
     gets the observation sums of the episode added: count, each input's sum and
     the sum of its squares, over the observations acted on.
+    """
+def shape_reward(reward: typing.SupportsFloat | typing.SupportsIndex, shaping: str) -> float:
+    """
+    A step's reward under env.shaping's `shaping`: "none" leaves it, "clip" clips it into [-1, 1],
+    "bipedal" makes a fall's -100 a 0. ValueError for another name.
     """
 HELD_OUT_SEED_BASE: int = 2147483648
 MAX_FUNCTION_WEIGHTS: int = 16777216

@@ -62,24 +62,16 @@ def same_agent(a: str, b: str) -> bool:
 Shaping = Callable[[float, bool, np.ndarray], float]
 
 
-def _bipedal_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
-    # The walker's -100 for falling makes standing still the safest policy
-    # (thesis §4.3.2); without it, trying a step costs no more than not moving.
-    return 0.0 if reward == -100.0 else reward
+def _shaping(name: str) -> Shaping:
+    """The step hook of a shaping C++ defines (_core.shape_reward), so native episodes shape alike."""
+    def shaped(reward: float, terminated: bool, obs: np.ndarray) -> float:
+        return _core.shape_reward(float(reward), name)
+    return shaped
 
 
-# The shapings that clip each step's reward, by bound: C++ clips (_core.clip_reward),
-# so native rollouts run them too.
-REWARD_CLIPS: dict[str, float] = {"clip": 1.0}
-
-
-def _clip_shaping(reward: float, terminated: bool, obs: np.ndarray) -> float:
-    # Rewards clipped to [-1, 1] (as ARS trains on BipedalWalker): a fall's -100
-    # costs one bad step, not a whole walk's worth of reward.
-    return _core.clip_reward(float(reward), REWARD_CLIPS["clip"])
-
-
-SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _bipedal_shaping, "clip": _clip_shaping}
+# "clip": rewards in [-1, 1], as ARS trains on BipedalWalker; "bipedal": no -100 for a fall,
+# which makes standing still the safest policy (thesis §4.3.2).
+SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _shaping("bipedal"), "clip": _shaping("clip")}
 
 
 def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:

@@ -24,7 +24,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
-from .envs import REWARD_CLIPS, Episode, env_spaces
+from .envs import Episode, env_spaces
 from .native_envs import is_native
 from .policy import Policy, env_id_for
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
@@ -77,9 +77,8 @@ class SerialEvaluator(LocalProfiles):
 
 
 def runs_natively(settings: EpisodeSettings) -> bool:
-    """Whether the episodes can run entirely in C++: a native ``treevo/`` id, and
-    no shaping or one that clips rewards (other shaping hooks are Python, called per step)."""
-    return (settings.shaping == "none" or settings.shaping in REWARD_CLIPS) and is_native(settings.env_id)
+    """Whether the episodes can run entirely in C++: a native ``treevo/`` id (every env.shaping is C++'s)."""
+    return is_native(settings.env_id)
 
 
 class NativeEvaluator(LocalProfiles):
@@ -93,11 +92,10 @@ class NativeEvaluator(LocalProfiles):
 
     def __init__(self, settings: EpisodeSettings, threads: int = 0) -> None:
         if not runs_natively(settings):
-            raise ValueError(f"{settings.env_id!r} with shaping {settings.shaping!r} cannot run natively: "
-                             f"expected treevo/ and one of {list(native_env_ids())}, and shaping 'none' or one of "
-                             f"{sorted(REWARD_CLIPS)}")
+            raise ValueError(f"{settings.env_id!r} cannot run natively: expected treevo/ and one of "
+                             f"{list(native_env_ids())}")
         self._settings = settings
-        self._clip = REWARD_CLIPS.get(settings.shaping, 0.0)  # 0: the env's own rewards
+        self._shaped = settings.shaping != "none"  # then the env's own returns come back beside the shaped
         self.threads = threads or os.cpu_count() or 1
         self._tree: Tree | None = None
 
@@ -109,10 +107,10 @@ class NativeEvaluator(LocalProfiles):
             raise RuntimeError("set_tree before evaluate")
         sums = (np.zeros((len(population), len(seeds), 1 + 2 * self._tree.inputs))
                 if self._settings.observe else None)
-        raw = np.zeros((len(population), len(seeds))) if self._clip else None
+        raw = np.zeros((len(population), len(seeds))) if self._shaped else None
         try:
             returns, lengths = native_population(self._tree, self._settings.env_id, population, seeds,
-                                                 self._settings.max_steps, self.threads, sums, self._clip, raw)
+                                                 self._settings.max_steps, self.threads, sums, self._settings.shaping, raw)
         except ValueError as e:
             # The arguments are this class's own; what fails is an episode (a
             # non-finite observation), which the message names with env and seed.
@@ -120,9 +118,9 @@ class NativeEvaluator(LocalProfiles):
         return Episodes(returns, lengths, returns if raw is None else raw, sums)
 
     def profile(self, tree: Tree, seeds: list[int]) -> Episodes:
-        raw = np.zeros(len(seeds)) if self._clip else None
-        returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps, self._clip,
-                                           raw)
+        raw = np.zeros(len(seeds)) if self._shaped else None
+        returns, lengths = native_rollouts(tree, self._settings.env_id, seeds, self._settings.max_steps,
+                                           self._settings.shaping, raw)
         return Episodes(returns[None, :], lengths[None, :], (returns if raw is None else raw)[None, :])
 
     def close(self) -> None:

@@ -295,14 +295,14 @@ TEST(Rollout, PopulationCapsEpisodesAtMaxSteps) {
   }
 }
 
-TEST(Rollout, ARewardClipClipsEachStepAndKeepsTheRawReturns) {
+TEST(Rollout, AShapingShapesEachStepAndKeepsTheRawReturns) {
   const WalkEnv env(true, 200, /*endless=*/true);  // 1 - |x| falls far below -1 as the point drifts off
   const Tree tree = grow_random_tree(2, 1, FunctionKind::linear, 3, 4);
   const WeightMatrix population = random_population(6, tree.num_weights(), 7);
   const auto seeds = some_seeds(3);
   const PopulationResult plain = evaluate_population(tree, env, population, seeds, 1000, 2);
   EXPECT_EQ(plain.raw_returns, plain.returns);
-  const PopulationResult clipped = evaluate_population(tree, env, population, seeds, 1000, 2, {}, 0.5);
+  const PopulationResult clipped = evaluate_population(tree, env, population, seeds, 1000, 2, {}, {.clip = 0.5});
   EXPECT_EQ(clipped.raw_returns, plain.returns);
   EXPECT_EQ(clipped.lengths, plain.lengths);
   EXPECT_TRUE((clipped.returns.array().abs() <= 0.5 * clipped.lengths.cast<double>().array()).all());
@@ -310,17 +310,27 @@ TEST(Rollout, ARewardClipClipsEachStepAndKeepsTheRawReturns) {
   Policy policy(std::make_shared<Tree>(tree), env.action_space());  // one individual, the episode by episode path
   policy.tree().set_weights(std::span<const double>(population.row(2).data(), population.cols()));
   WalkEnv fresh(true, 200, /*endless=*/true);
-  const std::vector<EpisodeResult> episodes = run_episodes(policy, fresh, seeds, 1000, 0.5);
+  const std::vector<EpisodeResult> episodes = run_episodes(policy, fresh, seeds, 1000, {.clip = 0.5});
   for (std::size_t k = 0; k < seeds.size(); ++k) {
     EXPECT_EQ(episodes[k].ret, clipped.returns(2, static_cast<Eigen::Index>(k)));
     EXPECT_EQ(episodes[k].raw_ret, clipped.raw_returns(2, static_cast<Eigen::Index>(k)));
   }
-  EXPECT_THROW(run_episodes(policy, fresh, seeds, 1000, -1.0), std::invalid_argument);
-  EXPECT_DOUBLE_EQ(clip_reward(-100.0, 1.0), -1.0);
-  EXPECT_DOUBLE_EQ(clip_reward(0.25, 1.0), 0.25);
-  EXPECT_DOUBLE_EQ(clip_reward(-100.0, 0.0), -100.0);
+  EXPECT_THROW(run_episodes(policy, fresh, seeds, 1000, {.clip = -1.0}), std::invalid_argument);
   for (const double bad : {-1.0, std::numeric_limits<double>::infinity(), std::nan("")})
-    EXPECT_THROW(evaluate_population(tree, env, population, seeds, 1000, 2, {}, bad), std::invalid_argument) << bad;
+    EXPECT_THROW(evaluate_population(tree, env, population, seeds, 1000, 2, {}, {.clip = bad}), std::invalid_argument)
+        << bad;
+}
+
+TEST(Rollout, TheNamedShapingsClipOrDropAFallAndNothingElse) {
+  const RewardShaping none = reward_shaping("none"), clip = reward_shaping("clip"), bipedal = reward_shaping("bipedal");
+  EXPECT_EQ(shape_reward(-100.0, none), -100.0);
+  EXPECT_EQ(shape_reward(-100.0, clip), -1.0);
+  EXPECT_EQ(shape_reward(3.5, clip), 1.0);
+  EXPECT_EQ(shape_reward(0.25, clip), 0.25);
+  EXPECT_EQ(shape_reward(-100.0, bipedal), 0.0);
+  EXPECT_EQ(shape_reward(-99.5, bipedal), -99.5);
+  EXPECT_EQ(shape_reward(3.5, bipedal), 3.5);
+  EXPECT_THROW(reward_shaping("lunar"), std::invalid_argument);
 }
 
 TEST(Rollout, AnEmptyPopulationHasNoResults) {

@@ -196,7 +196,8 @@ def test_unknown_backend_and_env_are_clear_errors():
 
 
 @pytest.mark.parametrize("env_id,shaping", [("treevo/CartPole-v1", "none"), ("treevo/Pendulum-v1", "none"),
-                                            ("treevo/MountainCarContinuous-v0", "none"), ("treevo/Pendulum-v1", "clip")])
+                                            ("treevo/MountainCarContinuous-v0", "none"), ("treevo/Pendulum-v1", "clip"),
+                                            ("treevo/BipedalWalker-v3", "bipedal")])
 def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping, population):
     settings = EpisodeSettings(env_id, 150, shaping)
     env = make_env(env_id)
@@ -216,6 +217,11 @@ def test_native_evaluator_equals_the_step_by_step_python_path(env_id, shaping, p
     assert len(set(fitness(got))) > 1, "the individuals must differ for the comparison to mean anything"
     if shaping == "clip":  # Pendulum's rewards reach -16 a step: clipping changes every return
         assert (got.returns > got.raw_returns).all() and (got.returns >= -got.lengths).all()
+    if shaping == "bipedal":  # a fall's -100 counts 0, and nothing else changes
+        fell = got.lengths < 150
+        assert fell.any() and (~fell).any(), "both kinds of episode must be there to tell them apart"
+        np.testing.assert_allclose((got.returns - got.raw_returns)[fell], 100.0, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(got.returns[~fell], got.raw_returns[~fell])
     # A profile plays the tree's own weights: the same episodes on both paths.
     expected, got = serial.profile(tree, seeds), native.profile(tree, seeds)
     for field in ("returns", "lengths", "raw_returns"):
@@ -256,13 +262,13 @@ def test_fitness_is_the_mean_return_over_the_seeds():
     assert episodes.steps == 6
 
 
-def test_make_evaluator_runs_treevo_ids_natively_unless_shaped():
+def test_make_evaluator_runs_treevo_ids_natively_whatever_the_shaping():
     for backend in ("serial", "process"):
         assert isinstance(make_evaluator(backend, EpisodeSettings("treevo/CartPole-v1", 100)), NativeEvaluator)
     assert make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100)).threads == 1
-    shaped = make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100, "bipedal"))
-    assert isinstance(shaped, SerialEvaluator)  # a shaping hook is Python: the step-by-step path
-    assert runs_natively(EpisodeSettings("treevo/CartPole-v1", 100, "clip"))  # C++ clips rewards itself
+    for shaping in ("clip", "bipedal"):  # C++ shapes rewards itself
+        assert isinstance(make_evaluator("serial", EpisodeSettings("treevo/CartPole-v1", 100, shaping)),
+                          NativeEvaluator)
     assert not runs_natively(EpisodeSettings("CartPole-v1", 100))  # Gymnasium's own env stays Gymnasium's
     with pytest.raises(ValueError, match="cannot run natively"):
         NativeEvaluator(SETTINGS)

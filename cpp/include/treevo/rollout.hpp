@@ -45,16 +45,27 @@ class ObservationSums {
 };
 
 struct EpisodeResult {
-  double ret = 0.0;        // the summed reward, each step's clipped when a clip is given
+  double ret = 0.0;        // the summed reward, each step's shaped when a shaping is given
   std::int64_t steps = 0;  // steps taken
   double raw_ret = 0.0;    // the env's own summed reward
 };
 
-// A step's reward clipped into [-bound, bound] (the "clip" shaping, as ARS
-// trains on BipedalWalker: a fall's -100 costs one bad step, not a walk).
-// bound = 0 leaves it as it is.
-inline double clip_reward(double reward, double bound) {
-  return bound > 0.0 ? std::clamp(reward, -bound, bound) : reward;
+// Fitness shaping, in training only: what an episode's `ret` sums; `raw_ret`
+// keeps the env's own rewards.
+struct RewardShaping {
+  double clip = 0.0;        // > 0: each step's reward clipped into [-clip, clip]
+  bool drop_falls = false;  // a step's reward of exactly -100 (a walker's fall) counts 0
+};
+
+// The shapings env.shaping names: "none"; "clip", rewards in [-1, 1] (as ARS
+// trains on BipedalWalker: a fall's -100 costs one bad step, not a walk);
+// "bipedal", no -100 for a fall (the thesis, 4.3.2: with it, standing still is
+// the safest policy). std::invalid_argument for any other name.
+RewardShaping reward_shaping(std::string_view name);
+
+inline double shape_reward(double reward, const RewardShaping& shaping) {
+  if (shaping.drop_falls && reward == -100.0) return 0.0;
+  return shaping.clip > 0.0 ? std::clamp(reward, -shaping.clip, shaping.clip) : reward;
 }
 
 // Held-out evaluation seeds (treevo-eval and Python's `treevo eval`): episode
@@ -83,9 +94,9 @@ void check_compatible(const Tree& tree, const Env& env);
 // they do through Policy.act.
 EpisodeResult run_episode(Policy& policy, Env& env, std::uint64_t seed, int max_steps);
 
-// run_episode for each seed in turn; `reward_clip` as for evaluate_population.
+// run_episode for each seed in turn; `shaping` as for evaluate_population.
 std::vector<EpisodeResult> run_episodes(Policy& policy, Env& env, std::span<const std::uint64_t> seeds,
-                                        int max_steps, double reward_clip = 0.0);
+                                        int max_steps, const RewardShaping& shaping = {});
 
 // One individual per row, one weight per column (the tree's flat layout).
 using WeightMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -95,7 +106,7 @@ template <class T>
 using EpisodeMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct PopulationResult {
-  EpisodeMatrix<double> returns;        // each episode's summed (clipped) reward
+  EpisodeMatrix<double> returns;        // each episode's summed (shaped) reward
   EpisodeMatrix<std::int64_t> lengths;  // each episode's env steps
   EpisodeMatrix<double> raw_returns;    // each episode's summed reward as the env gave it
 };
@@ -111,12 +122,12 @@ struct PopulationResult {
 // negative thread count, or a tree that does not fit the env.
 // `observations`, if given, holds the ObservationSums of each episode
 // (individual-major, 1 + 2 * tree.inputs() values each), which get the sums of
-// every observation acted on added to them. `reward_clip` > 0 sums each
-// step's clip_reward into `returns` (raw_returns keep the env's own); it must
+// every observation acted on added to them. `shaping` shapes each step's
+// reward summed into `returns` (raw_returns keep the env's own); its clip must
 // be finite and >= 0.
 PopulationResult evaluate_population(const Tree& tree, const Env& env,
                                      const Eigen::Ref<const WeightMatrix>& population,
                                      std::span<const std::uint64_t> seeds, int max_steps, int threads = 0,
-                                     std::span<double> observations = {}, double reward_clip = 0.0);
+                                     std::span<double> observations = {}, const RewardShaping& shaping = {});
 
 }  // namespace treevo
