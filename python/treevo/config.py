@@ -181,9 +181,6 @@ class GrowthConfig(_Model):
     cma: Literal["warm", "reset"] = Field("warm", description='on growth, carry the CMA-ES distribution over through '
         'the growth map ("warm": the best right after a growth is the best before it) or start a new search and a '
         'new best ("reset", the thesis)')
-    step: Literal["node", "level"] = Field("node", description='what one growth adds: "node", one split at the '
-        'leaf strategy picks (the thesis), or "level", a split at every leaf (1, 3, 7, 15 nodes; where '
-        "growth.max_nodes leaves room for fewer, at leaves drawn at random), with strategy = \"random\"")
     failure_episodes: Int = Field(20, ge=2, le=_SIZE_MAX, description='with strategy = "failures": episodes the '
         "best policy plays before a growth, to find where it fails")
     sigma_floor: float = Field(0.0, ge=0, description='with cma = "warm": after a growth, CMA-ES\'s step size is at '
@@ -269,9 +266,6 @@ class Config(_Model):
         if growth.strategy == "failures" and tree.split == "axis":
             raise ConfigError('growth.strategy: "failures" places a hyperplane; expected tree.split = "linear", '
                               'got "axis"', key="growth.strategy")
-        if growth.step == "level" and growth.strategy not in ("random", "none"):
-            raise ConfigError(f'growth.step: "level" splits every leaf, so no strategy picks one; expected '
-                              f'growth.strategy = "random", got {growth.strategy!r}', key="growth.step")
         if tree.nodes > 1 and tree.init:
             raise ConfigError(f"tree.nodes: a tree.init policy brings its own tree; expected 1, got {tree.nodes}",
                               key="tree.nodes")

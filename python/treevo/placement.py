@@ -1,6 +1,5 @@
-"""Where a growth splits beyond the tree's own random walk: at every leaf (``growth.step = "level"``),
-or (``growth.strategy = "failures"``) at the leaf the worst episodes act in, on the hyperplane that
-best tells their states from the others'.
+"""Where a growth splits (``growth.strategy = "failures"``): at the leaf the worst episodes act in,
+on the hyperplane that best tells their states from the others'.
 
 The thesis grows at a random leaf and copies the parent's split, so the new split starts
 wherever its parent's was: the search must first find where a second leaf is needed. Here the
@@ -14,9 +13,6 @@ upright, where it balances).
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Iterator
-
 import numpy as np
 
 from ._core import Tree
@@ -25,40 +21,17 @@ from .envs import Episode
 _RIDGE = 1e-3  # of the mean variance: a feature constant in the leaf's states keeps the system solvable
 
 
-def _preorder(tree: Tree) -> Iterator[tuple[int, int, dict]]:
-    """(pre-order index, first flat weight in get_weights' order, node) for every node."""
-    offset, stack = 0, [tree.to_dict()]
-    for index in itertools.count():
-        if not stack:
-            return
-        node = stack.pop()
-        yield index, offset, node
-        offset += len(node["weights"]) if node.get("learnable", True) else 0
-        stack += [node[k] for k in ("right", "left") if k in node]  # left first: pre-order
-
-
 def node_offset(tree: Tree, index: int) -> int:
     """The first flat weight (get_weights' order) of the node with this pre-order index."""
-    for seen, offset, _ in _preorder(tree):
+    offset, stack, seen = 0, [tree.to_dict()], 0
+    while stack:
+        node = stack.pop()
         if seen == index:
             return offset
+        seen += 1
+        offset += len(node["weights"]) if node.get("learnable", True) else 0
+        stack += [node[k] for k in ("right", "left") if k in node]  # left first: pre-order
     raise IndexError(f"node {index} is not in a tree of {tree.num_nodes} nodes")
-
-
-def split_every_leaf(tree: Tree, max_nodes: int, seed: int) -> np.ndarray:
-    """``growth.step = "level"``: a split at every leaf (at as many leaves as ``max_nodes`` leaves room for,
-    drawn at random), each by the tree's own invariant growth. Returns the growth map of them all together:
-    per new weight, the old weight it copies, or -1 for a fresh one."""
-    rng = np.random.default_rng(seed)
-    leaves = [index for index, _, node in _preorder(tree) if "left" not in node]
-    room = max(0, (max_nodes - tree.num_nodes) // 2)
-    if room < len(leaves):
-        leaves = rng.choice(leaves, size=room, replace=False).tolist()
-    growth_map = np.arange(tree.num_weights, dtype=np.int64)
-    for leaf in sorted(leaves, reverse=True):  # a split at a later leaf leaves the earlier ones' indices as they are
-        step = tree.add_node_at(int(leaf), int(rng.integers(2**63)))
-        growth_map = np.where(step >= 0, growth_map[np.maximum(step, 0)], -1)
-    return growth_map
 
 
 def failure_split(tree: Tree, played: list[tuple[np.ndarray, Episode]]) -> tuple[int, np.ndarray] | None:

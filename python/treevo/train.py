@@ -24,7 +24,7 @@ from .config import Config, dump_config
 from . import seeds as streams
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer
-from .placement import failure_split, node_offset, split_every_leaf
+from .placement import failure_split, node_offset
 from .policy import Policy
 from .progress import Progress
 from .rundir import CHECKPOINT, RunDir
@@ -360,10 +360,7 @@ class Trainer:
             s.env_steps += self.evaluator.profile(self.tree, s.best.seeds).steps
         seed = int(np.random.default_rng(streams.growth(self.config.seed, s.growths)).integers(2**63))
         placed = self._failure_split() if g.strategy == "failures" else None
-        if g.step == "level":
-            growth_map = split_every_leaf(self.tree, g.max_nodes, seed)
-            new_weights = self.tree.get_weights()
-        elif placed is None:
+        if placed is None:
             growth_map = self.tree.add_node(seed, strategy="random" if g.strategy == "failures" else g.strategy)
             new_weights = self.tree.get_weights()
         else:  # the new split starts where the failures are: fresh coordinates for the optimiser

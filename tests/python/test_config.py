@@ -63,7 +63,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,
                       "normalize_observations": False, "x0_range": [-1.0, 1.0], "restarts": 0,
                       "restart_popsize": 2.0},
-        "growth": {"strategy": "random", "cma": "warm", "step": "node", "failure_episodes": 20, "sigma_floor": 0.0,
+        "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "sigma_floor": 0.0,
                    "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
                    "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,

@@ -1,5 +1,4 @@
-"""Where a growth splits: growth.strategy = "failures" (the leaf the worse episodes act in grows, its split placed
-between their states) and growth.step = "level" (every leaf grows)."""
+"""growth.strategy = "failures": the leaf the worse episodes act in grows, its split placed between their states."""
 
 import numpy as np
 import pytest
@@ -9,7 +8,7 @@ from hypothesis import strategies as st
 import treevo
 from treevo.config import ConfigError, load_config
 from treevo.envs import Episode
-from treevo.placement import failure_split, node_offset, split_every_leaf
+from treevo.placement import failure_split, node_offset
 from treevo.runner import fitness
 from treevo.train import Trainer
 
@@ -54,36 +53,6 @@ def test_any_split_at_a_grown_leaf_keeps_the_policy_bit_for_bit(inputs, growths,
     tree.set_weights(weights)
     np.testing.assert_array_equal(np.stack([tree.activate(o) for o in obs]), before)
     assert growth_map.size == tree.num_weights
-
-
-@settings(max_examples=50, deadline=None)
-@given(inputs=st.integers(1, 6), growths=st.integers(0, 4), max_nodes=st.sampled_from([1, 3, 5, 9, 15, 31]),
-       split=st.sampled_from(["linear", "axis"]), seed=st.integers(0, 2**31))
-def test_a_level_splits_every_leaf_it_has_room_for_and_keeps_the_policy_bit_for_bit(inputs, growths, max_nodes,
-                                                                                   split, seed):
-    tree = grown_tree(inputs, growths, seed)
-    tree.split = split
-    tree.set_weights(np.random.default_rng(seed).uniform(-3, 3, tree.num_weights))
-    obs = np.random.default_rng(seed + 1).standard_normal((64, inputs)) * 3
-    before, old, leaves = tree.activate_batch(obs), tree.get_weights(), tree.num_leaves
-    growth_map = split_every_leaf(tree, max_nodes, seed)
-    grown = min(leaves, max(0, (max_nodes - (2 * leaves - 1)) // 2))
-    assert tree.num_leaves == leaves + grown
-    np.testing.assert_array_equal(tree.activate_batch(obs), before)
-    weights = tree.get_weights()
-    assert growth_map.size == weights.size
-    np.testing.assert_array_equal(weights[growth_map >= 0], old[growth_map[growth_map >= 0]])
-    fresh = {"linear": inputs + 1, "axis": 1}[split] * (grown if split == "axis" else int(grown > 0 and leaves == 1))
-    assert np.count_nonzero(growth_map < 0) == fresh  # linear splits below the root copy their parent's
-
-
-def test_levels_grow_a_leaf_into_the_full_trees_of_3_7_and_15_nodes():
-    tree = treevo.Tree(3, 1, leaf="linear", split="linear", seed=0)
-    sizes = []
-    for level in range(4):
-        split_every_leaf(tree, 15, level)
-        sizes.append((tree.num_nodes, tree.depth))
-    assert sizes == [(3, 1), (7, 2), (15, 3), (15, 3)]
 
 
 def episodes(states_by_return):

@@ -472,22 +472,6 @@ def test_most_activated_strategy_grows(tmp_path):
     assert any(r["grew"] for r in read_metrics(tmp_path))
 
 
-@pytest.mark.parametrize("cma", ["warm", "reset"])
-def test_growing_by_levels_goes_through_the_full_trees(tmp_path, cma):
-    train(config("growth.step=level", f"growth.cma={cma}", "growth.max_nodes=15", "growth.stagnation_factor=0.05",
-                 generations=30), tmp_path)
-    rows = read_metrics(tmp_path)
-    assert [r["nodes_after"] for r in rows if r["grew"]] == [3, 7, 15]
-    best = treevo.Policy.load(tmp_path / "policies" / "nodes-15.json") if cma == "warm" else None
-    assert best is None or best.tree.depth == 3
-
-
-def test_growing_by_levels_needs_the_random_strategy():
-    with pytest.raises(ConfigError, match=re.escape('growth.step: "level" splits every leaf, so no strategy picks '
-                                                    "one; expected growth.strategy = \"random\", got 'failures'")):
-        config("growth.step=level", "growth.strategy=failures")
-
-
 def test_metrics_are_finite_numbers(tmp_path):
     train(config(generations=4), tmp_path)
     for row in read_metrics(tmp_path):
