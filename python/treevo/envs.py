@@ -69,8 +69,8 @@ def _shaping(name: str) -> Shaping:
     return shaped
 
 
-# "clip": rewards in [-1, 1], as ARS trains on BipedalWalker; "bipedal": no -100 for a fall,
-# which makes standing still the safest policy (thesis §4.3.2).
+# "clip": rewards in [-1, 1], as ARS trains on BipedalWalker; "bipedal": no -100 for a fall
+# (with it, standing still is the safest policy: thesis §4.3.2).
 SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _shaping("bipedal"), "clip": _shaping("clip")}
 
 
