@@ -1,7 +1,7 @@
 """A task's default config against the reference ARS on a one-leaf linear tree, same seeds, side by side.
 
     python benchmarks/vs_ars.py [--task bipedal_walker] [--seeds 0 1 2] [--modes default ars] [--seconds S]
-                                [--episodes 100] [--out runs/vs_ars]
+                                [--episodes 100] [--set KEY=VALUE ...] [--out runs/vs_ars]
 
 For each seed, trains the task's config as it is ("default") and the reference ARS ("ars":
 Mania, Guy and Recht's V2-t on one linear leaf that never grows, observations normalised, with the
@@ -67,13 +67,15 @@ TASKS = {
 MODES = ("default", "ars")
 
 
-def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: int, out: Path) -> dict:
+def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: int, out: Path,
+             overrides: list[str]) -> dict:
     run_dir = out / "runs" / f"{mode}-seed{seed}"
     budget = [] if seconds is None else [f"budget.seconds={seconds}", "budget.generations=1000000",
                                          "budget.env_steps=0"]
-    config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), f"seed={seed}", *budget])
+    config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), *overrides, f"seed={seed}",
+                                                 *budget])
     state = finished_run(run_dir, config, f"vs_ars.py: {{run_dir}} holds a finished run of another config than "
-                                          f"{task.config} with this --seconds; move it or give another --out")
+                                          f"{task.config} with this --seconds and --set; move it or give another --out")
     if state is None:
         run_dir.mkdir(parents=True, exist_ok=True)
         train(config, run_dir)
@@ -99,10 +101,13 @@ def main() -> None:
     parser.add_argument("--modes", nargs="+", choices=MODES, default=list(MODES))
     parser.add_argument("--seconds", type=float, default=None, help="wall-time budget per run (default: the config's)")
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a config override for every run (evaluation.workers=1: one thread each)")
     parser.add_argument("--out", default="runs/vs_ars")
     args = parser.parse_args()
     task, out = TASKS[args.task], Path(args.out)
-    rows = [run_once(task, mode, seed, args.seconds, args.episodes, out) for seed in args.seeds for mode in args.modes]
+    rows = [run_once(task, mode, seed, args.seconds, args.episodes, out, args.set)
+            for seed in args.seeds for mode in args.modes]
     at = f"{task.threshold:g}"
     budget = "the config's budget" if args.seconds is None else f"{args.seconds:.0f} s"
     lines = [f"# {task.held_out_env}: `configs/{task.config}` against ARS on a linear leaf ({platform.node()}, "

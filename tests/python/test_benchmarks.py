@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 
@@ -190,13 +191,14 @@ def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
     if not _core.mujoco_loaded():
         pytest.skip("MuJoCo is not installed (pip install .[mujoco])")
     command = [sys.executable, str(BENCHMARKS / "vs_ars.py"), "--task", "swimmer", "--seeds", "4", "--modes", "ars",
-               "--seconds", "1", "--episodes", "2", "--out", str(tmp_path / "sw")]
+               "--set", "evaluation.workers=1", "--seconds", "1", "--episodes", "2", "--out", str(tmp_path / "sw")]
     result = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
     assert result.returncode == 0, result.stderr
     [run] = json.loads((tmp_path / "sw.json").read_text())
     metrics = [json.loads(line) for line in (tmp_path / "sw" / "runs" / "ars-seed4" / "metrics.jsonl").open()]
     # ARS's count: its directions' episodes, without the optimiser's mean (one a generation), restarts or not
     assert run["episodes"] == metrics[-1]["evaluations"] - len(metrics) > 0 and not run["on_target"]
+    assert load_config(tmp_path / "sw" / "runs" / "ars-seed4" / "config.toml").evaluation.workers == 1  # --set
     table = (tmp_path / "sw.md").read_text()
     assert "# Swimmer-v5: `configs/swimmer.toml` against ARS" in table and "| ars | 0/1 |" in table
     assert re.search(r"\| ars \| 0/1 \| -?[\d.]+ \| \d+ \| [\d,]+ \| [\d,]+ \| 427 \|", table), table
