@@ -48,7 +48,10 @@ std::tuple<double, int, double> play_steps(const std::shared_ptr<Policy>& policy
                                 " values");
   const ObservationSums observed(observations ? observations->mutable_data() : nullptr, inputs);
   Actor act(policy);
-  const bool shaped = !shaping.is_none(), hooked = !on_step.is_none();
+  // A named shaping (RewardShaping) is applied here; any other hook is called per step.
+  const std::optional<RewardShaping> named =
+      py::isinstance<RewardShaping>(shaping) ? std::optional(shaping.cast<RewardShaping>()) : std::nullopt;
+  const bool hooked_shaping = !shaping.is_none() && !named, hooked = !on_step.is_none();
   py::object observation = obs;
   double raw = 0.0, total = 0.0;
   int steps = 0;
@@ -75,10 +78,13 @@ std::tuple<double, int, double> play_steps(const std::shared_ptr<Policy>& policy
     const bool truncated = as_flag(PyTuple_GET_ITEM(items, 3));
     ++steps;
     raw += reward;
-    total += shaped ? shaping(py::handle(PyTuple_GET_ITEM(items, 1)), py::handle(PyTuple_GET_ITEM(items, 2)),
-                              observation)
-                          .cast<double>()
-                    : reward;
+    if (named)
+      total += shape_reward(reward, *named);
+    else
+      total += hooked_shaping ? shaping(py::handle(PyTuple_GET_ITEM(items, 1)),
+                                        py::handle(PyTuple_GET_ITEM(items, 2)), observation)
+                                    .cast<double>()
+                              : reward;
     if (hooked) on_step();
     if (terminated || truncated) break;
   }
@@ -93,7 +99,8 @@ void init_episode(py::module_& m) {
 Steps an env from observation ``obs`` until it terminates, truncates or has
 taken ``max_steps`` steps, acting with ``policy`` (as ``Policy.actor`` does).
 ``step`` is the env's step function; ``shaping(reward, terminated, obs)``, if
-given, gives the shaped reward of each step, and ``on_step()`` is called after
+given, gives the shaped reward of each step (a RewardShaping is applied without
+a Python call), and ``on_step()`` is called after
 each step. Returns (shaped return, steps, raw return); without shaping the two
 returns are equal. ``observations``, if given (float64, 1 + 2 * inputs values),
 gets the observation sums of the episode added: count, each input's sum and

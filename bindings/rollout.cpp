@@ -98,11 +98,19 @@ std::pair<Returns, Steps> population(const Tree& tree, const std::string& env_id
 }  // namespace
 
 void init_rollout(py::module_& m) {
-  m.def(
-      "shape_reward", [](double reward, const std::string& shaping) { return shape_reward(reward, reward_shaping(shaping)); },
-      "reward"_a, "shaping"_a,
-      "A step's reward under env.shaping's `shaping`: \"none\" leaves it, \"clip\" clips it into [-1, 1],\n"
-      "\"bipedal\" makes a fall's -100 a 0. ValueError for another name.");
+  py::class_<RewardShaping>(m, "RewardShaping", R"doc(
+A shaping env.shaping names, read once: "none" leaves a step's reward, "clip"
+clips it into [-1, 1], "bipedal" makes a fall's -100 a 0. ValueError for another
+name. Called as play_steps' shaping hook, (reward, terminated, obs) -> the shaped
+reward; play_steps applies it in C++ without the call.
+)doc")
+      .def(py::init(&reward_shaping), "name"_a)
+      .def(
+          "__call__",
+          [](const RewardShaping& shaping, double reward, const py::object&, const py::object&) {
+            return shape_reward(reward, shaping);
+          },
+          "reward"_a, "terminated"_a, "obs"_a);
   m.attr("HELD_OUT_SEED_BASE") = kHeldOutSeedBase;
   m.def("held_out_seeds", &held_out_seeds, "seed"_a, "episodes"_a, R"doc(
 The seeds of a held-out evaluation (treevo eval, treevo-eval): HELD_OUT_SEED_BASE
@@ -159,7 +167,7 @@ bit. `threads`:
 `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
 1 + 2 * inputs) values, gets each episode's observation sums added: count, the
 sum of each input and the sum of its squares, over the observations acted on.
-`shaping` (env.shaping's names: "none", "clip", "bipedal"; shape_reward)
+`shaping` (env.shaping's names: "none", "clip", "bipedal"; RewardShaping)
 shapes each step's reward summed into `returns`; `raw_returns`, if given, a
 C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
 ValueError for

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'Tree', 'bipedal_walker_course', 'check_json_text', 'held_out_seeds', 'load_mujoco', 'mujoco_loaded', 'mujoco_required_version', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps', 'shape_reward']
+__all__: list[str] = ['ActionSpace', 'HELD_OUT_SEED_BASE', 'MAX_FUNCTION_WEIGHTS', 'MAX_INPUTS', 'MAX_NESTING', 'MAX_OUTPUTS', 'MAX_POLICY_FILE_BYTES', 'MAX_TREE_DEPTH', 'MAX_TREE_WEIGHTS', 'NativeEnv', 'Policy', 'RewardShaping', 'Tree', 'bipedal_walker_course', 'check_json_text', 'held_out_seeds', 'load_mujoco', 'mujoco_loaded', 'mujoco_required_version', 'native_env_ids', 'native_population', 'native_rollouts', 'play_steps']
 class ActionSpace:
     """
     How a leaf output becomes an action: the index of the largest output for a
@@ -324,6 +324,17 @@ class NativeEnv:
         """
         The registered solved score, or None.
         """
+class RewardShaping:
+    """
+    A shaping env.shaping names, read once: "none" leaves a step's reward, "clip"
+    clips it into [-1, 1], "bipedal" makes a fall's -100 a 0. ValueError for another
+    name. Called as play_steps' shaping hook, (reward, terminated, obs) -> the shaped
+    reward; play_steps applies it in C++ without the call.
+    """
+    def __call__(self, reward: typing.SupportsFloat | typing.SupportsIndex, terminated: typing.Any, obs: typing.Any) -> float:
+        ...
+    def __init__(self, name: str) -> None:
+        ...
 def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, hardcore: bool = True) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) in Gymnasium's units).
@@ -375,7 +386,7 @@ def native_population(tree: Tree, env_id: str, population: typing.Annotated[nump
     `observations`, if given, a C-contiguous float64 array of (individuals, seeds,
     1 + 2 * inputs) values, gets each episode's observation sums added: count, the
     sum of each input and the sum of its squares, over the observations acted on.
-    `shaping` (env.shaping's names: "none", "clip", "bipedal"; shape_reward)
+    `shaping` (env.shaping's names: "none", "clip", "bipedal"; RewardShaping)
     shapes each step's reward summed into `returns`; `raw_returns`, if given, a
     C-contiguous float64 array of (individuals, seeds), gets the env's own returns.
     ValueError for
@@ -408,16 +419,12 @@ def play_steps(policy: Policy, step: typing.Any, obs: typing.Any, max_steps: typ
     Steps an env from observation ``obs`` until it terminates, truncates or has
     taken ``max_steps`` steps, acting with ``policy`` (as ``Policy.actor`` does).
     ``step`` is the env's step function; ``shaping(reward, terminated, obs)``, if
-    given, gives the shaped reward of each step, and ``on_step()`` is called after
+    given, gives the shaped reward of each step (a RewardShaping is applied without
+    a Python call), and ``on_step()`` is called after
     each step. Returns (shaped return, steps, raw return); without shaping the two
     returns are equal. ``observations``, if given (float64, 1 + 2 * inputs values),
     gets the observation sums of the episode added: count, each input's sum and
     the sum of its squares, over the observations acted on.
-    """
-def shape_reward(reward: typing.SupportsFloat | typing.SupportsIndex, shaping: str) -> float:
-    """
-    A step's reward under env.shaping's `shaping`: "none" leaves it, "clip" clips it into [-1, 1],
-    "bipedal" makes a fall's -100 a 0. ValueError for another name.
     """
 HELD_OUT_SEED_BASE: int = 2147483648
 MAX_FUNCTION_WEIGHTS: int = 16777216

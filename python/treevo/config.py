@@ -117,7 +117,7 @@ class EnvConfig(_Model):
         "the fitness; all individuals of a generation play the same episode seeds, new each generation")
     shaping: Literal["none", "bipedal", "clip"] = Field("none", description="fitness shaping, in training only (never "
         'in `treevo eval`): "none" (the plain episode return), "bipedal" (no -100 for a fall), "clip" (each reward '
-        "clipped to [-1, 1]); native episodes shape in C++")
+        "clipped to [-1, 1]); C++ shapes, in native and Gymnasium episodes alike")
     reward_shift: float = Field(0.0, description="added to every step's reward in what the "
         "optimiser is told, nowhere else (the best, the target and confirmations keep the returns): ARS's shift, "
         "-1 on Hopper, Walker2d and Ant, takes away the bonus for staying alive, which otherwise pays a policy for "

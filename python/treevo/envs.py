@@ -62,16 +62,11 @@ def same_agent(a: str, b: str) -> bool:
 Shaping = Callable[[float, bool, np.ndarray], float]
 
 
-def _shaping(name: str) -> Shaping:
-    """The step hook of a shaping C++ defines (_core.shape_reward), so native episodes shape alike."""
-    def shaped(reward: float, terminated: bool, obs: np.ndarray) -> float:
-        return _core.shape_reward(float(reward), name)
-    return shaped
-
-
-# "clip": rewards in [-1, 1], as ARS trains on BipedalWalker; "bipedal": no -100 for a fall
-# (with it, standing still is the safest policy: thesis §4.3.2).
-SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _shaping("bipedal"), "clip": _shaping("clip")}
+# C++'s shapings (_core.RewardShaping), the ones native episodes run: "clip", rewards in [-1, 1], as
+# ARS trains on BipedalWalker; "bipedal", no -100 for a fall (with it, standing still is the safest
+# policy: thesis §4.3.2). play_steps applies them without a Python call per step.
+SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _core.RewardShaping("bipedal"),
+                                       "clip": _core.RewardShaping("clip")}
 
 
 def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:

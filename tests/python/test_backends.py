@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import treevo
-from treevo import seeds
+from treevo import _core, seeds
 from treevo.envs import (OBSERVATION_NAMES, episode_limit, make_env, replayed_episode, run_episode,
                          shaping_for, trajectories)
 from treevo.evaluation import NativeEvaluator, ProcessEvaluator, SerialEvaluator, make_evaluator, runs_natively
@@ -105,6 +105,18 @@ def test_run_episode_calls_the_shaping_and_step_hooks_once_per_step():
     assert episode.steps == 20 and len(calls) == 20 and cores == [env] * 20  # cut off at max_steps
     assert episode.ret == sum(2.0 * r for r, _, _ in calls) and episode.raw_return == sum(r for r, _, _ in calls)
     assert calls[-1][1] is False and calls[0][2] == (3,)
+
+
+@pytest.mark.parametrize("name", ["clip", "bipedal"])
+def test_a_named_shaping_shapes_in_the_step_loop_as_its_hook_does(name):
+    env = gym.make("BipedalWalker-v3")  # rewards past [-1, 1] and a fall's -100 within 300 steps
+    policy = treevo.Policy(treevo.Tree(24, 4, leaf="linear", seed=0), env.action_space)  # falls at step 98
+    named = _core.RewardShaping(name)
+    in_loop = run_episode(env, policy, seed=2, max_steps=300, shaping=named)
+    called = run_episode(env, policy, seed=2, max_steps=300, shaping=lambda r, t, o: named(r, t, o))
+    assert in_loop == called and in_loop.ret != in_loop.raw_return
+    with pytest.raises(ValueError, match='unknown shaping "sparse"'):
+        _core.RewardShaping("sparse")
 
 
 class BrokenEnv(RecordingEnv):
