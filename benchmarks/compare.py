@@ -13,7 +13,8 @@ seeds). A run that does not reach the target within --evaluations (the cap that 
 on how busy the machine is; --seconds is only a safety net) is censored. With --held-out N the
 policy each run stopped with plays N held-out episodes. Writes runs under OUT/runs and a
 summary to OUT.md and OUT.json; a run folder that holds a finished run of the same config is read,
-not run again, so an interrupted comparison can be completed (one of another config is an error).
+not run again, and an interrupted one is resumed where its checkpoint left it, so an interrupted
+comparison can be completed (a finished run of another config is an error).
 A comparison worth keeping is committed as its OUT.md and OUT.json in results/<task>/<question>/.
 """
 
@@ -25,6 +26,7 @@ import math
 import platform
 import shutil
 import statistics
+import sys
 import time
 from pathlib import Path
 
@@ -117,6 +119,15 @@ def finished_run(run_dir: Path, config: Config, refused: str) -> TrainState | No
     return state
 
 
+def interrupted_run(run_dir: Path, config: Config) -> bool:
+    """Whether `run_dir` holds a readable checkpoint of an unfinished run of `config`."""
+    try:
+        RunDir(run_dir).load_checkpoint()
+        return load_config(run_dir / "config.toml") == config
+    except (ValueError, OSError):
+        return False
+
+
 def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:
     """The run's best policy on `episodes` held-out episodes of `env_id` (None: the env it was trained
     on), cached in the run folder."""
@@ -136,8 +147,12 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     state = finished_run(run_dir, config, f"compare.py: {{run_dir}} holds a finished run of another config than "
                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
     if state is None:
-        shutil.rmtree(run_dir, ignore_errors=True)  # an interrupted run: start it again
-        train(config, run_dir)
+        if interrupted_run(run_dir, config):  # exact resume: the same result as a run never stopped
+            print(f"compare.py: resuming {run_dir}", file=sys.stderr, flush=True)
+            train(config, run_dir, resume=True)
+        else:
+            shutil.rmtree(run_dir, ignore_errors=True)  # nothing to resume, or another config's: start again
+            train(config, run_dir)
         state = finished_state(run_dir)
     rows = read_metrics(run_dir)
     run = {"seed": seed, "reached": state.stop_reason == "target", "evaluations": state.evaluations,

@@ -5,8 +5,10 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -71,6 +73,30 @@ def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(t
                            cwd=root)
     assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
     assert [p.stat().st_mtime_ns for p in checkpoints] == written
+
+
+def test_compare_resumes_an_interrupted_run_to_the_result_of_one_never_stopped(tmp_path):
+    def command(out):
+        return [sys.executable, str(BENCHMARKS / "compare.py"), "--variant", "a", "--variant", "b", "optimizer.sigma0=0.5",
+                "--config", "configs/cartpole_swingup.toml", "--seeds", "0", "--evaluations", "20000",
+                "--set", "budget.target=1e9", "--set", "evaluation.workers=1", "--out", str(out)]
+    root = BENCHMARKS.parent
+    whole = subprocess.run(command(tmp_path / "whole"), capture_output=True, text=True, timeout=600, cwd=root)
+    assert whole.returncode == 0, whole.stderr
+    stopped = subprocess.Popen(command(tmp_path / "cut"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               cwd=root)
+    metrics = tmp_path / "cut" / "runs" / "a-seed0" / "metrics.jsonl"
+    while stopped.poll() is None and (not metrics.exists() or len(metrics.read_text().splitlines()) < 10):
+        time.sleep(0.01)
+    stopped.send_signal(signal.SIGTERM)  # the trainer checkpoints and stops
+    assert stopped.wait(timeout=60) != 0, "the run was stopped part-way"
+    assert not (tmp_path / "cut.json").exists()
+    resumed = subprocess.run(command(tmp_path / "cut"), capture_output=True, text=True, timeout=600, cwd=root)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"resuming {tmp_path / 'cut' / 'runs' / 'a-seed0'}" in resumed.stderr
+    untimed = lambda out: [{k: v for k, v in run.items() if k != "seconds"}
+                           for run in json.loads(out.read_text())["runs"]]
+    assert untimed(tmp_path / "cut.json") == untimed(tmp_path / "whole.json")
 
 
 def test_compare_refuses_a_single_variant_and_duplicate_names(tmp_path):
