@@ -128,6 +128,22 @@ def interrupted_run(run_dir: Path, config: Config) -> bool:
         return False
 
 
+def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
+    """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
+    checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
+    run afresh; a finished run of another config is refused with `refused` (see `finished_run`)."""
+    state = finished_run(run_dir, config, refused)
+    if state is None:
+        if interrupted_run(run_dir, config):
+            print(f"{Path(sys.argv[0]).name}: resuming {run_dir}", file=sys.stderr, flush=True)
+            train(config, run_dir, resume=True)
+        else:
+            shutil.rmtree(run_dir, ignore_errors=True)  # nothing to resume, or another config's: start again
+            train(config, run_dir)
+        state = finished_state(run_dir)
+    return state
+
+
 def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:
     """The run's best policy on `episodes` held-out episodes of `env_id` (None: the env it was trained
     on), cached in the run folder."""
@@ -144,16 +160,8 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
                 run_dir: Path) -> dict:
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
-    state = finished_run(run_dir, config, f"compare.py: {{run_dir}} holds a finished run of another config than "
-                         f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
-    if state is None:
-        if interrupted_run(run_dir, config):  # exact resume: the same result as a run never stopped
-            print(f"compare.py: resuming {run_dir}", file=sys.stderr, flush=True)
-            train(config, run_dir, resume=True)
-        else:
-            shutil.rmtree(run_dir, ignore_errors=True)  # nothing to resume, or another config's: start again
-            train(config, run_dir)
-        state = finished_state(run_dir)
+    state = completed_run(run_dir, config, f"compare.py: {{run_dir}} holds a finished run of another config than "
+                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
     rows = read_metrics(run_dir)
     run = {"seed": seed, "reached": state.stop_reason == "target", "evaluations": state.evaluations,
            "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,

@@ -32,11 +32,10 @@ from treevo.config import load_config
 from treevo.confirmation import plays_mean
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
-from treevo.rundir import RunDir, read_metrics
-from treevo.train import train
+from treevo.rundir import read_metrics
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compare import finished_run  # noqa: E402  one rule for reading a finished run back
+from compare import completed_run  # noqa: E402  one rule for reading a run back, resuming or starting it
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 # BipedalWalker's reference ARS as the reference run used it; its default differs (8 directions, averaged theta).
@@ -74,12 +73,8 @@ def run_once(task: Task, mode: str, seed: int, seconds: float | None, episodes: 
                                          "budget.env_steps=0"]
     config = load_config(CONFIGS / task.config, [*(task.ars if mode == "ars" else []), *overrides, f"seed={seed}",
                                                  *budget])
-    state = finished_run(run_dir, config, f"vs_ars.py: {{run_dir}} holds a finished run of another config than "
-                                          f"{task.config} with this --seconds and --set; move it or give another --out")
-    if state is None:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        train(config, run_dir)
-        state = RunDir(run_dir).load_checkpoint()
+    state = completed_run(run_dir, config, f"vs_ars.py: {{run_dir}} holds a finished run of another config than "
+                                           f"{task.config} with this --seconds and --set; move it or give another --out")
     rows = read_metrics(run_dir)
     last, trained = rows[-1], load_config(run_dir / "config.toml")
     # ARS counts its directions' episodes: not the optimiser's mean, which plays one row a generation here
