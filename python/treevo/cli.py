@@ -194,7 +194,8 @@ def _export(args: argparse.Namespace) -> int:
 
 def _fitting(path: str | Path, env_id: str | None, role: str = "policy"):
     """The policy file at `path`, checked against the env it is to play; a misfit is an error naming the file."""
-    from .policy import Policy, env_id_for
+    from .envs import env_id_for
+    from .policy import Policy
 
     policy = Policy.load(path)
     try:

@@ -28,7 +28,8 @@ import numpy as np
 from . import seeds
 from ._core import ActionSpace, Tree
 from .evaluation import Evaluator, at_least, opened
-from .policy import Policy, env_id_for
+from .envs import env_id_for
+from .policy import Policy
 
 
 @dataclass

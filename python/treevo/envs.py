@@ -6,12 +6,15 @@ import functools
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 
 from . import _core
-from .policy import Policy
+
+if TYPE_CHECKING:
+    from .policy import Policy  # the episode loops take one; annotations only
 
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
@@ -92,6 +95,26 @@ def env_spaces(env_id: str) -> tuple[gym.Space, gym.Space]:
         raise ValueError(f"{env_id}: a tree reads a flat vector observation (a 1-D Box), but this env observes "
                          f"{spaces[0]}")
     return spaces
+
+
+def env_shape(env_id: str) -> tuple[int, int, Any]:
+    """The env's (inputs, outputs, action space): what a search's tree is built for."""
+    observation_space, action_space = env_spaces(env_id)
+    outputs = int(action_space.n) if hasattr(action_space, "n") else int(np.prod(action_space.shape))
+    return int(np.prod(observation_space.shape)), outputs, action_space
+
+
+def env_id_for(policy: Policy, env_id: str | None, role: str = "policy") -> str:
+    """`env_id` if given, else the one the policy file names; a ValueError if neither is there, or if the
+    policy's tree does not fit that env (checked here, before any episode, the same for native and Gymnasium ids)."""
+    env_id = env_id or policy.env_id
+    if not env_id:
+        raise ValueError(f"the {role} names no environment; pass --env")
+    inputs, outputs, _ = env_shape(env_id)
+    if (policy.tree.inputs, policy.tree.outputs) != (inputs, outputs):
+        raise ValueError(f"the {role}'s tree takes {policy.tree.inputs} inputs and gives {policy.tree.outputs} "
+                         f"outputs, {env_id} needs {inputs} and {outputs}")
+    return env_id
 
 
 def episode_limit(env: gym.Env, max_steps: int) -> int:

@@ -24,9 +24,9 @@ from typing import Any, Protocol
 import numpy as np
 
 from ._core import Tree, native_env_ids, native_population, native_rollouts
-from .envs import Episode, env_spaces
+from .envs import Episode, env_id_for, env_spaces
 from .native_envs import is_native
-from .policy import Policy, env_id_for
+from .policy import Policy
 from .runner import (EpisodeRunner, Episodes, EpisodeSettings, EvaluationError, LocalProfiles, WorkerDeaths,
                      episode_error, episode_name)
 

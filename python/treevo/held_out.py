@@ -10,9 +10,9 @@ import numpy as np
 
 from . import seeds
 from .atomic import atomic_write_bytes
-from .envs import episode_limit, make_env, run_episode
+from .envs import env_id_for, episode_limit, make_env, run_episode
 from .evaluation import evaluate
-from .policy import Policy, env_id_for
+from .policy import Policy
 
 
 @dataclass

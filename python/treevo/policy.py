@@ -18,21 +18,6 @@ from . import _core
 from .atomic import atomic_write_text
 
 
-def env_id_for(policy: _core.Policy, env_id: str | None, role: str = "policy") -> str:
-    """`env_id` if given, else the one the policy file names; a ValueError if neither is there, or if the
-    policy's tree does not fit that env (checked here, before any episode, the same for native and Gymnasium ids)."""
-    from .search import env_shape  # search builds on this module
-
-    env_id = env_id or policy.env_id
-    if not env_id:
-        raise ValueError(f"the {role} names no environment; pass --env")
-    inputs, outputs, _ = env_shape(env_id)
-    if (policy.tree.inputs, policy.tree.outputs) != (inputs, outputs):
-        raise ValueError(f"the {role}'s tree takes {policy.tree.inputs} inputs and gives {policy.tree.outputs} "
-                         f"outputs, {env_id} needs {inputs} and {outputs}")
-    return env_id
-
-
 def action_space_from_gym(space: Any) -> _core.ActionSpace:
     """The core action space for a Gymnasium ``Discrete`` or 1-D ``Box`` space."""
     if isinstance(space, _core.ActionSpace):

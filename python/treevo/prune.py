@@ -27,7 +27,8 @@ import numpy as np
 from . import seeds
 from ._core import ActionSpace, Tree
 from .evaluation import Evaluator, at_least, opened
-from .policy import Policy, env_id_for
+from .envs import env_id_for
+from .policy import Policy
 from .simplify import check_tolerance
 
 _BEYOND = 1e300  # a threshold no observation reaches (finite: a policy's weights must be)

@@ -51,7 +51,8 @@ import numpy as np
 from . import seeds
 from ._core import Tree
 from .evaluation import Evaluator, at_least, opened
-from .policy import Policy, env_id_for
+from .envs import env_id_for
+from .policy import Policy
 from .search_space import observation_moments
 
 _MIN_SPLIT_GAIN = 2  # states a split must bring into agreement with the teacher

@@ -14,7 +14,7 @@ import numpy as np
 from ._core import Tree
 from .config import Config, ConfigError
 from . import seeds as streams
-from .envs import env_spaces, same_agent
+from .envs import same_agent
 from .evaluation import Evaluator
 from .optimizers import Optimizer, make_optimizer
 from .policy import Policy
@@ -84,13 +84,6 @@ def popsize(config: Config, restart: int) -> int:
 def keeps(kept: Candidate | None, ended: Candidate) -> bool:
     """Whether a search that ended short of the target is the one to keep: it beat those before."""
     return kept is None or ended.score > kept.score
-
-
-def env_shape(env_id: str) -> tuple[int, int, Any]:
-    """The env's (inputs, outputs, action space): what a search's tree is built for."""
-    observation_space, action_space = env_spaces(env_id)
-    outputs = int(action_space.n) if hasattr(action_space, "n") else int(np.prod(action_space.shape))
-    return int(np.prod(observation_space.shape)), outputs, action_space
 
 
 def new_search(config: Config, evaluator: Evaluator, shape: tuple[int, int, Any],

@@ -27,7 +27,8 @@ import numpy as np
 from . import seeds
 from ._core import Tree
 from .evaluation import at_least, opened
-from .policy import Policy, env_id_for
+from .envs import env_id_for
+from .policy import Policy
 from .search_space import observation_moments
 
 

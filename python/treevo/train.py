@@ -21,6 +21,7 @@ from threadpoolctl import threadpool_limits
 from . import confirmation
 from ._core import Tree
 from .config import Config, dump_config
+from .envs import env_shape
 from . import seeds as streams
 from .evaluation import Evaluator, make_evaluator
 from .optimizers import Optimizer
@@ -29,8 +30,7 @@ from .policy import Policy
 from .progress import Progress
 from .rundir import CHECKPOINT, RunDir
 from .runner import EpisodeSettings, fitness
-from .search import (Candidate, check_fits, env_shape, initial_tree, keeps,
-                     may_restart, new_search)
+from .search import Candidate, check_fits, initial_tree, keeps, may_restart, new_search
 from .search_space import SearchSpace
 
 CHECKPOINT_EVERY = 10  # generations

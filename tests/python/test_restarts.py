@@ -9,7 +9,8 @@ import treevo
 from treevo.config import load_config
 from treevo.evaluation import make_evaluator
 from treevo.runner import EpisodeSettings
-from treevo.search import Candidate, env_shape, keeps, may_restart, new_search
+from treevo.envs import env_shape
+from treevo.search import Candidate, keeps, may_restart, new_search
 from treevo.train import Stagnation, Trainer
 
 # One leaf that never grows, on the native CartPole (fast); no target, so nothing confirms.
