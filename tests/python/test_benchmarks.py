@@ -185,6 +185,40 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
 
 
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) on PATH")
+def test_hindsight_counts_the_draws_where_a_method_is_within_the_factor_of_the_best_fixed_size(tmp_path):
+    def table(path, runs):
+        path.write_text(json.dumps({"runs": [{"variant": v, "seed": s, "reached": steps is not None,
+                                               "env_steps": steps or 10**9} for v, s, steps in runs]}))
+        return str(path)
+    # fixed-3 is the best size on every seed; "close" stays within 1.25 x of it, "slow" never does;
+    # "grown" (a compare.py name, read as "default") misses the target on one seed of two.
+    first = table(tmp_path / "a.json", [(v, s, steps) for s in range(3) for v, steps in
+                                        (("leaf-cma", 200), ("fixed-3", 100), ("close", 120), ("slow", 300))])
+    second = table(tmp_path / "b.json", [(v, s, steps) for s in range(3, 6) for v, steps in
+                                         (("leaf-cma", 200), ("fixed-3", 100), ("close", 110), ("slow", 250))]
+                   + [("grown", s, 100 if s % 2 else None) for s in range(6)])
+    script = [sys.executable, str(BENCHMARKS / "hindsight.py"), first, second]
+    options = ["--resamples", "200", "--draw", "4", "--alias", "grown=default"]
+
+    def rows(*extra):
+        result = subprocess.run([*script, *options, *extra], capture_output=True, text=True, timeout=120)
+        assert result.returncode == 0, result.stderr
+        assert "6 seeds pooled (0-5) from 2 tables; the best fixed size over all of them: fixed-3" in result.stdout
+        found = re.findall(r"^\| ([\w-]+) \| (\d+)/6 \| [\d,]+ \| ([\d.]+) \| ([\d.]+) \|$", result.stdout, re.M)
+        return {name: (int(reached), float(ratio), float(p)) for name, reached, ratio, p in found}
+
+    table_rows = rows()
+    assert table_rows["close"] == (6, 1.15, 1.0) and table_rows["slow"] == (6, 2.75, 0.0)
+    assert table_rows["fixed-3"] == (6, 1.0, 1.0) and table_rows["leaf-cma"][2] == 0.0
+    reached, ratio, p = table_rows["default"]
+    assert (reached, ratio) == (3, 1.0) and p < 0.2  # a draw passes only if it holds no missed seed
+    assert rows("--within", "1.1", "--methods", "fixed-3", "close")["close"][2] < 1.0  # 120 on seeds 0-2 is 1.2 x
+    twice = subprocess.run([*script, first], capture_output=True, text=True, timeout=120)
+    assert twice.returncode != 0 and "leaf-cma seed 0 is in an earlier file too" in twice.stderr
+    unknown = subprocess.run([*script, "--methods", "nope"], capture_output=True, text=True, timeout=120)
+    assert unknown.returncode == 2 and "--methods nope: not in the tables" in unknown.stderr
+
+
 def test_export_prints_sizes_and_both_times_for_a_policy(treevo_eval):
     if treevo_eval is None:
         pytest.skip("treevo-eval is not built")

@@ -1,0 +1,93 @@
+"""How often would issue #36's growth condition hold by the luck of the seeds? A bootstrap over pooled runs.
+
+    python benchmarks/hindsight.py results/structure/acrobot.json results/structure/acrobot_seeds10-19.json \
+        [--methods fixed-15 default ...] [--within 1.25] [--draw 10] [--resamples 10000] [--alias A=B]
+
+The condition: on a set of seeds, a method reaches the target on at least as many seeds as the best
+fixed size chosen in hindsight (structure.py's rule: most seeds reached, then fewest median env steps),
+at no more than `--within` x that size's median env steps. Each JSON is a structure.py or compare.py
+table (its "runs"); the runs of all files are pooled over the seeds every method has. Draws of `--draw`
+seeds with replacement then say how often the condition holds for each method (`--methods`, else
+every method of the tables), the fixed sizes (those named leaf-cma or fixed-N) included: where every
+size is as fast as the others, even the best one in expectation passes only about half the draws, so
+a miss on one set of seeds says little.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from pathlib import Path
+
+import numpy as np
+
+from structure import best_fixed
+
+FIXED_PREFIXES = ("leaf-cma", "fixed-")
+
+
+def pooled(paths: list[Path], aliases: dict[str, str]) -> dict[str, dict[int, dict]]:
+    """method -> seed -> run, from every file; a method and seed twice is an error (which file to trust?)."""
+    by: dict[str, dict[int, dict]] = {}
+    for path in paths:
+        for run in json.loads(path.read_text())["runs"]:
+            name = aliases.get(run["variant"], run["variant"])
+            if run["seed"] in by.setdefault(name, {}):
+                raise SystemExit(f"hindsight.py: {path}: {name} seed {run['seed']} is in an earlier file too")
+            by[name][run["seed"]] = {**run, "variant": name}
+    return by
+
+
+def holds(runs: list[dict], method: str, fixed: list[str], within: float) -> bool:
+    best = best_fixed(runs, fixed)
+    reached = {name: [r["env_steps"] for r in runs if r["variant"] == name and r["reached"]] for name in (method, best)}
+    if len(reached[method]) < len(reached[best]):
+        return False
+    return not reached[best] or statistics.median(reached[method]) <= within * statistics.median(reached[best])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("tables", nargs="+", type=Path, help="structure.py or compare.py JSON tables")
+    parser.add_argument("--methods", nargs="+", metavar="METHOD", help="only these (default: every method of the "
+                        "tables); pooled over the seeds all of them have")
+    parser.add_argument("--within", type=float, default=1.25, help="of the best fixed size's median env steps")
+    parser.add_argument("--draw", type=int, default=10, help="seeds per draw (the issue's claim sets have 10)")
+    parser.add_argument("--resamples", type=int, default=10_000)
+    parser.add_argument("--seed", type=int, default=0, help="of the draws")
+    parser.add_argument("--fixed", nargs="+", metavar="METHOD",
+                        help="only these fixed sizes (default: every leaf-cma and fixed-N of the tables)")
+    parser.add_argument("--alias", action="append", default=[], metavar="NAME=METHOD",
+                        help="read a compare.py variant as a structure.py method (e.g. fixed15=fixed-15)")
+    args = parser.parse_args()
+    aliases = dict(a.split("=", 1) for a in args.alias)
+    by = pooled(args.tables, aliases)
+    names = args.methods or list(by)
+    if unknown := sorted(set(names) - set(by)):
+        parser.error(f"--methods {' '.join(unknown)}: not in the tables, which have {sorted(by)}")
+    fixed = [name for name in names if name.startswith(FIXED_PREFIXES)]
+    if not fixed:
+        parser.error(f"no fixed size among {names} (a method named leaf-cma or fixed-N)")
+    seeds = sorted(set.intersection(*(set(by[name]) for name in names)))
+    if not seeds:
+        parser.error(f"no seed has a run of every method {names}")
+    rng = np.random.default_rng(args.seed)
+    draws = [rng.choice(seeds, size=args.draw) for _ in range(args.resamples)]
+    runs_of = lambda chosen: [by[name][int(s)] for s in chosen for name in names]  # a seed drawn twice counts twice
+    best = best_fixed(runs_of(seeds), fixed)
+    print(f"{len(seeds)} seeds pooled ({seeds[0]}-{seeds[-1]}) from {len(args.tables)} tables; the best fixed size over "
+          f"all of them: {best}; {args.resamples:,} draws of {args.draw} seeds\n")
+    print(f"| method | reached | median env steps | / {best} | P(within {args.within:g} x the best fixed size in "
+          f"hindsight) |\n|---|---|---|---|---|")
+    for name in names:
+        done = [by[name][s]["env_steps"] for s in seeds if by[name][s]["reached"]]
+        best_done = [by[best][s]["env_steps"] for s in seeds if by[best][s]["reached"]]
+        median = statistics.median(done) if done else float("nan")
+        share = np.mean([holds(runs_of(d), name, fixed, args.within) for d in draws])
+        print(f"| {name} | {len(done)}/{len(seeds)} | {median:,.0f} | {median / statistics.median(best_done):.2f} | "
+              f"{share:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
