@@ -24,7 +24,6 @@ import argparse
 import json
 import math
 import platform
-import shutil
 import statistics
 import sys
 import time
@@ -37,7 +36,7 @@ from treevo.config import Config, load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
-from treevo.train import TrainState, train
+from treevo.train import Trainer, TrainState
 
 QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
     # The thesis' reset against this project's warm start, on the same growth schedule.
@@ -119,29 +118,41 @@ def finished_run(run_dir: Path, config: Config, refused: str) -> TrainState | No
     return state
 
 
-def interrupted_run(run_dir: Path, config: Config) -> bool:
-    """Whether `run_dir` holds a readable checkpoint of an unfinished run of `config`."""
-    try:
-        RunDir(run_dir).load_checkpoint()
-        return load_config(run_dir / "config.toml") == config
-    except (ValueError, OSError):
-        return False
-
-
 def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
     """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
     checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
-    run afresh; a finished run of another config is refused with `refused` (see `finished_run`)."""
-    state = finished_run(run_dir, config, refused)
-    if state is None:
-        if interrupted_run(run_dir, config):
-            print(f"{Path(sys.argv[0]).name}: resuming {run_dir}", file=sys.stderr, flush=True)
-            train(config, run_dir, resume=True)
-        else:
-            shutil.rmtree(run_dir, ignore_errors=True)  # nothing to resume, or another config's: start again
-            train(config, run_dir)
-        state = finished_state(run_dir)
-    return state
+    run afresh. A finished run of another config is refused with `refused` (see `finished_run`), and
+    so is a folder another process is training in (the lock `treevo train` takes): two suites over one
+    --runs must not both write one run."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    run = RunDir(run_dir)
+    with run.locked():
+        state = finished_run(run_dir, config, refused)
+        if state is not None:
+            return state
+        trainer = None
+        if run.holds_run() and load_config_or_none(run_dir) == config:
+            try:
+                trainer = Trainer(config, run_dir, resume=True)
+                print(f"{Path(sys.argv[0]).name}: resuming {run_dir}", file=sys.stderr, flush=True)
+            except ValueError as e:  # a checkpoint of another treevo, or none yet: the run starts again
+                print(f"{Path(sys.argv[0]).name}: not resuming {run_dir} ({e}); starting it again", file=sys.stderr,
+                      flush=True)
+        if trainer is None:
+            run.clear()
+            for cached in run_dir.glob("held_out_*.json"):  # a score of what was there before
+                cached.unlink()
+            trainer = Trainer(config, run_dir)
+        trainer.run_loop()
+        return finished_state(run_dir)
+
+
+def load_config_or_none(run_dir: Path) -> Config | None:
+    """The config a run folder holds, or None where it has none or one this treevo cannot read."""
+    try:
+        return load_config(run_dir / "config.toml")
+    except ValueError:
+        return None
 
 
 def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:

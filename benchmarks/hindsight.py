@@ -44,6 +44,7 @@ def holds(runs: list[dict], method: str, fixed: list[str], within: float) -> boo
     reached = {name: [r["env_steps"] for r in runs if r["variant"] == name and r["reached"]] for name in (method, best)}
     if len(reached[method]) < len(reached[best]):
         return False
+    # Where no fixed size reached the target in the draw, reaching it as often (maybe never) is enough.
     return not reached[best] or statistics.median(reached[method]) <= within * statistics.median(reached[best])
 
 
@@ -56,11 +57,11 @@ def main() -> None:
     parser.add_argument("--draw", type=int, default=10, help="seeds per draw (the issue's claim sets have 10)")
     parser.add_argument("--resamples", type=int, default=10_000)
     parser.add_argument("--seed", type=int, default=0, help="of the draws")
-    parser.add_argument("--fixed", nargs="+", metavar="METHOD",
-                        help="only these fixed sizes (default: every leaf-cma and fixed-N of the tables)")
     parser.add_argument("--alias", action="append", default=[], metavar="NAME=METHOD",
                         help="read a compare.py variant as a structure.py method (e.g. fixed15=fixed-15)")
     args = parser.parse_args()
+    if bad := [a for a in args.alias if "=" not in a]:
+        parser.error(f"--alias {bad[0]}: expected NAME=METHOD")
     aliases = dict(a.split("=", 1) for a in args.alias)
     by = pooled(args.tables, aliases)
     names = args.methods or list(by)
@@ -76,17 +77,18 @@ def main() -> None:
     draws = [rng.choice(seeds, size=args.draw) for _ in range(args.resamples)]
     runs_of = lambda chosen: [by[name][int(s)] for s in chosen for name in names]  # a seed drawn twice counts twice
     best = best_fixed(runs_of(seeds), fixed)
-    print(f"{len(seeds)} seeds pooled ({seeds[0]}-{seeds[-1]}) from {len(args.tables)} tables; the best fixed size over "
-          f"all of them: {best}; {args.resamples:,} draws of {args.draw} seeds\n")
-    print(f"| method | reached | median env steps | / {best} | P(within {args.within:g} x the best fixed size in "
-          f"hindsight) |\n|---|---|---|---|---|")
+    best_done = [by[best][s]["env_steps"] for s in seeds if by[best][s]["reached"]]
+    span = f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ", ".join(map(str, seeds))
+    print(f"{len(seeds)} seeds pooled ({span}) from {len(args.tables)} tables; fixed sizes {', '.join(fixed)}, "
+          f"the best over all seeds {best}; {args.resamples:,} draws of {args.draw} seeds\n")
+    print(f"| method | reached | median env steps | / {best} | P(within {args.within:g} x the best of the fixed sizes "
+          f"in hindsight) |\n|---|---|---|---|---|")
     for name in names:
         done = [by[name][s]["env_steps"] for s in seeds if by[name][s]["reached"]]
-        best_done = [by[best][s]["env_steps"] for s in seeds if by[best][s]["reached"]]
-        median = statistics.median(done) if done else float("nan")
+        median = f"{statistics.median(done):,.0f}" if done else "-"
+        ratio = f"{statistics.median(done) / statistics.median(best_done):.2f}" if done and best_done else "-"
         share = np.mean([holds(runs_of(d), name, fixed, args.within) for d in draws])
-        print(f"| {name} | {len(done)}/{len(seeds)} | {median:,.0f} | {median / statistics.median(best_done):.2f} | "
-              f"{share:.2f} |")
+        print(f"| {name} | {len(done)}/{len(seeds)} | {median} | {ratio} | {share:.2f} |")
 
 
 if __name__ == "__main__":

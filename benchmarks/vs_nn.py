@@ -42,13 +42,12 @@ from treevo import Policy, held_out_seeds
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
-from treevo.rundir import RunDir, read_metrics
+from treevo.rundir import read_metrics
 from treevo import seeds
-from treevo.train import train
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
-from compare import finished_run  # noqa: E402  one rule for reading a finished run back
+from compare import completed_run  # noqa: E402  one rule for reading a run back, resuming or starting it
 from export import find_treevo_eval  # noqa: E402  one way to find treevo-eval
 
 # rl-baselines3-zoo's tuned entries (hyperparams/td3.yml, tqc.yml, ppo.yml; the zoo names the v2 Box2D envs
@@ -232,12 +231,9 @@ def run_tree(task: str, seed: int, overrides: list[str], episodes: int, runs: Pa
     config_path, env_id, threshold = TASKS[task]
     run_dir = runs / f"{task}-tree-seed{seed}"
     config = load_config(REPO / config_path, [f"seed={seed}", "evaluation.workers=1", *overrides])
-    if finished_run(run_dir, config, f"vs_nn.py: {{run_dir}} holds a finished run of another config than "
-                    f"{config_path} with {overrides}; remove it or choose another --runs") is None:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        train(config, run_dir)
+    state = completed_run(run_dir, config, f"vs_nn.py: {{run_dir}} holds a finished run of another config than "
+                          f"{config_path} with {overrides}; remove it or choose another --runs")
     last = read_metrics(run_dir)[-1]
-    state = RunDir(run_dir).load_checkpoint()
     policy_path = run_dir / "policies" / "best.json"
     policy = Policy.load(policy_path)
     report = evaluate_policy(policy, env_id, episodes=episodes, workers=1)

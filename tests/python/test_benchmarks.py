@@ -16,6 +16,7 @@ import pytest
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
+from treevo.rundir import RunDir
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
@@ -83,10 +84,12 @@ def test_compare_resumes_an_interrupted_run_to_the_result_of_one_never_stopped(t
     root = BENCHMARKS.parent
     whole = subprocess.run(command(tmp_path / "whole"), capture_output=True, text=True, timeout=600, cwd=root)
     assert whole.returncode == 0, whole.stderr
-    stopped = subprocess.Popen(command(tmp_path / "cut"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    stopped = subprocess.Popen(command(tmp_path / "cut"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                cwd=root)
     metrics = tmp_path / "cut" / "runs" / "a-seed0" / "metrics.jsonl"
+    deadline = time.monotonic() + 300
     while stopped.poll() is None and (not metrics.exists() or len(metrics.read_text().splitlines()) < 10):
+        assert time.monotonic() < deadline, "no ten generations in 300 s"
         time.sleep(0.01)
     stopped.send_signal(signal.SIGTERM)  # the trainer checkpoints and stops
     assert stopped.wait(timeout=60) != 0, "the run was stopped part-way"
@@ -97,6 +100,21 @@ def test_compare_resumes_an_interrupted_run_to_the_result_of_one_never_stopped(t
     untimed = lambda out: [{k: v for k, v in run.items() if k != "seconds"}
                            for run in json.loads(out.read_text())["runs"]]
     assert untimed(tmp_path / "cut.json") == untimed(tmp_path / "whole.json")
+    generations = lambda out: [json.loads(line)["generation"] for line in
+                               (out / "runs" / "a-seed0" / "metrics.jsonl").read_text().splitlines()]
+    assert generations(tmp_path / "cut") == generations(tmp_path / "whole")  # one run's rows, each once
+
+
+def test_compare_refuses_a_run_folder_another_process_trains_in(tmp_path):
+    held = tmp_path / "cmp" / "runs" / "a-seed0"
+    held.mkdir(parents=True)
+    command = [sys.executable, str(BENCHMARKS / "compare.py"), "--variant", "a", "--variant", "b", "optimizer.sigma0=0.5",
+               "--config", "configs/cartpole_swingup.toml", "--seeds", "0", "--evaluations", "200",
+               "--set", "evaluation.workers=1", "--out", str(tmp_path / "cmp")]
+    with RunDir(held).locked():  # as a second suite over the same runs would hold it
+        refused = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert refused.returncode != 0 and "expected a run folder no other process is training in" in refused.stderr
+    assert list(held.iterdir()) == []  # nothing written into the held folder
 
 
 def test_compare_refuses_a_single_variant_and_duplicate_names(tmp_path):
@@ -184,7 +202,6 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
     assert wrong.returncode == 2 and "invalid choice: 'leaf'" in wrong.stderr
 
 
-@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) on PATH")
 def test_hindsight_counts_the_draws_where_a_method_is_within_the_factor_of_the_best_fixed_size(tmp_path):
     def table(path, runs):
         path.write_text(json.dumps({"runs": [{"variant": v, "seed": s, "reached": steps is not None,
@@ -203,22 +220,25 @@ def test_hindsight_counts_the_draws_where_a_method_is_within_the_factor_of_the_b
     def rows(*extra):
         result = subprocess.run([*script, *options, *extra], capture_output=True, text=True, timeout=120)
         assert result.returncode == 0, result.stderr
-        assert "6 seeds pooled (0-5) from 2 tables; the best fixed size over all of them: fixed-3" in result.stdout
+        assert re.search(r"^6 seeds pooled \(0-5\) from 2 tables; fixed sizes [\w, -]+, the best over all seeds fixed-3;",
+                         result.stdout, re.M), result.stdout
         found = re.findall(r"^\| ([\w-]+) \| (\d+)/6 \| [\d,]+ \| ([\d.]+) \| ([\d.]+) \|$", result.stdout, re.M)
-        return {name: (int(reached), float(ratio), float(p)) for name, reached, ratio, p in found}
+        return {name: (int(reached), float(ratio), float(p)) for name, reached, ratio, p in found}, result.stdout
 
-    table_rows = rows()
+    table_rows, printed = rows()
+    assert "fixed sizes leaf-cma, fixed-3," in printed
     assert table_rows["close"] == (6, 1.15, 1.0) and table_rows["slow"] == (6, 2.75, 0.0)
     assert table_rows["fixed-3"] == (6, 1.0, 1.0) and table_rows["leaf-cma"][2] == 0.0
     reached, ratio, p = table_rows["default"]
     assert (reached, ratio) == (3, 1.0) and p < 0.2  # a draw passes only if it holds no missed seed
-    assert rows("--within", "1.1", "--methods", "fixed-3", "close")["close"][2] < 1.0  # 120 on seeds 0-2 is 1.2 x
+    assert rows("--within", "1.1", "--methods", "fixed-3", "close")[0]["close"][2] < 1.0  # 120 on seeds 0-2 is 1.2 x
     twice = subprocess.run([*script, first], capture_output=True, text=True, timeout=120)
     assert twice.returncode != 0 and "leaf-cma seed 0 is in an earlier file too" in twice.stderr
     unknown = subprocess.run([*script, "--methods", "nope"], capture_output=True, text=True, timeout=120)
     assert unknown.returncode == 2 and "--methods nope: not in the tables" in unknown.stderr
 
 
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) on PATH")
 def test_export_prints_sizes_and_both_times_for_a_policy(treevo_eval):
     if treevo_eval is None:
         pytest.skip("treevo-eval is not built")
