@@ -18,11 +18,14 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from structure import best_fixed
+
+from treevo.atomic import atomic_write_text
 
 FIXED_PREFIXES = ("leaf-cma", "fixed-")
 
@@ -57,6 +60,7 @@ def main() -> None:
     parser.add_argument("--draw", type=int, default=10, help="seeds per draw (the issue's claim sets have 10)")
     parser.add_argument("--resamples", type=int, default=10_000)
     parser.add_argument("--seed", type=int, default=0, help="of the draws")
+    parser.add_argument("--out", type=Path, metavar="PATH", help="also write the table to PATH.md and its rows to PATH.json")
     parser.add_argument("--alias", action="append", default=[], metavar="NAME=METHOD",
                         help="read a compare.py variant as a structure.py method (e.g. fixed15=fixed-15)")
     args = parser.parse_args()
@@ -79,17 +83,27 @@ def main() -> None:
     best = best_fixed(runs_of(seeds), fixed)
     best_done = [by[best][s]["env_steps"] for s in seeds if by[best][s]["reached"]]
     span = f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ", ".join(map(str, seeds))
-    print(f"{len(seeds)} seeds pooled ({span}) from {len(args.tables)} tables; fixed sizes {', '.join(fixed)}, "
-          f"the best over all seeds {best}; {args.resamples:,} draws of {args.draw} seeds\n")
-    print(f"| method | reached | median env steps | / {best} | P(within {args.within:g} x the best of the fixed sizes "
-          f"in hindsight) |\n|---|---|---|---|---|")
+    lines = [f"{len(seeds)} seeds pooled ({span}) from {len(args.tables)} tables; fixed sizes {', '.join(fixed)}, "
+             f"the best over all seeds {best}; {args.resamples:,} draws of {args.draw} seeds", "",
+             f"| method | reached | median env steps | / {best} | P(within {args.within:g} x the best of the fixed sizes "
+             f"in hindsight) |", "|---|---|---|---|---|"]
+    rows = []
     for name in names:
         done = [by[name][s]["env_steps"] for s in seeds if by[name][s]["reached"]]
         median = f"{statistics.median(done):,.0f}" if done else "-"
         ratio = f"{statistics.median(done) / statistics.median(best_done):.2f}" if done and best_done else "-"
-        share = np.mean([holds(runs_of(d), name, fixed, args.within) for d in draws])
-        print(f"| {name} | {len(done)}/{len(seeds)} | {median} | {ratio} | {share:.2f} |")
-
+        share = float(np.mean([holds(runs_of(d), name, fixed, args.within) for d in draws]))
+        lines.append(f"| {name} | {len(done)}/{len(seeds)} | {median} | {ratio} | {share:.2f} |")
+        rows.append({"method": name, "reached": len(done), "seeds": len(seeds), "p_within": share})
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if args.out:
+        command = " ".join(["python benchmarks/hindsight.py", *sys.argv[1:]])
+        atomic_write_text(args.out.with_suffix(".md"), f"# How often #36's growth condition holds on draws of {args.draw} "
+                                                       f"seeds\n\n`{command}`\n\n{text}")
+        atomic_write_text(args.out.with_suffix(".json"), json.dumps(
+            {"tables": list(map(str, args.tables)), "seeds": seeds, "best_fixed": best, "within": args.within,
+             "draw": args.draw, "resamples": args.resamples, "rows": rows}, indent=1) + "\n")
 
 if __name__ == "__main__":
     main()

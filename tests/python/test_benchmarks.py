@@ -231,7 +231,11 @@ def test_hindsight_counts_the_draws_where_a_method_is_within_the_factor_of_the_b
     assert table_rows["fixed-3"] == (6, 1.0, 1.0) and table_rows["leaf-cma"][2] == 0.0
     reached, ratio, p = table_rows["default"]
     assert (reached, ratio) == (3, 1.0) and p < 0.2  # a draw passes only if it holds no missed seed
-    assert rows("--within", "1.1", "--methods", "fixed-3", "close")[0]["close"][2] < 1.0  # 120 on seeds 0-2 is 1.2 x
+    within = rows("--within", "1.1", "--methods", "fixed-3", "close", "--out", str(tmp_path / "h"))[0]
+    assert within["close"][2] < 1.0  # 120 on seeds 0-2 is 1.2 x
+    written = json.loads((tmp_path / "h.json").read_text())
+    assert [(r["method"], r["p_within"]) for r in written["rows"]] == [("fixed-3", 1.0), ("close", within["close"][2])]
+    assert "| close | 6/6 |" in (tmp_path / "h.md").read_text()
     twice = subprocess.run([*script, first], capture_output=True, text=True, timeout=120)
     assert twice.returncode != 0 and "leaf-cma seed 0 is in an earlier file too" in twice.stderr
     unknown = subprocess.run([*script, "--methods", "nope"], capture_output=True, text=True, timeout=120)
