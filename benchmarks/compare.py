@@ -100,6 +100,9 @@ def paired_difference(runs: list[dict], variant: str, baseline: str, key: str = 
             f"{sum(d > 0 for d in diffs)}/{len(diffs)} |")
 
 
+HELD_OUT_CACHE = "held_out_"  # held_out's score files in a run folder: HELD_OUT_CACHE + episodes [+ _env] + .json
+
+
 def finished_state(run_dir: Path) -> TrainState | None:
     """The final state of a finished run in `run_dir`, or None."""
     try:
@@ -131,7 +134,7 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
         if state is not None:
             return state
         trainer = None
-        if run.holds_run() and load_config_or_none(run_dir) == config:
+        if load_config_or_none(run_dir) == config:
             try:
                 trainer = Trainer(config, run_dir, resume=True)
                 print(f"{Path(sys.argv[0]).name}: resuming {run_dir}", file=sys.stderr, flush=True)
@@ -140,7 +143,7 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
                       flush=True)
         if trainer is None:
             run.clear()
-            for cached in run_dir.glob("held_out_*.json"):  # a score of what was there before
+            for cached in run_dir.glob(f"{HELD_OUT_CACHE}*.json"):  # a score of what was there before
                 cached.unlink()
             trainer = Trainer(config, run_dir)
         trainer.run_loop()
@@ -159,7 +162,7 @@ def held_out(run_dir: Path, episodes: int, env_id: str | None = None) -> dict:
     """The run's best policy on `episodes` held-out episodes of `env_id` (None: the env it was trained
     on), cached in the run folder."""
     on = "" if env_id is None else "_" + env_id.replace("/", "_")
-    cached = run_dir / f"held_out_{episodes}{on}.json"
+    cached = run_dir / f"{HELD_OUT_CACHE}{episodes}{on}.json"
     if cached.exists():
         return json.loads(cached.read_text())
     report = evaluate_policy(Policy.load(run_dir / "policies" / "best.json"), env_id, episodes=episodes, workers=0)

@@ -23,11 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from structure import best_fixed
+from structure import FIXED_SIZES, best_fixed
 
 from treevo.atomic import atomic_write_text
-
-FIXED_PREFIXES = ("leaf-cma", "fixed-")
 
 
 def pooled(paths: list[Path], aliases: dict[str, str]) -> dict[str, dict[int, dict]]:
@@ -42,8 +40,8 @@ def pooled(paths: list[Path], aliases: dict[str, str]) -> dict[str, dict[int, di
     return by
 
 
-def holds(runs: list[dict], method: str, fixed: list[str], within: float) -> bool:
-    best = best_fixed(runs, fixed)
+def holds(runs: list[dict], method: str, best: str, within: float) -> bool:
+    """Whether `method` meets the condition against the fixed size `best` on the draw's `runs`."""
     reached = {name: [r["env_steps"] for r in runs if r["variant"] == name and r["reached"]] for name in (method, best)}
     if len(reached[method]) < len(reached[best]):
         return False
@@ -71,15 +69,17 @@ def main() -> None:
     names = args.methods or list(by)
     if unknown := sorted(set(names) - set(by)):
         parser.error(f"--methods {' '.join(unknown)}: not in the tables, which have {sorted(by)}")
-    fixed = [name for name in names if name.startswith(FIXED_PREFIXES)]
+    fixed = [name for name in names if name.startswith(FIXED_SIZES)]
     if not fixed:
         parser.error(f"no fixed size among {names} (a method named leaf-cma or fixed-N)")
     seeds = sorted(set.intersection(*(set(by[name]) for name in names)))
     if not seeds:
         parser.error(f"no seed has a run of every method {names}")
     rng = np.random.default_rng(args.seed)
-    draws = [rng.choice(seeds, size=args.draw) for _ in range(args.resamples)]
     runs_of = lambda chosen: [by[name][int(s)] for s in chosen for name in names]  # a seed drawn twice counts twice
+    # Each draw's runs and its best fixed size in hindsight, the same bar for every method.
+    draws = [(runs, best_fixed(runs, fixed)) for runs in
+             (runs_of(rng.choice(seeds, size=args.draw)) for _ in range(args.resamples))]
     best = best_fixed(runs_of(seeds), fixed)
     best_done = [by[best][s]["env_steps"] for s in seeds if by[best][s]["reached"]]
     span = f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ", ".join(map(str, seeds))
@@ -92,18 +92,19 @@ def main() -> None:
         done = [by[name][s]["env_steps"] for s in seeds if by[name][s]["reached"]]
         median = f"{statistics.median(done):,.0f}" if done else "-"
         ratio = f"{statistics.median(done) / statistics.median(best_done):.2f}" if done and best_done else "-"
-        share = float(np.mean([holds(runs_of(d), name, fixed, args.within) for d in draws]))
+        share = float(np.mean([holds(runs, name, bar, args.within) for runs, bar in draws]))
         lines.append(f"| {name} | {len(done)}/{len(seeds)} | {median} | {ratio} | {share:.2f} |")
         rows.append({"method": name, "reached": len(done), "seeds": len(seeds), "p_within": share})
     text = "\n".join(lines) + "\n"
     print(text, end="")
     if args.out:
         command = " ".join(["python benchmarks/hindsight.py", *sys.argv[1:]])
-        atomic_write_text(args.out.with_suffix(".md"), f"# How often #36's growth condition holds on draws of {args.draw} "
+        atomic_write_text(Path(f"{args.out}.md"), f"# How often #36's growth condition holds on draws of {args.draw} "
                                                        f"seeds\n\n`{command}`\n\n{text}")
-        atomic_write_text(args.out.with_suffix(".json"), json.dumps(
+        atomic_write_text(Path(f"{args.out}.json"), json.dumps(
             {"tables": list(map(str, args.tables)), "seeds": seeds, "best_fixed": best, "within": args.within,
              "draw": args.draw, "resamples": args.resamples, "rows": rows}, indent=1) + "\n")
+
 
 if __name__ == "__main__":
     main()

@@ -61,12 +61,15 @@ def methods(box: bool) -> list[tuple[str, list[str]]]:
             ("default", [])]  # the task's config as it is: what a user who never chooses a size gets
 
 
+FIXED_SIZES = ("leaf-cma", "fixed-")  # the methods whose size is chosen, not grown: a leaf and fixed-N
+
+
 def best_fixed(runs: list[dict], names: list[str]) -> str:
     """The fixed size (a leaf counted) chosen in hindsight: most seeds reached, then fewest median env steps."""
     def score(name: str) -> tuple[int, float]:
         done = [r["env_steps"] for r in runs if r["variant"] == name and r["reached"]]
         return len(done), -(statistics.median(done) if done else 0.0)
-    return max((n for n in names if n.startswith(("leaf-cma", "fixed-"))), key=score, default=names[0])
+    return max((n for n in names if n.startswith(FIXED_SIZES)), key=score, default=names[0])
 
 
 def report(task: str, config: str, args: argparse.Namespace, variants: list[tuple[str, list[str]]],

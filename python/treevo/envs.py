@@ -65,13 +65,6 @@ def same_agent(a: str, b: str) -> bool:
 Shaping = Callable[[float, bool, np.ndarray], float]
 
 
-# C++'s shapings (_core.RewardShaping), the ones native episodes run: "clip", rewards in [-1, 1], as
-# ARS trains on BipedalWalker; "bipedal", no -100 for a fall (with it, standing still is the safest
-# policy: thesis §4.3.2). play_steps applies them without a Python call per step.
-SHAPINGS: dict[str, Shaping | None] = {"none": None, "bipedal": _core.RewardShaping("bipedal"),
-                                       "clip": _core.RewardShaping("clip")}
-
-
 def make_env(env_id: str, render_mode: str | None = None) -> gym.Env:
     """The environment for an id, with a clear error for an unknown id."""
     try:
@@ -219,7 +212,8 @@ def _recording(step: Callable, trajectory: list[np.ndarray]) -> Callable:
 
 
 def shaping_for(name: str) -> Shaping | None:
-    """The named shaping hook; None for "none" so the episode loop skips the call."""
-    if name not in SHAPINGS:
-        raise ValueError(f"unknown shaping {name!r}: expected one of {sorted(SHAPINGS)}")
-    return SHAPINGS[name]
+    """env.shaping's `name` as C++ defines it (_core.RewardShaping, the shaping native episodes run:
+    "clip", rewards in [-1, 1], as ARS trains on BipedalWalker; "bipedal", no -100 for a fall, with
+    which standing still is the safest policy, thesis §4.3.2), which play_steps applies without a
+    Python call per step; None for "none". C++ refuses an unknown name, naming the known ones."""
+    return None if name == "none" else _core.RewardShaping(name)
