@@ -172,13 +172,16 @@ def threshold_callback(task: str, seed: int, every: int):
             super().__init__()
             self.next_check, self.checks, self.check_seconds = every, 0, 0.0
             self.reached: tuple[int, float] | None = None
+            self.last = ""
             self.start = time.perf_counter()
 
         def _on_step(self) -> bool:
-            if self.reached is None and self.num_timesteps >= self.next_check:
+            if self.num_timesteps < self.next_check:
+                return True
+            self.next_check += every
+            if self.reached is None:
                 began = time.perf_counter()
                 self.checks += 1
-                self.next_check += every
                 checked = seeds.draw(seeds.net_check(seed, self.checks), CHECK_EPISODES)
                 mean = deterministic_returns(self.model, env_id, checked).mean()
                 if mean >= threshold:
@@ -186,6 +189,11 @@ def threshold_callback(task: str, seed: int, every: int):
                     if deterministic_returns(self.model, env_id, confirm).mean() >= threshold:
                         self.reached = (self.num_timesteps, began - self.start - self.check_seconds)
                 self.check_seconds += time.perf_counter() - began
+                self.last = f"check {mean:.1f}"
+            # a zoo budget trains for an hour or more: say where it is
+            print(f"{env_id} net seed {seed}: {self.num_timesteps:,} env steps, {self.last}"
+                  f"{', threshold reached' if self.reached else ''}, {time.perf_counter() - self.start:.0f} s",
+                  file=sys.stderr, flush=True)
             return True
 
     return Threshold()

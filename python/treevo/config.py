@@ -183,6 +183,9 @@ class GrowthConfig(_Model):
         'new best ("reset", the thesis)')
     failure_episodes: Int = Field(20, ge=2, le=_SIZE_MAX, description='with strategy = "failures": episodes the '
         "best policy plays before a growth, to find where it fails")
+    failure_window: Int = Field(0, ge=0, le=_SIZE_MAX, description='with strategy = "failures": only the last this '
+        "many states of each worse episode count as failing (the moments before a fall, on a task whose failures "
+        "end the episode) and its earlier states join the others; 0 = the whole episode")
     sigma_floor: float = Field(0.0, ge=0, description='with cma = "warm": after a growth, CMA-ES\'s step size is at '
         "least this times optimizer.sigma0 (a stagnated search has often collapsed); 0 = as it was")
     stagnation_factor: float = Field(2.0, gt=0, description="grow (or restart) after this many generations without "

@@ -8,7 +8,8 @@ leaf that holds the largest excess of them grows, and its new split starts on Fi
 discriminant between those states and the rest of its states there. Both children still copy
 the leaf, so the grown tree computes the same policy whatever the split; the split only decides
 which states the search can then treat apart (on Pendulum: hanging, where it must pump, from
-upright, where it balances).
+upright, where it balances). Where a failure ends the episode (a walker's fall), the states that
+tell it apart are the last few before it: `growth.failure_window` keeps only those as failing.
 """
 
 from __future__ import annotations
@@ -34,14 +35,20 @@ def node_offset(tree: Tree, index: int) -> int:
     raise IndexError(f"node {index} is not in a tree of {tree.num_nodes} nodes")
 
 
-def failure_split(tree: Tree, played: list[tuple[np.ndarray, Episode]]) -> tuple[int, np.ndarray] | None:
+def failure_split(tree: Tree, played: list[tuple[np.ndarray, Episode]],
+                  window: int = 0) -> tuple[int, np.ndarray] | None:
     """The leaf to grow and its new linear split's weights (inputs, then bias; the largest of
-    magnitude 1), from the tree's own episodes; None where no leaf holds states of both kinds."""
+    magnitude 1), from the tree's own episodes; None where no leaf holds states of both kinds.
+    With a `window`, only the last `window` states of each worse episode count as failing (the
+    moments before a fall) and its earlier ones join the rest; 0 = the whole episode."""
     order = np.argsort([e.ret for _, e in played], kind="stable")
     worse = set(order[:max(1, len(played) // 2)].tolist())
     states = [np.asarray(s, dtype=np.float64).reshape(-1, tree.inputs) for s, _ in played]
-    failing = np.concatenate([s for i, s in enumerate(states) if i in worse])
-    rest = np.concatenate([s for i, s in enumerate(states) if i not in worse] or [np.empty((0, tree.inputs))])
+    # states[i][fails_from[i]:] are failing ones, the states before them the rest
+    fails_from = [len(s) if i not in worse else max(len(s) - window, 0) if window else 0
+                  for i, s in enumerate(states)]
+    failing = np.concatenate([s[k:] for s, k in zip(states, fails_from)])
+    rest = np.concatenate([s[:k] for s, k in zip(states, fails_from)])
     if len(rest) == 0:
         return None
     leaf_f = np.array([tree.leaf_index(x) for x in failing])

@@ -388,7 +388,7 @@ class Trainer:
         played = self.evaluator.trajectories(self.tree, streams.draw(streams.failures(self.config.seed, s.growths),
                                                                       g.failure_episodes))
         s.env_steps += sum(e.steps for _, e in played)
-        return failure_split(self.tree, played)
+        return failure_split(self.tree, played, g.failure_window)
 
     def _save_size_best(self) -> None:
         self.tree.reset_activation_counts()

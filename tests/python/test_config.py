@@ -63,8 +63,8 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "optimizer": {"kind": "cma", "popsize": 15, "sigma0": 0.3, "step_size": 0.02, "top_directions": 0,
                       "normalize_observations": False, "x0_range": [-1.0, 1.0], "restarts": 0,
                       "restart_popsize": 2.0},
-        "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "sigma_floor": 0.0,
-                   "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
+        "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "failure_window": 0,
+                   "sigma_floor": 0.0, "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
                    "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
                    "mean_average": 0.0},
@@ -603,6 +603,7 @@ configs = st.builds(
         strategy=st.sampled_from(["random", "most-activated", "none"]),  # "failures" needs linear splits
         cma=st.sampled_from(["warm", "reset"]),
         failure_episodes=ints(2, 100_000),
+        failure_window=ints(0, 100_000),
         sigma_floor=positive | st.just(0.0),
         stagnation_factor=positive | st.integers(1, 10),  # ints are converted to floats
         max_nodes=ints(0, 511).map(lambda k: 2 * k + 1),

@@ -71,6 +71,31 @@ def test_the_split_parts_the_worse_episodes_states_from_the_others():
     assert abs(split[0]) == 1.0  # the feature that tells them apart carries the split
 
 
+def test_a_failure_window_splits_the_moments_before_a_fall_from_the_walking_before_them():
+    rng = np.random.default_rng(2)
+    tree = treevo.Tree(3, 1, leaf="linear", split="linear", seed=0)
+
+    def walking(n):
+        return rng.normal([0, 0, 0], 0.5, (n, 3))
+
+    # The worse episodes walk like the better ones, then x1 leaves its range for their last 10 states.
+    falls = [(-100.0 - i, np.vstack([walking(60), rng.normal([0, 3, 0], 0.5, (10, 3))])) for i in range(3)]
+    walks = [(50.0 + i, walking(70)) for i in range(3)]
+    leaf, split = failure_split(tree, episodes(walks + falls), window=10)
+
+    def side(states):
+        return states @ split[:3] + split[3] > 0
+
+    assert leaf == 0 and abs(split[1]) > 5 * max(abs(split[0]), abs(split[2]))  # the feature that moved carries it
+    assert all(side(s[-10:]).mean() > 0.95 and side(s[:-10]).mean() < 0.05 for _, s in falls)
+    assert all(side(s).mean() < 0.05 for _, s in walks)
+    # Without the window a worse episode's walking counts as failing too: the split blurs into it.
+    _, whole = failure_split(tree, episodes(walks + falls))
+    assert np.mean([(s[:-10] @ whole[:3] + whole[3] > 0).mean() for _, s in falls]) > 0.2
+    # A window longer than an episode takes all of it, as none does.
+    np.testing.assert_array_equal(failure_split(tree, episodes(walks + falls), window=1000)[1], whole)
+
+
 def test_the_leaf_that_grows_is_the_one_the_worse_episodes_reach_most():
     tree = treevo.Tree(2, 1, leaf="linear", split="linear", seed=0)
     tree.add_node_at(0, 0)
@@ -106,6 +131,24 @@ def test_a_run_that_grows_at_its_failures_keeps_its_best_and_counts_the_episodes
         assert np.max(np.abs(split)) == 1.0  # placed, not the random draw of a fresh root split
     finally:
         trainer.evaluator.close()
+
+
+def test_the_run_places_its_split_on_the_config_s_failure_window(tmp_path):
+    def grown_split(window):
+        config = load_config("configs/pendulum.toml", ["growth.strategy=failures", "growth.failure_episodes=6",
+                                                       f"growth.failure_window={window}", "budget.target=none",
+                                                       "optimizer.popsize=6", "evaluation.backend=serial"])
+        trainer = Trainer(config, tmp_path / str(window))
+        try:
+            trainer._generation(0.0)
+            trainer._grow()
+            return trainer.tree.get_weights()[:4]
+        finally:
+            trainer.evaluator.close()
+
+    whole = grown_split(0)
+    assert np.array_equal(grown_split(200), whole)  # a window as long as Pendulum's episodes is all of them
+    assert not np.allclose(grown_split(20), whole)  # the last 20 states of the worse episodes place another
 
 
 def test_failures_need_a_split_with_a_hyperplane():

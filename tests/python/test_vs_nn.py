@@ -89,8 +89,10 @@ def test_the_tree_side_scores_a_run_and_does_not_run_a_finished_row_again(tmp_pa
 
 @pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
 def test_the_network_side_trains_scores_and_times_a_smoke_run(tmp_path, treevo_eval):
-    rows = run(tmp_path, treevo_eval, "--methods", "net", "--steps", "300")
-    (net,) = rows
+    result = benchmark(tmp_path, treevo_eval, "--methods", "net", "--steps", "300")
+    assert result.returncode == 0, result.stderr
+    assert "Pendulum-v1 net seed 0: 200 env steps, check -" in result.stderr  # progress at every check (200 steps)
+    (net,) = json.loads((tmp_path / "t.json").read_text())
     # TD3 trains once per episode (the zoo's train_freq), so it stops at the end of the episode past the budget
     assert net["method"] == "TD3 (net, 300 steps: reduced)" and net["budget_steps"] == 300 and 300 <= net["env_steps"] <= 500
     assert net["params"] == (3 * 400 + 400) + (400 * 300 + 300) + (300 * 1 + 1)  # the zoo's [400, 300] actor
