@@ -1,7 +1,8 @@
 """Tree against network, side by side: treevo's default config against rl-baselines3-zoo's network (issue #39).
 
     python benchmarks/vs_nn.py [--tasks pendulum] [--methods net tree] [--seeds 0 1 2] [--steps N]
-                               [--episodes 100] [--set KEY=VALUE ...] [--out results/vs_nn] [--runs runs/vs_nn]
+                               [--net-seconds S | tree] [--episodes 100] [--set KEY=VALUE ...]
+                               [--out results/vs_nn] [--runs runs/vs_nn]
 
 Needs the baselines extra for the network (`pip install .[baselines]`: stable-baselines3, sb3-contrib, torch);
 `--methods tree` runs without it. For each task, method and seed:
@@ -11,7 +12,8 @@ Needs the baselines extra for the network (`pip install .[baselines]`: stable-ba
   Every `check` env steps a callback plays CHECK_EPISODES deterministic episodes on training-range seeds; at a
   mean >= the threshold it confirms on CONFIRM_EPISODES more, and the first confirmed check gives the env steps
   and seconds to the threshold (seconds of training: the checks' own time is left out). Training goes on to the
-  budget.
+  budget, or with --net-seconds until that many seconds of training: "tree" gives each seed the tree's own
+  seconds to its threshold, what the network has after the same minutes (the tree's row must come first).
 - tree: the task's default config (configs/*.toml) with `seed`, `evaluation.workers=1` and any --set, trained
   until its confirmed target or budget; its steps and seconds to the threshold are the run's at a stop on target.
 
@@ -28,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import statistics
@@ -161,8 +164,9 @@ def deterministic_returns(model, env_id: str, episode_seeds: list[int]) -> np.nd
     return np.asarray(returns)
 
 
-def threshold_callback(task: str, seed: int, every: int):
-    """A callback that records the first env step count (and training seconds) at a confirmed threshold."""
+def threshold_callback(task: str, seed: int, every: int, seconds: float | None = None):
+    """A callback that records the first env step count (and training seconds) at a confirmed threshold, and
+    ends training after `seconds` of it (None: no limit)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     _, env_id, threshold = TASKS[task]
@@ -175,7 +179,12 @@ def threshold_callback(task: str, seed: int, every: int):
             self.last = ""
             self.start = time.perf_counter()
 
+        def training_seconds(self) -> float:
+            return time.perf_counter() - self.start - self.check_seconds
+
         def _on_step(self) -> bool:
+            if seconds is not None and self.training_seconds() >= seconds:
+                return False  # the same minutes as the tree's: training ends here
             if self.num_timesteps < self.next_check:
                 return True
             self.next_check += every
@@ -187,7 +196,7 @@ def threshold_callback(task: str, seed: int, every: int):
                 if mean >= threshold:
                     confirm = seeds.draw(seeds.net_confirmation(seed, self.checks), CONFIRM_EPISODES)
                     if deterministic_returns(self.model, env_id, confirm).mean() >= threshold:
-                        self.reached = (self.num_timesteps, began - self.start - self.check_seconds)
+                        self.reached = (self.num_timesteps, self.training_seconds())
                 self.check_seconds += time.perf_counter() - began
                 self.last = f"check {mean:.1f}"
             # a zoo budget trains for an hour or more: say where it is
@@ -199,14 +208,18 @@ def threshold_callback(task: str, seed: int, every: int):
     return Threshold()
 
 
-def run_net(task: str, seed: int, steps: int | None, episodes: int) -> dict:
+def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_seconds: float | None = None,
+            trees_seconds: bool = False) -> dict:
+    """The network trained for `steps` (None: the zoo's) or `budget_seconds` of training, whichever ends first
+    (`trees_seconds`: they are the tree's own, and the row says so), scored and timed."""
     _, _, torch = sb3()
     torch.set_num_threads(1)
     _, env_id, threshold = TASKS[task]
     algo, zoo = ZOO[task]
     budget = steps or zoo["n_timesteps"]
     model = make_model(task, seed)
-    callback = threshold_callback(task, seed, max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY))
+    callback = threshold_callback(task, seed, max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY),
+                                  budget_seconds)
     start = time.perf_counter()
     model.learn(total_timesteps=budget, callback=callback)
     seconds = time.perf_counter() - start - callback.check_seconds
@@ -222,7 +235,10 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int) -> dict:
             policy._predict(torch.as_tensor(obs[None, :]), deterministic=True)
 
     label = f"{algo} (net)" if budget == zoo["n_timesteps"] else f"{algo} (net, {budget:,} steps: reduced)"
+    if budget_seconds is not None:
+        label = f"{algo} (net, the tree's seconds)" if trees_seconds else f"{algo} (net, {budget_seconds:g} s)"
     return {**score_row(task, label, seed, returns, threshold), "budget_steps": budget,
+            "budget_seconds": budget_seconds,
             "env_steps": int(model.num_timesteps), "seconds": seconds,
             "steps_to_threshold": callback.reached[0] if callback.reached else None,
             "seconds_to_threshold": callback.reached[1] if callback.reached else None,
@@ -309,6 +325,9 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--methods", nargs="+", default=list(METHODS), help=f"of {list(METHODS)}")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--steps", type=int, help="the network's budget in env steps instead of the zoo's")
+    parser.add_argument("--net-seconds", help="also end the network's training after this many seconds of it, or "
+                        "'tree': after the tree's seconds to its threshold (its whole run's if it missed), from the "
+                        "tree's row for the task and seed")
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a tree config override")
     parser.add_argument("--out", default="results/vs_nn", help="writes OUT.md and OUT.json")
@@ -322,7 +341,34 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
         fail(f"--steps: expected a positive number of env steps, got {args.steps}")
     if args.episodes < 1:
         fail(f"--episodes: expected at least 1, got {args.episodes}")
+    if args.net_seconds not in (None, "tree"):
+        try:
+            seconds = float(args.net_seconds)
+        except ValueError:
+            seconds = math.nan
+        if not seconds > 0 or math.isinf(seconds):
+            fail(f"--net-seconds: expected a positive number of seconds or 'tree', got {args.net_seconds!r}")
     return args
+
+
+def net_seconds(args: argparse.Namespace, rows: list[dict], task: str, seed: int, saved: Path) -> float | None:
+    """The network's training seconds for a task and seed: --net-seconds's, or the tree's from its row."""
+    if args.net_seconds != "tree":
+        return None if args.net_seconds is None else float(args.net_seconds)
+    tree = [r for r in rows if r["task"] == task and r["method"] == "tree" and r["seed"] == seed
+            and r["episodes"] == args.episodes]
+    if not tree:
+        fail(f"--net-seconds tree: {saved} has no tree row for {task} seed {seed}; run --methods tree net")
+    return tree[-1]["seconds_to_threshold"] or tree[-1]["seconds"]
+
+
+def finished(row: dict, task: str, method: str, seed: int, args: argparse.Namespace, seconds: float | None) -> bool:
+    """Whether `row` is this run's, done before: a tree's for the task and seed, or a network's at its budget."""
+    if (row["task"], row["seed"], row["episodes"], row["method"] == "tree") != (task, seed, args.episodes,
+                                                                                method == "tree"):
+        return False
+    return method == "tree" or (row["budget_steps"] == (args.steps or ZOO[task][1]["n_timesteps"])
+                                and row.get("budget_seconds") == seconds)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -334,17 +380,17 @@ def main(argv: list[str] | None = None) -> None:
     rows = json.loads(saved.read_text()) if saved.exists() else []
     note = (f"{platform.node()}, {platform.machine()}, {os.cpu_count()} cores; one thread per run; held-out: "
             f"{args.episodes} episodes on treevo's held-out seeds; the network's budget is the zoo's where its row does "
-            f"not say reduced.")
+            f"not say reduced or give seconds.")
+    # the tree first where the network's seconds are the tree's
+    methods = sorted(args.methods, key=lambda m: m != "tree") if args.net_seconds == "tree" else args.methods
     for task in args.tasks:
-        for method in args.methods:
+        for method in methods:
             for seed in args.seeds:
-                done = [r for r in rows if r["task"] == task and (r["method"] == "tree") == (method == "tree")
-                        and r["seed"] == seed and r["episodes"] == args.episodes
-                        and (method == "tree" or r["budget_steps"] == (args.steps or ZOO[task][1]["n_timesteps"]))]
-                if done:
+                seconds = None if method == "tree" else net_seconds(args, rows, task, seed, saved)
+                if any(finished(r, task, method, seed, args, seconds) for r in rows):
                     continue
-                row = (run_net(task, seed, args.steps, args.episodes) if method == "net"
-                       else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
+                row = (run_net(task, seed, args.steps, args.episodes, seconds, args.net_seconds == "tree")
+                       if method == "net" else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
                 rows.append(row)
                 write(rows, out, note)
                 print(f"{row['env_id']} {row['method']} seed {seed}: {row['mean']:.1f} ± {row['std']:.1f}, "

@@ -41,10 +41,30 @@ def test_table_has_a_row_per_run_and_medians_per_method_with_unreached_threshold
 @pytest.mark.parametrize("argv, said", [(["--tasks", "hopper"], "--tasks: unknown ['hopper']"),
                                         (["--methods", "ppo"], "--methods: unknown ['ppo']"),
                                         (["--steps", "0"], "--steps: expected a positive number"),
-                                        (["--episodes", "0"], "--episodes: expected at least 1")])
+                                        (["--episodes", "0"], "--episodes: expected at least 1"),
+                                        (["--net-seconds", "0"], "--net-seconds: expected a positive number"),
+                                        (["--net-seconds", "inf"], "--net-seconds: expected a positive number"),
+                                        (["--net-seconds", "trees"], "--net-seconds: expected a positive number")])
 def test_bad_arguments_are_refused_by_name(argv, said):
     with pytest.raises(SystemExit, match=said.replace("[", r"\[").replace("]", r"\]")):
         vs_nn.parse(argv)
+
+
+def test_a_network_s_seconds_are_given_or_the_tree_s_and_key_its_row(tmp_path):
+    tree = row("tree", 0, -150.0, True)  # 6.0 s to the threshold, 12.34 s in all
+    assert vs_nn.net_seconds(vs_nn.parse(["--net-seconds", "90"]), [], "pendulum", 0, tmp_path) == 90.0
+    assert vs_nn.net_seconds(vs_nn.parse([]), [tree], "pendulum", 0, tmp_path) is None
+    trees = vs_nn.parse(["--net-seconds", "tree"])
+    assert vs_nn.net_seconds(trees, [tree], "pendulum", 0, tmp_path) == 6.0
+    assert vs_nn.net_seconds(trees, [row("tree", 0, -170.0, False)], "pendulum", 0, tmp_path) == 12.34
+    with pytest.raises(SystemExit, match="no tree row for pendulum seed 1; run --methods tree net"):
+        vs_nn.net_seconds(trees, [tree], "pendulum", 1, tmp_path)
+    net = {**row("TD3 (net)", 0, -145.0, True), "budget_steps": 20_000}
+    assert vs_nn.finished(net, "pendulum", "net", 0, vs_nn.parse([]), None)  # rows from before the key: no limit
+    assert not vs_nn.finished(net, "pendulum", "net", 0, vs_nn.parse([]), 6.0)
+    assert vs_nn.finished({**net, "budget_seconds": 6.0}, "pendulum", "net", 0, vs_nn.parse([]), 6.0)
+    assert not vs_nn.finished(net, "pendulum", "net", 0, vs_nn.parse(["--steps", "300"]), None)
+    assert not vs_nn.finished(net, "pendulum", "tree", 0, vs_nn.parse([]), None)
 
 
 def test_every_task_has_a_config_and_a_zoo_entry_with_a_budget():
@@ -98,3 +118,15 @@ def test_the_network_side_trains_scores_and_times_a_smoke_run(tmp_path, treevo_e
     assert net["params"] == (3 * 400 + 400) + (400 * 300 + 300) + (300 * 1 + 1)  # the zoo's [400, 300] actor
     assert net["trained_params"] > net["params"]  # the twin critics train beside it
     assert net["us_python"] > net["us_native"] > 0
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_the_network_can_train_for_the_tree_s_seconds_after_the_tree(tmp_path, treevo_eval):
+    if treevo_eval is None:
+        pytest.skip("no treevo-eval built")
+    tree, net = run(tmp_path, treevo_eval, "--methods", "net", "tree", "--net-seconds", "tree",
+                    "--set", "budget.env_steps=4000")
+    assert tree["method"] == "tree" and net["method"] == "TD3 (net, the tree's seconds)"
+    assert net["budget_seconds"] == (tree["seconds_to_threshold"] or tree["seconds"])
+    # TD3 trains once per episode: it stops at the first step past the tree's seconds, far short of 20,000
+    assert net["env_steps"] < net["budget_steps"] == 20_000 and net["seconds"] >= net["budget_seconds"]
