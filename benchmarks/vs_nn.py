@@ -348,13 +348,14 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
             seconds = math.nan
         if not seconds > 0 or math.isinf(seconds):
             fail(f"--net-seconds: expected a positive number of seconds or 'tree', got {args.net_seconds!r}")
+        args.net_seconds = seconds
     return args
 
 
 def net_seconds(args: argparse.Namespace, rows: list[dict], task: str, seed: int, saved: Path) -> float | None:
     """The network's training seconds for a task and seed: --net-seconds's, or the tree's from its row."""
     if args.net_seconds != "tree":
-        return None if args.net_seconds is None else float(args.net_seconds)
+        return args.net_seconds  # None, or the seconds parse read
     tree = [r for r in rows if r["task"] == task and r["method"] == "tree" and r["seed"] == seed
             and r["episodes"] == args.episodes]
     if not tree:

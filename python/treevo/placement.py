@@ -45,8 +45,7 @@ def failure_split(tree: Tree, played: list[tuple[np.ndarray, Episode]],
     worse = set(order[:max(1, len(played) // 2)].tolist())
     states = [np.asarray(s, dtype=np.float64).reshape(-1, tree.inputs) for s, _ in played]
     # states[i][fails_from[i]:] are failing ones, the states before them the rest
-    fails_from = [len(s) if i not in worse else max(len(s) - window, 0) if window else 0
-                  for i, s in enumerate(states)]
+    fails_from = [max(len(s) - (window or len(s)), 0) if i in worse else len(s) for i, s in enumerate(states)]
     failing = np.concatenate([s[k:] for s, k in zip(states, fails_from)])
     rest = np.concatenate([s[:k] for s, k in zip(states, fails_from)])
     if len(rest) == 0:
