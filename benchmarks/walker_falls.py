@@ -7,13 +7,15 @@ sorts each episode's end: "finish" (the far end), "time limit", or a fall at the
 over or just before (treevo.walker_course.obstacle_at; "grass" if none). The hull's position is read
 from the observed speed (walker_course.hull_x), so both envs are read alike. "passed" counts the
 obstacles of each kind an episode got over; a kind's fall rate is its falls over its falls plus passes.
-Prints a Markdown table per env.
+Prints a Markdown table per env, and the episode that got furthest with the `treevo eval --gif` command that
+records it (the picture of a walker that falls at the first obstacle most of the time).
 """
 
 from __future__ import annotations
 
 import argparse
 from collections import Counter
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,13 +27,22 @@ FINISH_X = (200 - 10) * STEP  # Gymnasium ends the episode there: TERRAIN_LENGTH
 KINDS = ["stump", "pit", "stairs up", "stairs down"]
 
 
-def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndarray, Counter, Counter]:
-    """Returns, each end's count, and how many obstacles of each kind were passed."""
+@dataclass
+class Furthest:
+    """The episode whose hull got furthest: its offset from --seed, its end, and its course's obstacle kinds."""
+    episode: int = -1
+    x: float = -np.inf
+    end: str = ""
+    kinds: tuple[str, ...] = ()
+
+
+def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndarray, Counter, Counter, Furthest]:
+    """Returns, each end's count, how many obstacles of each kind were passed, and the furthest episode."""
     env = make_env(env_id)
     limit = episode_limit(env, 10**9)
     native = env_id.startswith("treevo/")
-    returns, ends, passed = [], Counter(), Counter()
-    for s in seeds.held_out(seed, episodes):
+    returns, ends, passed, furthest = [], Counter(), Counter(), Furthest()
+    for i, s in enumerate(seeds.held_out(seed, episodes)):
         states: list[np.ndarray] = []
         episode = run_episode(env, policy, s, limit, trajectory=states)
         boxes = _core.bipedal_walker_course(s)[1] if native else gymnasium_boxes(env.unwrapped)
@@ -39,14 +50,17 @@ def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndar
         returns.append(episode.raw_return)
         passed.update(o.kind for o in course if o.end + PAST * STEP < x)
         if x >= FINISH_X - STEP:
-            ends["finish"] += 1
+            end = "finish"
         elif episode.steps == limit:
-            ends["time limit"] += 1
+            end = "time limit"
         else:
             at = obstacle_at(course, x)
-            ends[at.kind if at else "grass"] += 1
+            end = at.kind if at else "grass"
+        ends[end] += 1
+        if x > furthest.x:
+            furthest = Furthest(i, x, end, tuple(k for k in KINDS if any(o.kind == k for o in course)))
     env.close()
-    return np.array(returns), ends, passed
+    return np.array(returns), ends, passed, furthest
 
 
 def main() -> None:
@@ -58,7 +72,7 @@ def main() -> None:
     args = parser.parse_args()
     policy = Policy.load(args.policy)
     for env_id in args.env:
-        returns, ends, passed = play(policy, env_id, args.episodes, args.seed)
+        returns, ends, passed, furthest = play(policy, env_id, args.episodes, args.seed)
         print(f"\n{env_id}: {returns.mean():.1f} ± {returns.std():.1f} over {len(returns)} held-out episodes, "
               f"{np.mean(returns >= 300):.0%} ≥ 300\n")
         print("| end | episodes | passed | fall rate |\n|---|---|---|---|")
@@ -68,6 +82,9 @@ def main() -> None:
             print(f"| fall: {kind} | {ends[kind]} | {passed[kind]} | {rate} |")
         for end in ("grass", "time limit", "finish"):
             print(f"| {'fall: grass' if end == 'grass' else end} | {ends[end]} | | |")
+        print(f"\nfurthest: episode {furthest.episode}, x = {furthest.x:.1f} ({furthest.end}; its course has "
+              f"{', '.join(furthest.kinds) or 'no obstacle'}): treevo eval {args.policy} --env {env_id} "
+              f"--seed {args.seed + furthest.episode} --episodes 1 --gif walker.gif")
 
 
 if __name__ == "__main__":

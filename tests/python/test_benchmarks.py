@@ -268,6 +268,11 @@ def test_walker_falls_sorts_every_episode_into_one_end():
                      re.M), result.stdout
     ends = re.findall(r"^\| (?:fall: )?[a-z ]+ \| (\d+) \|", result.stdout, re.M)
     assert len(ends) == 7 and sum(map(int, ends)) == 4, result.stdout
+    # the furthest episode's command replays it: its offset is one of the 4, and --seed adds the first's offset
+    furthest = re.search(r"^furthest: episode (\d), x = [\d.]+ \(([a-z ]+);.* --seed (\d+) --episodes 1 --gif",
+                         result.stdout, re.M)
+    assert furthest and furthest[1] == furthest[3] and int(furthest[1]) < 4, result.stdout
+    assert furthest[2] in {"stump", "pit", "stairs up", "stairs down", "grass", "time limit", "finish"}
 
 
 def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
