@@ -87,6 +87,8 @@ def _eval(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed: expected an integer in [0, {max_seed}] (for {args.episodes} episodes), "
                          f"got {args.seed}")
     policy = _fitting(args.policy, args.env)
+    if args.gif_steps is not None and args.gif_steps < 1:
+        raise ValueError(f"--gif-steps: expected a positive number of steps, got {args.gif_steps}")
     if args.gif:
         check_writable(args.gif)  # now, not after all the episodes
     try:
@@ -95,7 +97,7 @@ def _eval(args: argparse.Namespace) -> int:
         raise type(e)(f"{args.policy}: {e}") from None
     print(json.dumps(report.as_dict()) if args.json else report.text(), flush=True)  # the score, whatever the GIF
     if args.gif:
-        record_gif(policy, report.env_id, args.seed, args.gif)
+        record_gif(policy, report.env_id, args.seed, args.gif, limit=args.gif_steps)
     return 0
 
 
@@ -290,6 +292,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0, help="first held-out seed offset")
     p.add_argument("--gif", help="record the first episode to this GIF file")
+    p.add_argument("--gif-steps", type=int, metavar="N",
+                   help="record only the episode's first N steps (default: all of it; a long episode is a large GIF)")
     p.add_argument("--workers", type=int, default=1, help="processes for the episodes (1: this one; 0: one per core)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_eval)

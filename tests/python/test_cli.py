@@ -126,6 +126,22 @@ def test_gif(trained, tmp_path):
     assert gif.read_bytes()[:3] == b"GIF"
 
 
+def test_gif_steps_records_only_the_episodes_first_steps(trained, tmp_path, capsys):
+    from PIL import Image
+
+    from treevo.held_out import GIF_FRAME_EVERY
+
+    whole, first = tmp_path / "whole.gif", tmp_path / "first.gif"
+    policy = str(trained / "policies/best.json")
+    assert main(["eval", policy, "--episodes", "1", "--gif", str(whole)]) == 0
+    assert main(["eval", policy, "--episodes", "1", "--gif", str(first), "--gif-steps", "6"]) == 0
+    frames = Image.open(first).n_frames
+    assert frames == 6 // GIF_FRAME_EVERY < Image.open(whole).n_frames
+    assert main(["eval", policy, "--episodes", "1", "--gif", str(tmp_path / "none.gif"), "--gif-steps", "0"]) == 2
+    assert "--gif-steps: expected a positive number of steps, got 0" in capsys.readouterr().err
+    assert not (tmp_path / "none.gif").exists()
+
+
 @pytest.mark.parametrize("where", ["folder", "a/folder", "/proc/no/such.gif"])
 def test_gif_to_an_unwritable_path_is_refused_before_the_episodes(trained, tmp_path, monkeypatch, capsys, where):
     from treevo import held_out
