@@ -5,7 +5,7 @@
                                [--out results/vs_nn] [--runs runs/vs_nn]
 
 Needs the baselines extra for the network (`pip install .[baselines]`: stable-baselines3, sb3-contrib, torch);
-`--methods tree` runs without it. For each task, method and seed:
+`--methods tree` runs without it. The MuJoCo tasks (swimmer, hopper, half_cheetah) need the mujoco extra too. For each task, method and seed:
 
 - net: the zoo's best algorithm for the task with the zoo's tuned hyperparameters (ZOO, copied from the zoo's
   hyperparams/*.yml, not fetched), trained on Gymnasium's env for the zoo's budget in env steps (or --steps).
@@ -70,13 +70,24 @@ ZOO = {
                                "gradient_steps": 64, "learning_starts": 10_000, "use_sde": True,
                                "policy_kwargs": {"log_std_init": -3, "net_arch": [400, 300]}}),
 }
+# The zoo's TD3 for MuJoCo (its `mujoco-defaults` anchor, applied to every *-v3 MuJoCo task; Swimmer adds gamma),
+# run on Gymnasium's v5 envs: the same robots and rewards.
+MUJOCO_TD3 = {"n_timesteps": 1_000_000, "learning_starts": 10_000, "noise_type": "normal", "noise_std": 0.1,
+              "train_freq": 1, "gradient_steps": 1, "learning_rate": 1e-3, "batch_size": 256,
+              "policy_kwargs": {"net_arch": [400, 300]}}
+ZOO |= {"swimmer": ("TD3", {**MUJOCO_TD3, "gamma": 0.9999}), "hopper": ("TD3", MUJOCO_TD3),
+        "half_cheetah": ("TD3", MUJOCO_TD3)}
 # Per task: treevo's default config, Gymnasium's env both are scored on, and the threshold ("solved"; Pendulum
-# registers none: -160 is the held-out mean its config aims at, beside the zoo's best, TD3's -151.9).
+# registers none: -160 is the held-out mean its config aims at, beside the zoo's best, TD3's -151.9; the MuJoCo
+# tasks' are ARS's, which their configs train to: Gymnasium's own are not what either side aims at).
 TASKS = {
     "pendulum": ("configs/pendulum.toml", "Pendulum-v1", -160.0),
     "lunar_lander": ("configs/lunar_lander.toml", "LunarLander-v3", 200.0),
     "lunar_lander_continuous": ("configs/lunar_lander_continuous.toml", "LunarLanderContinuous-v3", 200.0),
     "bipedal_walker": ("configs/bipedal_walker.toml", "BipedalWalker-v3", 300.0),
+    "swimmer": ("configs/swimmer.toml", "Swimmer-v5", 325.0),
+    "hopper": ("configs/hopper.toml", "Hopper-v5", 3120.0),
+    "half_cheetah": ("configs/half_cheetah.toml", "HalfCheetah-v5", 3430.0),
 }
 METHODS = ("net", "tree")
 CHECK_EPISODES, CONFIRM_EPISODES, CHECKS_PER_BUDGET, MIN_CHECK_EVERY = 10, 50, 40, 200

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from treevo.config import load_config
+
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "benchmarks" / "vs_nn.py"
 spec = importlib.util.spec_from_file_location("vs_nn", SCRIPT)
@@ -38,7 +40,7 @@ def test_table_has_a_row_per_run_and_medians_per_method_with_unreached_threshold
     assert "| Pendulum-v1 | TD3 (net) | 1 | -145.0 | 1/1 | 500,000 | 6.0 | 244,402 |" in text
 
 
-@pytest.mark.parametrize("argv, said", [(["--tasks", "hopper"], "--tasks: unknown ['hopper']"),
+@pytest.mark.parametrize("argv, said", [(["--tasks", "humanoid"], "--tasks: unknown ['humanoid']"),
                                         (["--methods", "ppo"], "--methods: unknown ['ppo']"),
                                         (["--steps", "0"], "--steps: expected a positive number"),
                                         (["--episodes", "0"], "--episodes: expected at least 1"),
@@ -72,6 +74,14 @@ def test_every_task_has_a_config_and_a_zoo_entry_with_a_budget():
     for task, (config, env_id, _) in vs_nn.TASKS.items():
         assert (ROOT / config).is_file(), config
         assert vs_nn.ZOO[task][1]["n_timesteps"] > 0
+
+
+def test_a_mujoco_task_s_threshold_is_its_config_s_target():
+    # ARS's thresholds: the tree trains to its config's target, and the network is held to the same one
+    for task in ("swimmer", "hopper", "half_cheetah"):
+        config, env_id, threshold = vs_nn.TASKS[task]
+        assert load_config(ROOT / config).budget.target == threshold, task
+        assert load_config(ROOT / config).env.id == f"treevo/{env_id}", task  # the native twin of the scored env
 
 
 @pytest.mark.skipif(HAS_SB3, reason="the baselines extra is installed")
