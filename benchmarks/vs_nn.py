@@ -23,7 +23,9 @@ deployed actor; the critics it trains beside it in `trained_params`), and their 
 batch 1 on one thread: the tree's `Policy.act` and `treevo-eval --bench`, the network's `model.predict` (what a
 Python controller calls) and its bare forward pass under `torch.no_grad`. Rows go to OUT.md and OUT.json
 (atomically, after every run: an interrupted benchmark keeps what finished, and a row already there is not
-run again). Run it niced, nothing else on the machine: the times are this machine's.
+run again). A network's run checkpoints every 10 minutes and on a stopping signal (SIGINT, SIGTERM, SIGHUP), into
+RUNS/TASK-net-seedS-BUDGET; the same command resumes it (the model and its replay buffer, not the random streams).
+Run it niced, nothing else on the machine: the times are this machine's.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ from treevo.atomic import atomic_write_text
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.rundir import read_metrics
+from treevo.train import HeldInterrupt, Stopped
 from treevo import seeds
 
 REPO = Path(__file__).resolve().parents[1]
@@ -92,6 +95,7 @@ TASKS = {
 METHODS = ("net", "tree")
 CHECK_EPISODES, CONFIRM_EPISODES, CHECKS_PER_BUDGET, MIN_CHECK_EVERY = 10, 50, 40, 200
 TIMING_OBSERVATIONS, TIMING_SECONDS = 256, 0.5
+CHECKPOINT_SECONDS = 600.0  # a network run's checkpoint interval (NetCheckpoint): at most 10 minutes lost
 
 
 def fail(message: str) -> None:
@@ -175,9 +179,55 @@ def deterministic_returns(model, env_id: str, episode_seeds: list[int]) -> np.nd
     return np.asarray(returns)
 
 
-def threshold_callback(task: str, seed: int, every: int, seconds: float | None = None):
+class NetCheckpoint:
+    """A network run's checkpoint in RUNS/TASK-net-seedS-BUDGET: the model, its replay buffer (off-policy
+    algorithms) and the callback's progress (checks, the threshold's step, training seconds so far).
+
+    A zoo budget trains for hours here, so a run checkpoints every CHECKPOINT_SECONDS and on a stopping signal,
+    and the same command resumes it. progress.json is written last and names the files of its checkpoint, so a
+    crash mid-save leaves the previous checkpoint whole. A resume continues the model and its buffer, not the
+    random streams: it is not the run it would have been without the stop, and its row counts the resumes.
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    @property
+    def progress_file(self) -> Path:
+        return self.path / "progress.json"
+
+    def progress(self) -> dict | None:
+        return json.loads(self.progress_file.read_text()) if self.progress_file.exists() else None
+
+    def save(self, model, progress: dict, buffer: bool = True) -> None:
+        """`buffer` False: the model alone, for a finished run (its buffer is hundreds of MB)."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        old = self.progress()
+        steps = int(model.num_timesteps)
+        files = {"model": f"model-{steps}.zip"}
+        model.save(self.path / files["model"])
+        if buffer and hasattr(model, "save_replay_buffer"):
+            files["replay_buffer"] = f"replay_buffer-{steps}.pkl"
+            model.save_replay_buffer(self.path / files["replay_buffer"])
+        atomic_write_text(self.progress_file, json.dumps({**progress, "num_timesteps": steps, "files": files}))
+        for name in (old or {}).get("files", {}).values():
+            if name not in files.values():
+                (self.path / name).unlink(missing_ok=True)
+
+    def load(self, cls, env):
+        progress = self.progress()
+        model = cls.load(self.path / progress["files"]["model"], env=env, device="cpu")
+        if "replay_buffer" in progress["files"]:
+            model.load_replay_buffer(self.path / progress["files"]["replay_buffer"])
+        return model, progress
+
+
+def threshold_callback(task: str, seed: int, every: int, seconds: float | None = None,
+                       checkpoint: NetCheckpoint | None = None, interrupt=None, progress: dict | None = None):
     """A callback that records the first env step count (and training seconds) at a confirmed threshold, and
-    ends training after `seconds` of it (None: no limit)."""
+    ends training after `seconds` of it (None: no limit); with `checkpoint`, saves the run every
+    CHECKPOINT_SECONDS and when `interrupt` (a train.HeldInterrupt) holds a signal, and ends training then.
+    `progress` is a checkpoint's, to go on from."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     _, env_id, threshold = TASKS[task]
@@ -185,17 +235,35 @@ def threshold_callback(task: str, seed: int, every: int, seconds: float | None =
     class Threshold(BaseCallback):
         def __init__(self) -> None:
             super().__init__()
-            self.next_check, self.checks, self.check_seconds = every, 0, 0.0
-            self.reached: tuple[int, float] | None = None
-            self.last = ""
-            self.start = time.perf_counter()
+            p = progress or {}
+            self.next_check, self.checks = p.get("next_check", every), p.get("checks", 0)
+            self.reached: tuple[int, float] | None = tuple(p["reached"]) if p.get("reached") else None
+            self.before = p.get("training_seconds", 0.0)
+            self.resumes = p.get("resumes", -1) + (0 if p.get("finished") else 1)  # a finished run is read back
+            self.last, self.check_seconds, self.stopped = "", 0.0, False
+            self.start = self.saved_at = time.perf_counter()
 
         def training_seconds(self) -> float:
-            return time.perf_counter() - self.start - self.check_seconds
+            """This run's, over every session: the checks' and checkpoints' own time left out."""
+            return self.before + time.perf_counter() - self.start - self.check_seconds
+
+        def save(self, finished: bool = False) -> None:
+            began = time.perf_counter()
+            checkpoint.save(self.model, {"next_check": self.next_check, "checks": self.checks, "reached": self.reached,
+                                         "training_seconds": self.training_seconds(), "resumes": self.resumes,
+                                         "finished": finished}, buffer=not finished)
+            self.saved_at = time.perf_counter()
+            self.check_seconds += self.saved_at - began
 
         def _on_step(self) -> bool:
             if seconds is not None and self.training_seconds() >= seconds:
                 return False  # the same minutes as the tree's: training ends here
+            if checkpoint is not None and (interrupt.requested
+                                           or time.perf_counter() - self.saved_at >= CHECKPOINT_SECONDS):
+                self.save()
+                if interrupt.requested:
+                    self.stopped = True
+                    return False
             if self.num_timesteps < self.next_check:
                 return True
             self.next_check += every
@@ -212,7 +280,7 @@ def threshold_callback(task: str, seed: int, every: int, seconds: float | None =
                 self.last = f"check {mean:.1f}"
             # a zoo budget trains for an hour or more: say where it is
             print(f"{env_id} net seed {seed}: {self.num_timesteps:,} env steps, {self.last}"
-                  f"{', threshold reached' if self.reached else ''}, {time.perf_counter() - self.start:.0f} s",
+                  f"{', threshold reached' if self.reached else ''}, {self.training_seconds():.0f} s",
                   file=sys.stderr, flush=True)
             return True
 
@@ -220,20 +288,38 @@ def threshold_callback(task: str, seed: int, every: int, seconds: float | None =
 
 
 def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_seconds: float | None = None,
-            trees_seconds: bool = False) -> dict:
+            trees_seconds: bool = False, runs: Path | None = None) -> dict:
     """The network trained for `steps` (None: the zoo's) or `budget_seconds` of training, whichever ends first
-    (`trees_seconds`: they are the tree's own, and the row says so), scored and timed."""
-    _, _, torch = sb3()
+    (`trees_seconds`: they are the tree's own, and the row says so), scored and timed. With `runs`, the run
+    checkpoints there (NetCheckpoint) and a checkpoint found there is resumed; a signal stops it with
+    train.Stopped after its checkpoint."""
+    stable_baselines3, sb3_contrib, torch = sb3()
     torch.set_num_threads(1)
     _, env_id, threshold = TASKS[task]
     algo, zoo = ZOO[task]
     budget = steps or zoo["n_timesteps"]
     model = make_model(task, seed)
-    callback = threshold_callback(task, seed, max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY),
-                                  budget_seconds)
-    start = time.perf_counter()
-    model.learn(total_timesteps=budget, callback=callback)
-    seconds = time.perf_counter() - start - callback.check_seconds
+    checkpoint = progress = None
+    if runs is not None:
+        checkpoint = NetCheckpoint(runs / (f"{task}-net-seed{seed}-{budget}"
+                                           + (f"-{budget_seconds:g}s" if budget_seconds is not None else "")))
+        if checkpoint.progress() is not None:
+            cls = getattr(sb3_contrib, algo, None) or getattr(stable_baselines3, algo)
+            model, progress = checkpoint.load(cls, model.get_env())
+            print(f"{env_id} net seed {seed}: resuming {checkpoint.path} at {model.num_timesteps:,} env steps",
+                  file=sys.stderr, flush=True)
+    every = max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY)
+    read_back = (progress or {}).get("finished", False)
+    with HeldInterrupt() as interrupt:
+        callback = threshold_callback(task, seed, every, budget_seconds, checkpoint, interrupt, progress)
+        if not read_back:
+            model.learn(total_timesteps=budget - model.num_timesteps, callback=callback,
+                        reset_num_timesteps=progress is None)
+    if callback.stopped:
+        raise Stopped(interrupt.signum)
+    seconds = progress["training_seconds"] if read_back else callback.training_seconds()
+    if checkpoint is not None and not read_back:
+        callback.save(finished=True)  # the finished model stays beside its row, and its buffer goes
     returns = deterministic_returns(model, env_id, held_out_seeds(0, episodes))
     policy = model.policy
     actor = [p for name, p in policy.named_parameters()
@@ -250,7 +336,7 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
         label = f"{algo} (net, the tree's seconds)" if trees_seconds else f"{algo} (net, {budget_seconds:g} s)"
     return {**score_row(task, label, seed, returns, threshold), "budget_steps": budget,
             "budget_seconds": budget_seconds,
-            "env_steps": int(model.num_timesteps), "seconds": seconds,
+            "env_steps": int(model.num_timesteps), "seconds": seconds, "resumes": callback.resumes,
             "steps_to_threshold": callback.reached[0] if callback.reached else None,
             "seconds_to_threshold": callback.reached[1] if callback.reached else None,
             "params": sum(p.numel() for p in actor),
@@ -342,7 +428,8 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a tree config override")
     parser.add_argument("--out", default="results/vs_nn", help="writes OUT.md and OUT.json")
-    parser.add_argument("--runs", default="runs/vs_nn", help="the tree's run folders (RUNS/TASK-tree-seedS)")
+    parser.add_argument("--runs", default="runs/vs_nn", help="the run folders: the tree's (RUNS/TASK-tree-seedS) and "
+                        "the network's checkpoints (RUNS/TASK-net-seedS-BUDGET), which the same command resumes")
     args = parser.parse_args(argv)
     for name, given, allowed in (("--tasks", args.tasks, TASKS), ("--methods", args.methods, METHODS)):
         unknown = [x for x in given if x not in allowed]
@@ -401,8 +488,14 @@ def main(argv: list[str] | None = None) -> None:
                 seconds = None if method == "tree" else net_seconds(args, rows, task, seed, saved)
                 if any(finished(r, task, method, seed, args, seconds) for r in rows):
                     continue
-                row = (run_net(task, seed, args.steps, args.episodes, seconds, args.net_seconds == "tree")
-                       if method == "net" else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
+                try:
+                    row = (run_net(task, seed, args.steps, args.episodes, seconds, args.net_seconds == "tree",
+                                   Path(args.runs))
+                           if method == "net" else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
+                except Stopped as stop:
+                    print(f"vs_nn.py: stopped by {stop}, {task} {method} seed {seed} checkpointed in {args.runs}: "
+                          "the same command resumes it", file=sys.stderr)
+                    sys.exit(128 + stop.signum)
                 rows.append(row)
                 write(rows, out, note)
                 print(f"{row['env_id']} {row['method']} seed {seed}: {row['mean']:.1f} ± {row['std']:.1f}, "

@@ -147,7 +147,7 @@ class Stopped(KeyboardInterrupt):
         self.signum = signum
 
 
-class _HeldInterrupt:
+class HeldInterrupt:
     """Holds a first stopping signal until the generation under way is complete.
 
     A state cannot be checkpointed mid-generation, and a snapshot each generation costs more than a fast
@@ -163,7 +163,7 @@ class _HeldInterrupt:
     def requested(self) -> bool:
         return self.signum is not None
 
-    def __enter__(self) -> _HeldInterrupt:
+    def __enter__(self) -> HeldInterrupt:
         self._previous: dict[int, Any] = {}
         if threading.current_thread() is threading.main_thread():
             for sig in self.SIGNALS:
@@ -220,7 +220,7 @@ class Trainer:
         started = time.monotonic() - s.elapsed_s
         # One BLAS thread for CMA-ES (small matrices; more would wait on the workers' cores). Closed in reverse.
         with (closing(self.progress), closing(self.run), closing(self.evaluator),
-              threadpool_limits(limits=1, user_api="blas"), _HeldInterrupt() as interrupt):
+              threadpool_limits(limits=1, user_api="blas"), HeldInterrupt() as interrupt):
             s.stop_reason = budget_spent(s, config)  # a finished run resumed as it was runs nothing
             profiled = 0  # steps of the stop's profile: reported, but not the state's, so a resume continues exactly
             while s.stop_reason is None:

@@ -4,6 +4,7 @@ extra: stable-baselines3, sb3-contrib, torch) a network smoke run. Its numbers a
 import importlib.util
 import json
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -140,3 +141,32 @@ def test_the_network_can_train_for_the_tree_s_seconds_after_the_tree(tmp_path, t
     assert net["budget_seconds"] == (tree["seconds_to_threshold"] or tree["seconds"])
     # TD3 trains once per episode: it stops at the first step past the tree's seconds, far short of 20,000
     assert net["env_steps"] < net["budget_steps"] == 20_000 and net["seconds"] >= net["budget_seconds"]
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_a_stopped_network_run_checkpoints_and_the_same_command_resumes_it(tmp_path, treevo_eval):
+    command = [sys.executable, str(SCRIPT), "--tasks", "pendulum", "--seeds", "0", "--episodes", "2", "--methods",
+               "net", "--steps", "3000", "--out", str(tmp_path / "t"), "--runs", str(tmp_path / "runs")]
+    env = {**os.environ, **({"TREEVO_EVAL": str(treevo_eval)} if treevo_eval else {})}
+    run = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, env=env, cwd=ROOT)
+    for line in run.stderr:  # the first check's progress line: it is training
+        if "net seed 0: 200 env steps" in line:
+            run.send_signal(signal.SIGTERM)
+            break
+    stderr = run.stderr.read()
+    assert run.wait(timeout=600) == 128 + signal.SIGTERM, stderr
+    assert "stopped by SIGTERM, pendulum net seed 0 checkpointed in" in stderr
+    folder = tmp_path / "runs" / "pendulum-net-seed0-3000"
+    stopped = json.loads((folder / "progress.json").read_text())
+    assert 200 <= stopped["num_timesteps"] < 3000 and not stopped["finished"] and not (tmp_path / "t.json").exists()
+    assert sorted(p.name for p in folder.iterdir()) == sorted(["progress.json", *stopped["files"].values()])
+
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    assert f"resuming {folder} at {stopped['num_timesteps']:,} env steps" in result.stderr
+    (net,) = json.loads((tmp_path / "t.json").read_text())
+    assert net["resumes"] == 1 and 3000 <= net["env_steps"] <= 3200  # on to the budget, from where it stopped
+    assert net["seconds"] > stopped["training_seconds"]  # the first session's seconds count
+    done = json.loads((folder / "progress.json").read_text())
+    assert done["finished"] and list(done["files"]) == ["model"]  # the buffer is gone with the run's end
+    assert sorted(p.name for p in folder.iterdir()) == sorted(["progress.json", done["files"]["model"]])
