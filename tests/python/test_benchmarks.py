@@ -202,6 +202,30 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
     assert wrong.returncode == 2 and "invalid choice: 'leaf'" in wrong.stderr
 
 
+def test_race_replay_keeps_the_size_ahead_at_each_rung_and_counts_every_size_s_steps(tmp_path):
+    # Seed 0: fixed-7 leads at the first rung (500 k steps) and is kept, but never reaches the target: the race
+    # misses. Seed 1: fixed-3 leads, is kept and reaches it at 3 M: the race spends fixed-7's 500 k beside it.
+    scores = {0: {"fixed-3": (-500, -300), "fixed-7": (-400, -200)}, 1: {"fixed-3": (-400, -200), "fixed-7": (-500, -300)}}
+    runs = []
+    for seed, sizes in scores.items():
+        for size, (early, late) in sizes.items():
+            folder = tmp_path / "runs" / f"{size}-seed{seed}"
+            folder.mkdir(parents=True)
+            rows = [{"env_steps": 250_000, "overall_best": early}, {"env_steps": 1_000_000, "overall_best": late}]
+            folder.joinpath("metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+            runs.append({"variant": size, "seed": seed, "reached": size == "fixed-3", "env_steps": 3_000_000})
+    (tmp_path / "t.json").write_text(json.dumps({"runs": runs}))
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "race_replay.py"), str(tmp_path / "runs"),
+                             str(tmp_path / "t.json"), "--sizes", "fixed-3", "fixed-7", "--first", "500000", "--factor",
+                             "2", "--eta", "2", "--key", "overall_best"], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "the best fixed size in hindsight: fixed-3, 2/2 at a median of 3,000,000 env steps" in result.stdout
+    assert "| overall_best | 500,000 | 2 | 2 | 1/2 | 3,500,000 | 1.17 | - fixed-3 |" in result.stdout, result.stdout
+    missing = subprocess.run([sys.executable, str(BENCHMARKS / "race_replay.py"), str(tmp_path / "runs"),
+                              str(tmp_path / "t.json"), "--sizes", "fixed-15"], capture_output=True, text=True)
+    assert missing.returncode != 0 and "hold no runs of ['fixed-15']" in missing.stderr
+
+
 def test_hindsight_counts_the_draws_where_a_method_is_within_the_factor_of_the_best_fixed_size(tmp_path):
     def table(path, runs):
         path.write_text(json.dumps({"runs": [{"variant": v, "seed": s, "reached": steps is not None,
