@@ -13,7 +13,7 @@ pause), so its env steps are a lower bound on a built race's.
 
 Each TABLE is a structure.py JSON (its "runs", pooled), RUNS their run folders (RUNS/METHOD-seedS/metrics.jsonl). Prints per
 schedule: seeds reached, the race's median env steps to the target against the best fixed size's in hindsight
-(structure.py's rule), and each seed's winner.
+(structure.py's rule), and each seed's winner; with --out, OUT.md and OUT.json too.
 """
 
 from __future__ import annotations
@@ -22,10 +22,14 @@ import argparse
 import itertools
 import json
 import math
+import shlex
 import statistics
+import sys
 from pathlib import Path
 
 from structure import best_fixed
+
+from treevo.atomic import atomic_write_text
 
 
 def race(runs: dict[str, tuple[list[dict], float]], rungs: list[float], key: str, eta: int) -> tuple[float, str | None]:
@@ -60,6 +64,7 @@ def main() -> None:
     parser.add_argument("--factor", nargs="+", type=float, default=[2, 3, 4], help="each rung's budget over the last")
     parser.add_argument("--eta", nargs="+", type=int, default=[2, 3], help="1/eta of the sizes go on at each rung")
     parser.add_argument("--key", nargs="+", default=["overall_best", "best"], choices=["overall_best", "best"])
+    parser.add_argument("--out", help="also write OUT.md and OUT.json")
     args = parser.parse_args()
 
     table = [run for path in args.tables for run in json.loads(path.read_text())["runs"]]
@@ -77,18 +82,31 @@ def main() -> None:
     best = best_fixed(fixed, args.sizes)
     best_median = statistics.median(r["env_steps"] for r in fixed if r["variant"] == best and r["reached"])
     best_reached = sum(r["reached"] for r in fixed if r["variant"] == best)
-    print(f"seeds {seeds}; sizes {args.sizes}; the best fixed size in hindsight: {best}, {best_reached}/{len(seeds)} "
-          f"at a median of {best_median:,.0f} env steps\n")
-    print("| key | first rung | factor | eta | reached | median env steps | / best fixed | winners |\n"
-          "|---|---|---|---|---|---|---|---|")
+    rows = []
     for key, first, factor, eta in itertools.product(args.key, args.first, args.factor, args.eta):
         rungs = [first * factor**k for k in range(64) if first * factor**k < 1e12]
         results = [race(by_seed[s], rungs, key, eta) for s in seeds]
         done = [steps for steps, _ in results if steps < math.inf]
-        median = statistics.median(done) if done else math.nan
-        print(f"| {key} | {first:,.0f} | {factor:g} | {eta} | {len(done)}/{len(seeds)} | {median:,.0f} | "
-              f"{median / best_median:.2f} | {' '.join(w or '-' for _, w in results)} |")
-
+        rows.append({"key": key, "first": first, "factor": factor, "eta": eta, "reached": len(done),
+                     "median_env_steps": statistics.median(done) if done else None,
+                     "winners": [w for _, w in results]})
+    lines = [f"seeds {seeds}; sizes {args.sizes}; the best fixed size in hindsight: {best}, {best_reached}/{len(seeds)} "
+             f"at a median of {best_median:,.0f} env steps", "",
+             "| key | first rung | factor | eta | reached | median env steps | / best fixed | winners |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        median = r["median_env_steps"]
+        lines.append(f"| {r['key']} | {r['first']:,.0f} | {r['factor']:g} | {r['eta']} | {r['reached']}/{len(seeds)} | "
+                     + (f"{median:,.0f} | {median / best_median:.2f}" if median is not None else "- | -")
+                     + f" | {' '.join(w or '-' for w in r['winners'])} |")
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if args.out:
+        command = shlex.join(["python", "benchmarks/race_replay.py", *sys.argv[1:]])
+        atomic_write_text(f"{args.out}.md", f"# A race of sizes, replayed (`benchmarks/race_replay.py`)\n\n`{command}`\n\n{text}")
+        atomic_write_text(f"{args.out}.json", json.dumps({"seeds": seeds, "sizes": args.sizes, "best_fixed": best,
+                                                          "best_fixed_reached": best_reached,
+                                                          "best_fixed_median": best_median, "rows": rows}, indent=1) + "\n")
 
 if __name__ == "__main__":
     main()

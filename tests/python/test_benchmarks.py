@@ -217,8 +217,13 @@ def test_race_replay_keeps_the_size_ahead_at_each_rung_and_counts_every_size_s_s
     (tmp_path / "t.json").write_text(json.dumps({"runs": runs}))
     result = subprocess.run([sys.executable, str(BENCHMARKS / "race_replay.py"), str(tmp_path / "runs"),
                              str(tmp_path / "t.json"), "--sizes", "fixed-3", "fixed-7", "--first", "500000", "--factor",
-                             "2", "--eta", "2", "--key", "overall_best"], capture_output=True, text=True, timeout=120)
+                             "2", "--eta", "2", "--key", "overall_best", "--out", str(tmp_path / "race")],
+                            capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
+    saved = json.loads((tmp_path / "race.json").read_text())
+    assert saved["rows"] == [{"key": "overall_best", "first": 500000.0, "factor": 2.0, "eta": 2, "reached": 1,
+                              "median_env_steps": 3_500_000, "winners": [None, "fixed-3"]}]
+    assert result.stdout in (tmp_path / "race.md").read_text()
     assert "the best fixed size in hindsight: fixed-3, 2/2 at a median of 3,000,000 env steps" in result.stdout
     assert "| overall_best | 500,000 | 2 | 2 | 1/2 | 3,500,000 | 1.17 | - fixed-3 |" in result.stdout, result.stdout
     missing = subprocess.run([sys.executable, str(BENCHMARKS / "race_replay.py"), str(tmp_path / "runs"),
