@@ -1,7 +1,7 @@
 """A race of tree sizes by successive halving (issue #36's idea), replayed from a structure table's fixed-size runs.
 
-    python benchmarks/race_replay.py RUNS TABLE [TABLE ...] [--sizes leaf-cma fixed-3 fixed-7 fixed-15] [--first 500000 ...]
-                                     [--factor 2 3 4] [--eta 2 3] [--key overall_best best]
+    python benchmarks/race_replay.py RUNS TABLE [TABLE ...] [--sizes leaf-cma fixed-3 fixed-7 fixed-15]
+        [--first 500000 ...] [--factor 2 3 4] [--eta 2 3] [--key overall_best best] [--out OUT]
 
 A size's run can be paused at an env-step budget and resumed exactly, so a race that gives every surviving
 size the same budget rung by rung (`--first` env steps, then `--factor` times more each rung), keeps the top
@@ -11,8 +11,8 @@ Within a rung the sizes run best first, so the winner's rung ends the race befor
 leaves out what a pause itself costs (a budget stop's confirmation: `budget.confirm_episodes` episodes per
 pause), so its env steps are a lower bound on a built race's.
 
-Each TABLE is a structure.py JSON (its "runs", pooled), RUNS their run folders (RUNS/METHOD-seedS/metrics.jsonl). Prints per
-schedule: seeds reached, the race's median env steps to the target against the best fixed size's in hindsight
+Each TABLE is a structure.py JSON (its "runs", pooled), RUNS their run folders (RUNS/METHOD-seedS/metrics.jsonl).
+Prints per schedule: seeds reached, the race's median env steps to the target against the best fixed size's in hindsight
 (structure.py's rule), and each seed's winner; with --out, OUT.md and OUT.json too.
 """
 
@@ -60,7 +60,8 @@ def main() -> None:
     parser.add_argument("tables", nargs="+", type=Path, help="structure.py JSON tables")
     parser.add_argument("--sizes", nargs="+", default=["leaf-cma", "fixed-3", "fixed-7", "fixed-15"],
                         help="the table's methods that race")
-    parser.add_argument("--first", nargs="+", type=float, default=[2e5, 5e5, 1e6, 2e6], help="the first rung's env steps")
+    parser.add_argument("--first", nargs="+", type=float, default=[2e5, 5e5, 1e6, 2e6],
+                        help="the first rung's env steps")
     parser.add_argument("--factor", nargs="+", type=float, default=[2, 3, 4], help="each rung's budget over the last")
     parser.add_argument("--eta", nargs="+", type=int, default=[2, 3], help="1/eta of the sizes go on at each rung")
     parser.add_argument("--key", nargs="+", default=["overall_best", "best"], choices=["overall_best", "best"])
@@ -90,8 +91,8 @@ def main() -> None:
         rows.append({"key": key, "first": first, "factor": factor, "eta": eta, "reached": len(done),
                      "median_env_steps": statistics.median(done) if done else None,
                      "winners": [w for _, w in results]})
-    lines = [f"seeds {seeds}; sizes {args.sizes}; the best fixed size in hindsight: {best}, {best_reached}/{len(seeds)} "
-             f"at a median of {best_median:,.0f} env steps", "",
+    lines = [f"seeds {seeds}; sizes {args.sizes}; the best fixed size in hindsight: {best}, "
+             f"{best_reached}/{len(seeds)} at a median of {best_median:,.0f} env steps", "",
              "| key | first rung | factor | eta | reached | median env steps | / best fixed | winners |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -103,10 +104,11 @@ def main() -> None:
     print(text, end="")
     if args.out:
         command = shlex.join(["python", "benchmarks/race_replay.py", *sys.argv[1:]])
-        atomic_write_text(f"{args.out}.md", f"# A race of sizes, replayed (`benchmarks/race_replay.py`)\n\n`{command}`\n\n{text}")
-        atomic_write_text(f"{args.out}.json", json.dumps({"seeds": seeds, "sizes": args.sizes, "best_fixed": best,
-                                                          "best_fixed_reached": best_reached,
-                                                          "best_fixed_median": best_median, "rows": rows}, indent=1) + "\n")
+        title = "# A race of sizes, replayed (`benchmarks/race_replay.py`)"
+        atomic_write_text(f"{args.out}.md", f"{title}\n\n`{command}`\n\n{text}")
+        saved = {"seeds": seeds, "sizes": args.sizes, "best_fixed": best, "best_fixed_reached": best_reached,
+                 "best_fixed_median": best_median, "rows": rows}
+        atomic_write_text(f"{args.out}.json", json.dumps(saved, indent=1) + "\n")
 
 if __name__ == "__main__":
     main()

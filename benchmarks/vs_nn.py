@@ -5,7 +5,8 @@
                                [--out results/vs_nn] [--runs runs/vs_nn]
 
 Needs the baselines extra for the network (`pip install .[baselines]`: stable-baselines3, sb3-contrib, torch);
-`--methods tree` runs without it. The MuJoCo tasks (swimmer, hopper, half_cheetah) need the mujoco extra too. For each task, method and seed:
+`--methods tree` runs without it. The MuJoCo tasks (swimmer, hopper, half_cheetah) need the mujoco extra too.
+For each task, method and seed:
 
 - net: the zoo's best algorithm for the task with the zoo's tuned hyperparameters (ZOO, copied from the zoo's
   hyperparams/*.yml, not fetched), trained on Gymnasium's env for the zoo's budget in env steps (or --steps).

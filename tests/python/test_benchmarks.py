@@ -205,7 +205,8 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
 def test_race_replay_keeps_the_size_ahead_at_each_rung_and_counts_every_size_s_steps(tmp_path):
     # Seed 0: fixed-7 leads at the first rung (500 k steps) and is kept, but never reaches the target: the race
     # misses. Seed 1: fixed-3 leads, is kept and reaches it at 3 M: the race spends fixed-7's 500 k beside it.
-    scores = {0: {"fixed-3": (-500, -300), "fixed-7": (-400, -200)}, 1: {"fixed-3": (-400, -200), "fixed-7": (-500, -300)}}
+    scores = {0: {"fixed-3": (-500, -300), "fixed-7": (-400, -200)},
+              1: {"fixed-3": (-400, -200), "fixed-7": (-500, -300)}}
     runs = []
     for seed, sizes in scores.items():
         for size, (early, late) in sizes.items():
