@@ -7,9 +7,10 @@ A size's run can be paused at an env-step budget and resumed exactly, so a race 
 size the same budget rung by rung (`--first` env steps, then `--factor` times more each rung), keeps the top
 1/eta of them by their score at the rung (the metrics row's `overall_best`, the run's best so far, or `best`,
 its search's), and ends when one reaches its target, spends the env steps these runs spent up to those points.
-Within a rung the sizes run best first, so the winner's rung ends the race before the others'. The replay
-leaves out what a pause itself costs (a budget stop's confirmation: `budget.confirm_episodes` episodes per
-pause), so its env steps are a lower bound on a built race's.
+A paused run stops as a budget stops it: after the first generation at or past the budget, and a target reached
+in that generation counts. Within a rung the sizes run best first, so the winner's rung ends the race before the
+others'. The replay leaves out what a pause itself does: a budget stop may play a confirmation
+(`budget.confirm_episodes` episodes, in stages), which costs env steps and may confirm the target there.
 
 Each TABLE is a structure.py JSON (its "runs", pooled), RUNS their run folders (RUNS/METHOD-seedS/metrics.jsonl).
 Prints per schedule: seeds reached, the race's median env steps to the target against the best fixed size's in hindsight
@@ -40,12 +41,13 @@ def race(runs: dict[str, tuple[list[dict], float]], rungs: list[float], key: str
     for budget in rungs:
         for size in sorted(alive, key=lambda s: -score[s]):
             rows, reached = runs[size]
-            if reached <= budget:
+            # the pause: after the first generation at or past the budget (the run's last, if it ended before)
+            stop = next((k for k, r in enumerate(rows) if r["env_steps"] >= budget), len(rows) - 1)
+            if reached <= rows[stop]["env_steps"]:
                 spent[size] = reached
                 return sum(spent.values()), size
-            spent[size] = budget
-            score[size] = max((r[key] for r in rows if r["env_steps"] <= budget and r.get(key) is not None),
-                              default=-math.inf)
+            spent[size] = rows[stop]["env_steps"]
+            score[size] = max((r[key] for r in rows[:stop + 1] if r.get(key) is not None), default=-math.inf)
         alive = sorted(alive, key=lambda s: -score[s])[:max(1, math.ceil(len(alive) / eta))]
     size = alive[0]  # past the last rung the best one left runs on to its target, or its run's end
     if runs[size][1] == math.inf:

@@ -204,7 +204,8 @@ def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first
 
 def test_race_replay_keeps_the_size_ahead_at_each_rung_and_counts_every_size_s_steps(tmp_path):
     # Seed 0: fixed-7 leads at the first rung (500 k steps) and is kept, but never reaches the target: the race
-    # misses. Seed 1: fixed-3 leads, is kept and reaches it at 3 M: the race spends fixed-7's 500 k beside it.
+    # misses. Seed 1: fixed-3 leads, is kept and reaches it at 3 M. A pause comes after the first generation past
+    # the rung's budget, as a budget stops a run: here the one ending at 1 M, so fixed-7 spends 1 M beside it.
     scores = {0: {"fixed-3": (-500, -300), "fixed-7": (-400, -200)},
               1: {"fixed-3": (-400, -200), "fixed-7": (-500, -300)}}
     runs = []
@@ -223,10 +224,10 @@ def test_race_replay_keeps_the_size_ahead_at_each_rung_and_counts_every_size_s_s
     assert result.returncode == 0, result.stderr
     saved = json.loads((tmp_path / "race.json").read_text())
     assert saved["rows"] == [{"key": "overall_best", "first": 500000.0, "factor": 2.0, "eta": 2, "reached": 1,
-                              "median_env_steps": 3_500_000, "winners": [None, "fixed-3"]}]
+                              "median_env_steps": 4_000_000, "winners": [None, "fixed-3"]}]
     assert result.stdout in (tmp_path / "race.md").read_text()
     assert "the best fixed size in hindsight: fixed-3, 2/2 at a median of 3,000,000 env steps" in result.stdout
-    assert "| overall_best | 500,000 | 2 | 2 | 1/2 | 3,500,000 | 1.17 | - fixed-3 |" in result.stdout, result.stdout
+    assert "| overall_best | 500,000 | 2 | 2 | 1/2 | 4,000,000 | 1.33 | - fixed-3 |" in result.stdout, result.stdout
     missing = subprocess.run([sys.executable, str(BENCHMARKS / "race_replay.py"), str(tmp_path / "runs"),
                               str(tmp_path / "t.json"), "--sizes", "fixed-15"], capture_output=True, text=True)
     assert missing.returncode != 0 and "hold no runs of ['fixed-15']" in missing.stderr
