@@ -201,15 +201,20 @@ class NetCheckpoint:
         return json.loads(self.progress_file.read_text()) if self.progress_file.exists() else None
 
     def save(self, model, progress: dict, buffer: bool = True) -> None:
-        """`buffer` False: the model alone, for a finished run (its buffer is hundreds of MB)."""
+        """`buffer` False: the model alone, for a finished run (its buffer is hundreds of MB). Each file is
+        written beside its name and renamed over it, so a name progress.json gives is always a whole file."""
         self.path.mkdir(parents=True, exist_ok=True)
+        for stale in self.path.glob("*.part"):  # a save a second signal cut short
+            stale.unlink()
         old = self.progress()
         steps = int(model.num_timesteps)
         files = {"model": f"model-{steps}.zip"}
-        model.save(self.path / files["model"])
+        model.save(self.path / f"{files['model']}.part")
         if buffer and hasattr(model, "save_replay_buffer"):
             files["replay_buffer"] = f"replay_buffer-{steps}.pkl"
-            model.save_replay_buffer(self.path / files["replay_buffer"])
+            model.save_replay_buffer(self.path / f"{files['replay_buffer']}.part")
+        for name in files.values():
+            os.replace(self.path / f"{name}.part", self.path / name)
         atomic_write_text(self.progress_file, json.dumps({**progress, "num_timesteps": steps, "files": files}))
         for name in (old or {}).get("files", {}).values():
             if name not in files.values():
@@ -316,7 +321,9 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
         if not read_back:
             model.learn(total_timesteps=budget - model.num_timesteps, callback=callback,
                         reset_num_timesteps=progress is None)
-    if callback.stopped:
+    if interrupt.requested:  # in training (checkpointed there), or after its last step: checkpoint now
+        if checkpoint is not None and not callback.stopped and not read_back:
+            callback.save()
         raise Stopped(interrupt.signum)
     seconds = progress["training_seconds"] if read_back else callback.training_seconds()
     if checkpoint is not None and not read_back:
@@ -494,8 +501,8 @@ def main(argv: list[str] | None = None) -> None:
                                    Path(args.runs))
                            if method == "net" else run_tree(task, seed, args.set, args.episodes, Path(args.runs)))
                 except Stopped as stop:
-                    print(f"vs_nn.py: stopped by {stop}, {task} {method} seed {seed} checkpointed in {args.runs}: "
-                          "the same command resumes it", file=sys.stderr)
+                    print(f"vs_nn.py: stopped by {stop}, {task} {method} seed {seed}; the same command resumes it "
+                          f"from its last checkpoint in {args.runs}", file=sys.stderr)
                     sys.exit(128 + stop.signum)
                 rows.append(row)
                 write(rows, out, note)

@@ -89,6 +89,8 @@ def _eval(args: argparse.Namespace) -> int:
     policy = _fitting(args.policy, args.env)
     if args.gif_steps is not None and args.gif_steps < 1:
         raise ValueError(f"--gif-steps: expected a positive number of steps, got {args.gif_steps}")
+    if args.gif_steps is not None and not args.gif:
+        raise ValueError("--gif-steps: records a GIF's steps; give --gif FILE too")
     if args.gif:
         check_writable(args.gif)  # now, not after all the episodes
     try:

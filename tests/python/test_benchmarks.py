@@ -293,7 +293,8 @@ def test_walker_falls_sorts_every_episode_into_one_end():
         pytest.skip("built without the native walker")
     policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"
     result = subprocess.run([sys.executable, str(BENCHMARKS / "walker_falls.py"), str(policy), "--episodes", "4",
-                             "--env", "treevo/BipedalWalkerHardcore-v3"], capture_output=True, text=True, timeout=600)
+                             "--seed", "3", "--env", "treevo/BipedalWalkerHardcore-v3"],
+                            capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     assert re.search(r"^treevo/BipedalWalkerHardcore-v3: -?\d+\.\d ± \d+\.\d over 4 held-out episodes", result.stdout,
                      re.M), result.stdout
@@ -302,7 +303,7 @@ def test_walker_falls_sorts_every_episode_into_one_end():
     # the furthest episode's command replays it: its offset is one of the 4, and --seed adds the first's offset
     furthest = re.search(r"^furthest: episode (\d), x = [\d.]+ \(([a-z ]+);.* --seed (\d+) --episodes 1 --gif",
                          result.stdout, re.M)
-    assert furthest and furthest[1] == furthest[3] and int(furthest[1]) < 4, result.stdout
+    assert furthest and int(furthest[3]) == 3 + int(furthest[1]) and int(furthest[1]) < 4, result.stdout
     assert furthest[2] in {"stump", "pit", "stairs up", "stairs down", "grass", "time limit", "finish"}
 
 

@@ -136,10 +136,12 @@ def test_gif_steps_records_only_the_episodes_first_steps(trained, tmp_path, caps
     assert main(["eval", policy, "--episodes", "1", "--gif", str(whole)]) == 0
     assert main(["eval", policy, "--episodes", "1", "--gif", str(first), "--gif-steps", "6"]) == 0
     frames = Image.open(first).n_frames
-    assert frames == 6 // GIF_FRAME_EVERY < Image.open(whole).n_frames
+    assert frames == -(-6 // GIF_FRAME_EVERY) < Image.open(whole).n_frames  # steps 0-5, one frame each EVERY
     assert main(["eval", policy, "--episodes", "1", "--gif", str(tmp_path / "none.gif"), "--gif-steps", "0"]) == 2
     assert "--gif-steps: expected a positive number of steps, got 0" in capsys.readouterr().err
     assert not (tmp_path / "none.gif").exists()
+    assert main(["eval", policy, "--episodes", "1", "--gif-steps", "6"]) == 2  # no GIF to limit
+    assert "--gif-steps: records a GIF's steps; give --gif FILE too" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("where", ["folder", "a/folder", "/proc/no/such.gif"])

@@ -155,7 +155,7 @@ def test_a_stopped_network_run_checkpoints_and_the_same_command_resumes_it(tmp_p
             break
     stderr = run.stderr.read()
     assert run.wait(timeout=600) == 128 + signal.SIGTERM, stderr
-    assert "stopped by SIGTERM, pendulum net seed 0 checkpointed in" in stderr
+    assert "stopped by SIGTERM, pendulum net seed 0; the same command resumes it from its last checkpoint" in stderr
     folder = tmp_path / "runs" / "pendulum-net-seed0-3000"
     stopped = json.loads((folder / "progress.json").read_text())
     assert 200 <= stopped["num_timesteps"] < 3000 and not stopped["finished"] and not (tmp_path / "t.json").exists()
@@ -165,8 +165,21 @@ def test_a_stopped_network_run_checkpoints_and_the_same_command_resumes_it(tmp_p
     assert result.returncode == 0, result.stderr
     assert f"resuming {folder} at {stopped['num_timesteps']:,} env steps" in result.stderr
     (net,) = json.loads((tmp_path / "t.json").read_text())
-    assert net["resumes"] == 1 and 3000 <= net["env_steps"] <= 3200  # on to the budget, from where it stopped
+    # on to the budget from where it stopped, to the end of the episode past it (TD3 trains once an episode):
+    # before 3,000 + 200, where a resume that trained a whole budget again would end
+    assert net["resumes"] == 1 and 3000 <= net["env_steps"] < 3000 + 200
     assert net["seconds"] > stopped["training_seconds"]  # the first session's seconds count
     done = json.loads((folder / "progress.json").read_text())
     assert done["finished"] and list(done["files"]) == ["model"]  # the buffer is gone with the run's end
     assert sorted(p.name for p in folder.iterdir()) == sorted(["progress.json", done["files"]["model"]])
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_a_resumed_network_run_counts_the_seconds_of_the_sessions_before():
+    progress = {"next_check": 400, "checks": 1, "reached": None, "training_seconds": 1000.0, "resumes": 0,
+                "finished": False}
+    callback = vs_nn.threshold_callback("pendulum", 0, 200, progress=progress)
+    assert 1000.0 <= callback.training_seconds() < 1010.0 and callback.resumes == 1
+    assert (callback.next_check, callback.checks) == (400, 1)
+    read_back = vs_nn.threshold_callback("pendulum", 0, 200, progress={**progress, "finished": True})
+    assert read_back.resumes == 0  # a finished run read back is not another resume
