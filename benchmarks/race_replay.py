@@ -31,6 +31,7 @@ from pathlib import Path
 from structure import best_fixed
 
 from treevo.atomic import atomic_write_text
+from treevo.rundir import read_metrics
 
 
 def race(runs: dict[str, tuple[list[dict], float]], rungs: list[float], key: str, eta: int) -> tuple[float, str | None]:
@@ -74,14 +75,15 @@ def main() -> None:
     missing = sorted(set(args.sizes) - {r["variant"] for r in table})
     if missing:
         raise SystemExit(f"race_replay.py: {' '.join(map(str, args.tables))} hold no runs of {missing}")
-    seeds = sorted({r["seed"] for r in table if r["variant"] in args.sizes})
-    by_seed: dict[int, dict[str, tuple[list[dict], float]]] = {}
-    for r in table:
-        if r["variant"] in args.sizes:
-            path = args.runs / f"{r['variant']}-seed{r['seed']}" / "metrics.jsonl"
-            rows = [json.loads(line) for line in path.open() if line.strip()]
-            by_seed.setdefault(r["seed"], {})[r["variant"]] = (rows, r["env_steps"] if r["reached"] else math.inf)
     fixed = [r for r in table if r["variant"] in args.sizes]
+    seeds = sorted({r["seed"] for r in fixed})
+    by_seed: dict[int, dict[str, tuple[list[dict], float]]] = {}
+    for r in fixed:
+        run_dir = args.runs / f"{r['variant']}-seed{r['seed']}"
+        rows = read_metrics(run_dir)
+        if not rows:
+            raise SystemExit(f"race_replay.py: {run_dir}: no metrics.jsonl rows for {r['variant']} seed {r['seed']}")
+        by_seed.setdefault(r["seed"], {})[r["variant"]] = (rows, r["env_steps"] if r["reached"] else math.inf)
     best = best_fixed(fixed, args.sizes)
     best_median = statistics.median(r["env_steps"] for r in fixed if r["variant"] == best and r["reached"])
     best_reached = sum(r["reached"] for r in fixed if r["variant"] == best)

@@ -145,23 +145,33 @@ def sb3():
     return stable_baselines3, sb3_contrib, torch
 
 
-def make_model(task: str, seed: int):
-    """The zoo's algorithm and hyperparameters for `task`, on Gymnasium's env, seeded."""
+def algorithm(task: str):
+    """The zoo's algorithm class for `task` (sb3-contrib's TQC, or stable-baselines3's)."""
     stable_baselines3, sb3_contrib, _ = sb3()
+    algo = ZOO[task][0]
+    return getattr(sb3_contrib, algo, None) or getattr(stable_baselines3, algo)
+
+
+def make_env(task: str, seed: int):
+    """Gymnasium's env for `task`, vectorised as the zoo trains it (n_envs), seeded."""
     from stable_baselines3.common.env_util import make_vec_env
+
+    return make_vec_env(TASKS[task][1], n_envs=ZOO[task][1].get("n_envs", 1), seed=seed)
+
+
+def make_model(task: str, seed: int, env):
+    """The zoo's algorithm and hyperparameters for `task`, on `env` (make_env's), seeded."""
     from stable_baselines3.common.noise import NormalActionNoise
 
-    algo, zoo = ZOO[task]
+    zoo = ZOO[task][1]
     kwargs = {k: v for k, v in zoo.items() if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std")}
     if isinstance(kwargs.get("learning_rate"), str):
         start = float(kwargs["learning_rate"].removeprefix("lin_"))
         kwargs["learning_rate"] = lambda progress: progress * start  # progress runs from 1 to 0
-    env = make_vec_env(TASKS[task][1], n_envs=zoo.get("n_envs", 1), seed=seed)
     if zoo.get("noise_type") == "normal":
         actions = env.action_space.shape[0]
         kwargs["action_noise"] = NormalActionNoise(np.zeros(actions), zoo["noise_std"] * np.ones(actions))
-    cls = getattr(sb3_contrib, algo, None) or getattr(stable_baselines3, algo)
-    return cls("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **kwargs)
+    return algorithm(task)("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **kwargs)
 
 
 def deterministic_returns(model, env_id: str, episode_seeds: list[int]) -> np.ndarray:
@@ -221,6 +231,7 @@ class NetCheckpoint:
                 (self.path / name).unlink(missing_ok=True)
 
     def load(self, cls, env):
+        """The model (of algorithm `cls`, on `env`) and the progress of the last checkpoint."""
         progress = self.progress()
         model = cls.load(self.path / progress["files"]["model"], env=env, device="cpu")
         if "replay_buffer" in progress["files"]:
@@ -299,21 +310,22 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
     (`trees_seconds`: they are the tree's own, and the row says so), scored and timed. With `runs`, the run
     checkpoints there (NetCheckpoint) and a checkpoint found there is resumed; a signal stops it with
     train.Stopped after its checkpoint."""
-    stable_baselines3, sb3_contrib, torch = sb3()
+    _, _, torch = sb3()
     torch.set_num_threads(1)
     _, env_id, threshold = TASKS[task]
     algo, zoo = ZOO[task]
     budget = steps or zoo["n_timesteps"]
-    model = make_model(task, seed)
+    env = make_env(task, seed)
     checkpoint = progress = None
     if runs is not None:
         checkpoint = NetCheckpoint(runs / (f"{task}-net-seed{seed}-{budget}"
                                            + (f"-{budget_seconds:g}s" if budget_seconds is not None else "")))
-        if checkpoint.progress() is not None:
-            cls = getattr(sb3_contrib, algo, None) or getattr(stable_baselines3, algo)
-            model, progress = checkpoint.load(cls, model.get_env())
-            print(f"{env_id} net seed {seed}: resuming {checkpoint.path} at {model.num_timesteps:,} env steps",
-                  file=sys.stderr, flush=True)
+    if checkpoint is not None and checkpoint.progress() is not None:
+        model, progress = checkpoint.load(algorithm(task), env)
+        print(f"{env_id} net seed {seed}: resuming {checkpoint.path} at {model.num_timesteps:,} env steps",
+              file=sys.stderr, flush=True)
+    else:
+        model = make_model(task, seed, env)
     every = max(budget // CHECKS_PER_BUDGET, MIN_CHECK_EVERY)
     read_back = (progress or {}).get("finished", False)
     with HeldInterrupt() as interrupt:
