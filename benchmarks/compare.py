@@ -36,7 +36,7 @@ from treevo.config import Config, load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
 from treevo.rundir import RunDir, read_metrics
-from treevo.train import Trainer, TrainState
+from treevo.train import Stopped, Trainer, TrainState
 
 QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
     # The thesis' reset against this project's warm start, on the same growth schedule.
@@ -124,7 +124,8 @@ def finished_run(run_dir: Path, config: Config, refused: str) -> TrainState | No
 def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
     """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
     checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
-    run afresh. A finished run of another config is refused with `refused` (see `finished_run`), and
+    run afresh. A stopping signal ends the script with 128 + its number and a line saying how to resume
+    (the trainer has checkpointed; a traceback would read as a crash). A finished run of another config is refused with `refused` (see `finished_run`), and
     so is a folder another process is training in (the lock `treevo train` takes): two suites over one
     --runs must not both write one run."""
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -146,7 +147,12 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
             for cached in run_dir.glob(f"{HELD_OUT_CACHE}*.json"):  # a score of what was there before
                 cached.unlink()
             trainer = Trainer(config, run_dir)
-        trainer.run_loop()
+        try:
+            trainer.run_loop()
+        except Stopped as stop:
+            print(f"{Path(sys.argv[0]).name}: stopped by {stop}; {run_dir} is checkpointed, and the same command "
+                  "resumes it", file=sys.stderr, flush=True)
+            sys.exit(128 + stop.signum)
         return finished_state(run_dir)
 
 

@@ -84,15 +84,17 @@ def test_compare_resumes_an_interrupted_run_to_the_result_of_one_never_stopped(t
     root = BENCHMARKS.parent
     whole = subprocess.run(command(tmp_path / "whole"), capture_output=True, text=True, timeout=600, cwd=root)
     assert whole.returncode == 0, whole.stderr
-    stopped = subprocess.Popen(command(tmp_path / "cut"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               cwd=root)
+    stopped = subprocess.Popen(command(tmp_path / "cut"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               text=True, cwd=root)
     metrics = tmp_path / "cut" / "runs" / "a-seed0" / "metrics.jsonl"
     deadline = time.monotonic() + 300
     while stopped.poll() is None and (not metrics.exists() or len(metrics.read_text().splitlines()) < 10):
         assert time.monotonic() < deadline, "no ten generations in 300 s"
         time.sleep(0.01)
     stopped.send_signal(signal.SIGTERM)  # the trainer checkpoints and stops
-    assert stopped.wait(timeout=60) != 0, "the run was stopped part-way"
+    _, said = stopped.communicate(timeout=60)
+    assert stopped.returncode == 128 + signal.SIGTERM, said  # stopped part-way, as a signal ends a program
+    assert "Traceback" not in said and "compare.py: stopped by SIGTERM" in said and "same command resumes" in said
     assert not (tmp_path / "cut.json").exists()
     resumed = subprocess.run(command(tmp_path / "cut"), capture_output=True, text=True, timeout=600, cwd=root)
     assert resumed.returncode == 0, resumed.stderr
