@@ -211,10 +211,6 @@ class BudgetConfig(_Model):
         "target must reach it on too, else that score becomes its fitness (a few lucky episodes are no solution); 0 = no confirmation")
     confirm_stage: Int = Field(0, ge=0, description="episodes per stage of a confirmation: a candidate whose mean so "
         "far is below the target drops out after each stage, so a pass needs the target at every stage; 0 = one stage")
-    confirm_drop_se: float = Field(0.0, ge=0, description="with confirm_stage: a candidate drops out after a stage only "
-        "when its mean so far is more than this many standard errors (of its returns so far) below the target; a "
-        "pass still needs the target on the whole confirmation. 0 = whenever below it; 2 keeps a policy at the "
-        "target in where one noisy stage would drop it, and still drops a clearly worse one early")
     confirm_mean: bool = Field(True, description="the optimiser's mean (CMA-ES's mean, ARS's theta: its estimate of "
         "the optimum, where a best sample is partly luck) plays each generation's episodes too (`centre` in "
         "metrics.jsonl) and is confirmed on target; a confirmation plays both and keeps the better (rwg: no mean)")

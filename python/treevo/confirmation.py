@@ -1,8 +1,7 @@
 """Staged confirmation: a generation's few episodes may have been lucky, so before a run stops on its
 target the best sample (`confirm_best`) and the optimiser's mean (`confirm_mean`; with `mean_average`,
 its moving average) play `confirm_episodes` fresh ones, scored by their mean raw return (shaping only
-guides the search); with `confirm_stage`, in stages, a candidate below the target so far (by more than
-`confirm_drop_se` standard errors) dropping out.
+guides the search); with `confirm_stage`, in stages, a candidate below the target so far dropping out.
 """
 
 from __future__ import annotations
@@ -40,25 +39,18 @@ def moving_average(average: np.ndarray | None, latest: np.ndarray, decay: float)
     return latest if average is None else decay * average + (1 - decay) * latest
 
 
-def stays_in(returns: list[float], target: float, drop_se: float) -> bool:
-    """Whether a candidate with these returns so far plays the next stage: its mean is at the target,
-    or within `drop_se` standard errors of it (the returns' sample std over the square root of their count)."""
-    margin = drop_se * float(np.std(returns, ddof=1)) / math.sqrt(len(returns)) if drop_se and len(returns) > 1 else 0.0
-    return float(np.mean(returns)) + margin >= target
-
-
 def play(evaluator: Evaluator, candidates: dict[str, np.ndarray], seeds: list[int], target: float,
-         stage: int, drop_se: float = 0.0) -> tuple[Candidate, int, str]:
-    """The named candidates' weights on `seeds`, in stages of `stage` (0: all at once), dropping out
-    as `stays_in` says. The one that stayed in longest wins, the better mean among those, the first on
-    a tie: its score, its weights and the seeds it played; with the env steps played and a note of every score."""
+         stage: int) -> tuple[Candidate, int, str]:
+    """The named candidates' weights on `seeds`, in stages of `stage` (0: all at once). The one
+    that stayed in longest wins, the better mean among those, the first on a tie: its score, its
+    weights and the seeds it played; with the env steps played and a note of every score."""
     weights = list(candidates.values())
     returns: list[list[float]] = [[] for _ in weights]
     playing, steps = list(range(len(weights))), 0
     stage = stage or len(seeds)
     for start in range(0, len(seeds), stage):
         if start:
-            playing = [i for i in playing if stays_in(returns[i], target, drop_se)]
+            playing = [i for i in playing if np.mean(returns[i]) >= target]
             if not playing:
                 break
         played = evaluator.evaluate(np.stack([weights[i] for i in playing]), seeds[start:start + stage])

@@ -322,8 +322,7 @@ class Trainer:
         candidates = {f"best {s.best.score:.1f}": s.best.policy} if budget.confirm_best else {}
         if self.plays_mean:
             candidates["the optimiser's mean"] = self._mean_weights()
-        winner, steps, note = confirmation.play(self.evaluator, candidates, seeds, budget.target, budget.confirm_stage,
-                                                budget.confirm_drop_se)
+        winner, steps, note = confirmation.play(self.evaluator, candidates, seeds, budget.target, budget.confirm_stage)
         s.env_steps += steps
         self.progress.note(note)
         return winner

@@ -66,7 +66,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "growth": {"strategy": "random", "cma": "warm", "failure_episodes": 20, "failure_window": 0,
                    "sigma_floor": 0.0, "stagnation_factor": 2.0, "stagnation": "best", "stagnation_window": 10, "max_nodes": 15},
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
-                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_drop_se": 0.0, "confirm_mean": True, "confirm_best": True,
+                   "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
                    "mean_average": 0.0},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
     }

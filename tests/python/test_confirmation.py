@@ -49,26 +49,6 @@ def test_a_pass_needs_the_target_at_every_stage_not_only_at_the_end():
     assert winner.score < TARGET
 
 
-def test_with_a_standard_error_margin_a_noisy_first_stage_keeps_a_candidate_that_reaches_the_target():
-    noisy = np.array([100.0, 250.0, 230.0, *[220.0] * 6])  # 193.3 after the first stage (SE 45.8), 211.1 in all
-    strict = confirmation.play(FakeEvaluator(), {"best": noisy}, SEEDS, TARGET, 3)[0]
-    assert strict.seeds == SEEDS[:3] and strict.score < TARGET  # today's rule: out after one stage
-    kept = confirmation.play(FakeEvaluator(), {"best": noisy}, SEEDS, TARGET, 3, drop_se=2.0)[0]
-    assert kept.seeds == SEEDS and kept.score == pytest.approx(1900 / 9) and kept.score >= TARGET
-
-
-def test_with_a_standard_error_margin_a_clearly_worse_candidate_still_drops_out_early():
-    worse = np.array([0.0, 10.0, 20.0, *[1000.0] * 6])  # 10 +- 5.8 after the first stage: far below 200
-    winner, steps, _ = confirmation.play(FakeEvaluator(), {"best": worse}, SEEDS, TARGET, 3, drop_se=2.0)
-    assert winner.seeds == SEEDS[:3] and steps == 7 * 3
-
-
-def test_a_margin_never_lets_a_whole_confirmation_below_the_target_pass():
-    below = np.array([150.0, 250.0, 150.0, 250.0, 150.0, 250.0, 150.0, 250.0, 150.0])  # 194.4 in all
-    winner = confirmation.play(FakeEvaluator(), {"best": below}, SEEDS, TARGET, 3, drop_se=100.0)[0]
-    assert winner.seeds == SEEDS and winner.score < TARGET  # played to the end, and scored below the target
-
-
 def test_the_candidate_that_stayed_in_longest_wins_even_with_a_lower_mean():
     winner, _, _, _ = play({"best": returns(199, 999, 999), "mean": returns(260, 0, 999)})
     assert winner.score == 130.0 and winner.seeds == SEEDS[:6]  # the mean, out after two stages; best after one
