@@ -178,7 +178,8 @@ gymnasium.make("treevo/<id>").
   m.def(
       "bipedal_walker_course",
       [](std::uint64_t seed, bool hardcore) {
-        const WalkerCourse course = bipedal_walker_course(seed, hardcore);
+        const WalkerCourse course =
+            bipedal_walker_course(seed, hardcore ? WalkerTerrain::hardcore : WalkerTerrain::normal);
         py::array_t<double> boxes(std::vector<py::ssize_t>{static_cast<py::ssize_t>(course.boxes.size()), 4});
         std::copy_n(course.boxes.empty() ? nullptr : course.boxes.front().data(), 4 * course.boxes.size(),
                     boxes.mutable_data());

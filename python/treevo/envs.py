@@ -31,6 +31,7 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
     ] + [f"lidar{i}" for i in range(10)],
 }
 OBSERVATION_NAMES["BipedalWalkerHardcore-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
+OBSERVATION_NAMES["BipedalWalkerHardcoreHalf-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]  # treevo's own course
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
 OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
                       if env_id in OBSERVATION_NAMES}
@@ -50,7 +51,8 @@ ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
 
 # Envs whose policies play another's as they are: the same body, observations and actions on
 # another course (a walker trained on the normal course starts the hardcore one with tree.init).
-SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3"}
+SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3",
+                              "BipedalWalkerHardcoreHalf-v3": "BipedalWalker-v3"}
 
 
 def same_agent(a: str, b: str) -> bool:

@@ -2,8 +2,9 @@
 
 Importing treevo registers ``treevo/CartPole-v1``, ``treevo/Acrobot-v1``,
 ``treevo/MountainCar-v0``, ``treevo/MountainCarContinuous-v0``,
-``treevo/Pendulum-v1``, ``treevo/CartPoleSwingUp-v1``, ``treevo/BipedalWalker-v3`` and
-``treevo/BipedalWalkerHardcore-v3`` (C++, see ``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1``
+``treevo/Pendulum-v1``, ``treevo/CartPoleSwingUp-v1``, ``treevo/BipedalWalker-v3``,
+``treevo/BipedalWalkerHardcore-v3`` and ``treevo/BipedalWalkerHardcoreHalf-v3`` (C++, see
+``treevo._core.NativeEnv``), and ``treevo/CartPoleSwingUpPy-v1``
 (the pure-Python swing-up in ``treevo.swingup``), each with its time limit and reward threshold;
 with MuJoCo installed (``pip install treevo[mujoco]``) also ``treevo/Swimmer-v5``,
 ``treevo/Hopper-v5``, ``treevo/HalfCheetah-v5``, ``treevo/Walker2d-v5`` and
@@ -172,6 +173,14 @@ class NativeBipedalWalkerHardcore(NativeBipedalWalker):
     native_id = "BipedalWalkerHardcore-v3"
 
 
+class NativeBipedalWalkerHardcoreHalf(NativeBipedalWalker):
+    """treevo's own course between the two (no Gymnasium twin): the hardcore course with half its
+    obstacles, each stretch of grass followed by one with probability 1/2; 2000 steps. For training
+    a curriculum's middle step; results are claimed on Gymnasium's BipedalWalkerHardcore-v3."""
+
+    native_id = "BipedalWalkerHardcoreHalf-v3"
+
+
 class NativeMujocoEnv(NativeGymEnv):
     """A Gymnasium MuJoCo v5 env in C++ on libmujoco (cpp/include/treevo/envs/mujoco.hpp): Gymnasium's
     model, observation, reward and termination; state (qpos, qvel); observations float32, as for every
@@ -235,7 +244,7 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeMountainCarContinuous,
     NativePendulum,
     NativeCartPoleSwingUp,
-    *((NativeBipedalWalker, NativeBipedalWalkerHardcore) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
+    *((NativeBipedalWalker, NativeBipedalWalkerHardcore, NativeBipedalWalkerHardcoreHalf) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
     *(MUJOCO_ENVS if load_mujoco() else ()),
 )
 

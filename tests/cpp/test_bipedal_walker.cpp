@@ -125,8 +125,8 @@ TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
   constexpr double step = 14.0 / 30.0;
   int boxes = 0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    EXPECT_TRUE(bipedal_walker_course(seed, false).boxes.empty()) << seed;
-    const WalkerCourse course = bipedal_walker_course(seed, true);
+    EXPECT_TRUE(bipedal_walker_course(seed, WalkerTerrain::normal).boxes.empty()) << seed;
+    const WalkerCourse course = bipedal_walker_course(seed, WalkerTerrain::hardcore);
     ASSERT_EQ(course.ground_y.size(), 200u);
     for (const auto& [x0, y0, x1, y1] : course.boxes) {
       const long w = std::lround((x1 - x0) / step);
@@ -137,6 +137,31 @@ TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
     }
   }
   EXPECT_GT(boxes, 50 * 10);  // a dozen obstacles a course, most of one or two boxes
+}
+
+// The half-hardcore course: the same obstacle shapes after the start pad, fewer of them (a stretch of
+// grass is followed by one with probability 1/2), and the hardcore time limit under its own id.
+TEST_F(Walker, HalfHardcoreCoursesLayFewerOfTheSameObstacles) {
+  constexpr double step = 14.0 / 30.0;
+  int half = 0, hard = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const WalkerCourse course = bipedal_walker_course(seed, WalkerTerrain::half_hardcore);
+    ASSERT_EQ(course.ground_y.size(), 200u);
+    for (const auto& [x0, y0, x1, y1] : course.boxes) {
+      const long w = std::lround((x1 - x0) / step);
+      const long h = std::lround((y1 - y0) / step);
+      EXPECT_TRUE((w == h && (w == 1 || w == 2)) || (w == 1 && h == 4) || (w == 4 && h == 1)) << w << "x" << h;
+      EXPECT_GE(x0, 20 * step - 1e-9) << seed;
+    }
+    half += static_cast<int>(course.boxes.size());
+    hard += static_cast<int>(bipedal_walker_course(seed, WalkerTerrain::hardcore).boxes.size());
+  }
+  EXPECT_GT(half, hard / 4) << half << " boxes against " << hard;
+  EXPECT_LT(half, 3 * hard / 4) << half << " boxes against " << hard;
+  const std::unique_ptr<Env> walker = make_env("treevo/BipedalWalkerHardcoreHalf-v3");
+  EXPECT_EQ(walker->id(), "BipedalWalkerHardcoreHalf-v3");
+  EXPECT_EQ(walker->clone()->id(), "BipedalWalkerHardcoreHalf-v3");
+  EXPECT_EQ(walker->max_episode_steps(), 2000);
 }
 
 }  // namespace

@@ -63,17 +63,19 @@ void expect_same(const Trajectory& a, const Trajectory& b) {
 
 constexpr const char* kWalker = "BipedalWalker-v3";  // native only when built with Box2D
 constexpr const char* kHardcore = "BipedalWalkerHardcore-v3";
+constexpr const char* kHalfHardcore = "BipedalWalkerHardcoreHalf-v3";  // treevo's course between the two
 
 bool has_walker() {
   const std::vector<std::string> ids = native_env_ids();
   return std::find(ids.begin(), ids.end(), kWalker) != ids.end();
 }
 
-// The envs whose whole state is a vector (all but the Box2D walker on its two courses).
+// The envs whose whole state is a vector (all but the Box2D walker on its three courses).
 std::vector<std::string> state_env_ids() {
   std::vector<std::string> ids = native_env_ids();
   std::erase(ids, kWalker);
   std::erase(ids, kHardcore);
+  std::erase(ids, kHalfHardcore);
   return ids;
 }
 
@@ -175,10 +177,10 @@ TEST(MakeEnv, UnknownIdNamesItAndTheKnownIds) {
   }
 }
 
-TEST(NativeEnvIds, ListsTheSixEnvsAndTheWalkerWithBox2D) {
+TEST(NativeEnvIds, ListsTheSixEnvsAndTheWalkersWithBox2D) {
   std::vector<std::string> expected{"CartPole-v1",    "Acrobot-v1", "MountainCar-v0", "MountainCarContinuous-v0",
                                     "Pendulum-v1", "CartPoleSwingUp-v1"};
-  if (has_walker()) expected.insert(expected.end(), {kWalker, kHardcore});
+  if (has_walker()) expected.insert(expected.end(), {kWalker, kHardcore, kHalfHardcore});
   if (mujoco_loaded())
     for (std::string_view id : mujoco_env_ids()) expected.emplace_back(id);
   EXPECT_EQ(native_env_ids(), expected);

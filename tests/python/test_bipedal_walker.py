@@ -1,6 +1,6 @@
 """treevo/BipedalWalker-v3 and treevo/BipedalWalkerHardcore-v3, the walker on Box2D 2.3 in C++,
 against Gymnasium's own: the same physics and the same course generator, so trajectories and
-scores carry over."""
+scores carry over; and treevo's half-hardcore course between the two."""
 
 from collections import Counter
 from pathlib import Path
@@ -122,6 +122,17 @@ def test_the_committed_walker_falls_alike_on_both_hardcore_courses():
               for env_id in ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3")}
     assert scores["BipedalWalkerHardcore-v3"] < 0  # on the normal course it scores 310: the obstacles are there
     assert abs(scores["treevo/BipedalWalkerHardcore-v3"] - scores["BipedalWalkerHardcore-v3"]) < 25, scores
+
+
+def test_the_half_hardcore_course_lies_between_the_normal_and_the_hardcore_one():
+    # treevo's curriculum step: the same walker (tree.init takes a normal course's policy), the hardcore
+    # time limit, and half the obstacles, so the normal course's walker goes further before it falls.
+    env = gym.make("treevo/BipedalWalkerHardcoreHalf-v3")
+    assert env.spec.max_episode_steps == 2000 and env.observation_space.shape == (24,)
+    policy = treevo.Policy.load(ROOT / "results/bipedal_walker/ars_linear_leaf/policy.json")
+    scores = [evaluate_policy(policy, f"treevo/{env_id}", episodes=30, workers=2).returns.mean()
+              for env_id in ("BipedalWalker-v3", "BipedalWalkerHardcoreHalf-v3", "BipedalWalkerHardcore-v3")]
+    assert scores[0] > scores[1] > scores[2], scores
 
 
 def test_a_fall_is_put_at_the_obstacle_the_hull_is_over_or_just_before():

@@ -202,7 +202,7 @@ def test_swingup_starts_hanging_down_and_rewards_upright():
 
 
 def test_native_env_api():
-    walker = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3"] if "BipedalWalker-v3" in _core.native_env_ids() else []
+    walker = ["BipedalWalker-v3", "BipedalWalkerHardcore-v3", "BipedalWalkerHardcoreHalf-v3"] if "BipedalWalker-v3" in _core.native_env_ids() else []
     mujoco = ["Swimmer-v5", "Hopper-v5", "HalfCheetah-v5", "Walker2d-v5", "Ant-v5"] if _core.mujoco_loaded() else []
     assert _core.native_env_ids() == [*CLASSIC, "CartPoleSwingUp-v1", *walker, *mujoco]
     env = _core.NativeEnv("treevo/CartPole-v1")

@@ -92,8 +92,9 @@ class LidarCallback final : public b2RayCastCallback {
 // BipedalWalker._generate_terrain: grass whose slope wanders, and on the hardcore
 // course after each stretch of grass one obstacle of a kind drawn uniformly.
 // Sizes are Gymnasium's (its integers(a, b) is a + [0, b - a)); the numbers
-// come from treevo::Rng, in Gymnasium's order of draws.
-WalkerCourse lay_course(Rng& rng, bool hardcore) {
+// come from treevo::Rng, in Gymnasium's order of draws. The half-hardcore course
+// draws one number more after each stretch of grass: an obstacle or more grass.
+WalkerCourse lay_course(Rng& rng, WalkerTerrain terrain) {
   enum class Ground { grass, stump, stairs, pit };
   const auto below = [&rng](int n) { return static_cast<int>(rng.next() % static_cast<std::uint64_t>(n)); };
   WalkerCourse course;
@@ -141,7 +142,9 @@ WalkerCourse lay_course(Rng& rng, bool hardcore) {
     if (--counter == 0) {
       // One step keeps its height, then 5-9 steps of grass or (hardcore, after grass) an obstacle.
       counter = kTerrainGrass / 2 + below(kTerrainGrass - kTerrainGrass / 2);
-      state = (state == Ground::grass && hardcore) ? static_cast<Ground>(1 + below(3)) : Ground::grass;
+      const bool obstacle = state == Ground::grass && terrain != WalkerTerrain::normal &&
+                            (terrain == WalkerTerrain::hardcore || rng.uniform01() < 0.5);
+      state = obstacle ? static_cast<Ground>(1 + below(3)) : Ground::grass;
       oneshot = true;
     }
   }
@@ -160,8 +163,8 @@ struct BipedalWalker::World {
 
   World() { world.SetContactListener(&contacts); }
 
-  void build(Rng& rng, bool hardcore) {
-    build_terrain(lay_course(rng, hardcore));
+  void build(Rng& rng, WalkerTerrain terrain) {
+    build_terrain(lay_course(rng, terrain));
     build_walker(rng);
   }
 
@@ -307,12 +310,20 @@ struct BipedalWalker::World {
   }
 };
 
-WalkerCourse bipedal_walker_course(std::uint64_t seed, bool hardcore) {
+WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain) {
   Rng rng(seed);
-  return lay_course(rng, hardcore);
+  return lay_course(rng, terrain);
 }
 
-BipedalWalker::BipedalWalker(bool hardcore) : hardcore_(hardcore) {}
+BipedalWalker::BipedalWalker(WalkerTerrain terrain) : terrain_(terrain) {}
+
+std::string_view BipedalWalker::id() const {
+  switch (terrain_) {
+    case WalkerTerrain::hardcore: return kHardcoreId;
+    case WalkerTerrain::half_hardcore: return kHalfHardcoreId;
+    default: return kId;
+  }
+}
 BipedalWalker::~BipedalWalker() = default;
 
 ActionSpace BipedalWalker::action_space() const { return ActionSpace::box({-1, -1, -1, -1}, {1, 1, 1, 1}); }
@@ -322,7 +333,7 @@ void BipedalWalker::reset(std::uint64_t seed, double* obs) {
   // (as envs.reset_episode does for Gymnasium's walker).
   world_ = std::make_unique<World>();
   Rng rng(seed);
-  world_->build(rng, hardcore_);
+  world_->build(rng, terrain_);
   world_->advance({0, 0, 0, 0}, obs, true);
 }
 
@@ -341,6 +352,6 @@ void BipedalWalker::set_state(std::span<const double>, double*) {
   throw std::invalid_argument(std::string(id()) + ": a Box2D world has no state vector to set");
 }
 
-std::unique_ptr<Env> BipedalWalker::clone() const { return std::make_unique<BipedalWalker>(hardcore_); }
+std::unique_ptr<Env> BipedalWalker::clone() const { return std::make_unique<BipedalWalker>(terrain_); }
 
 }  // namespace treevo

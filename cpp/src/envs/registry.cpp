@@ -37,7 +37,10 @@ constexpr std::array kEntries = {
     Entry{CartPoleSwingUp::kTraits.id, &make<CartPoleSwingUp>},
 #ifdef TREEVO_NATIVE_WALKER
     Entry{BipedalWalker::kId, &make<BipedalWalker>},
-    Entry{BipedalWalker::kHardcoreId, [] { return std::unique_ptr<Env>(std::make_unique<BipedalWalker>(true)); }},
+    Entry{BipedalWalker::kHardcoreId,
+          [] { return std::unique_ptr<Env>(std::make_unique<BipedalWalker>(WalkerTerrain::hardcore)); }},
+    Entry{BipedalWalker::kHalfHardcoreId,
+          [] { return std::unique_ptr<Env>(std::make_unique<BipedalWalker>(WalkerTerrain::half_hardcore)); }},
 #endif
 };
 
@@ -61,7 +64,7 @@ std::unique_ptr<Env> make_env(std::string_view id) {
 
 #ifndef TREEVO_NATIVE_WALKER
 // Built without Box2D there is no walker (bipedal_walker.cpp is left out), so no course either.
-WalkerCourse bipedal_walker_course(std::uint64_t, bool) {
+WalkerCourse bipedal_walker_course(std::uint64_t, WalkerTerrain) {
   throw std::invalid_argument("no native BipedalWalker-v3: treevo was built with TREEVO_NATIVE_WALKER=OFF");
 }
 #endif

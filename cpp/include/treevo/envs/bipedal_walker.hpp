@@ -2,9 +2,12 @@
 // BipedalWalker-v3 on Box2D in C++: Gymnasium 1.x's walker (gymnasium/envs/
 // box2d/bipedal_walker.py) with the same bodies, joints, motors, lidar, terrain
 // generator, reward and termination, run without Python: 3.9x the steps per
-// second of Gymnasium's (benchmarks/native_envs.py). BipedalWalker(true) is
-// BipedalWalkerHardcore-v3: the course has stumps, stairs and pits (Gymnasium's
-// hardcore generator and its sizes) and the time limit is 2000.
+// second of Gymnasium's (benchmarks/native_envs.py). The hardcore course is
+// BipedalWalkerHardcore-v3: stumps, stairs and pits (Gymnasium's hardcore
+// generator and its sizes) and a time limit of 2000. treevo's own
+// BipedalWalkerHardcoreHalf-v3 lays half its obstacles (each stretch of grass is
+// followed by one with probability 1/2, else by more grass): a curriculum's
+// middle step between the two courses, for training only.
 //
 // Unlike the classic-control envs this is a port, not a bit-exact mirror. It
 // runs on Box2D 2.3.2, the engine Gymnasium's pybox2d bundles (built from
@@ -44,23 +47,27 @@ struct WalkerCourse {
   // Gymnasium lays them: a stump is one box, a pit two walls, a staircase one box per step.
   std::vector<std::array<double, 4>> boxes;
 };
+// Which course a walker walks: Gymnasium's two, and the half-hardcore one between them.
+enum class WalkerTerrain { normal, half_hardcore, hardcore };
+
 // Throws std::invalid_argument when built without the walker (TREEVO_NATIVE_WALKER=OFF).
-WalkerCourse bipedal_walker_course(std::uint64_t seed, bool hardcore);
+WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain);
 
 class BipedalWalker final : public Env {
  public:
   static constexpr std::string_view kId = "BipedalWalker-v3";
   static constexpr std::string_view kHardcoreId = "BipedalWalkerHardcore-v3";
+  static constexpr std::string_view kHalfHardcoreId = "BipedalWalkerHardcoreHalf-v3";
 
-  explicit BipedalWalker(bool hardcore = false);
+  explicit BipedalWalker(WalkerTerrain terrain = WalkerTerrain::normal);
   ~BipedalWalker() override;
   BipedalWalker(const BipedalWalker&) = delete;
   BipedalWalker& operator=(const BipedalWalker&) = delete;
 
-  std::string_view id() const override { return hardcore_ ? kHardcoreId : kId; }
+  std::string_view id() const override;
   int observation_dim() const override { return 24; }
   ActionSpace action_space() const override;
-  int max_episode_steps() const override { return hardcore_ ? 2000 : 1600; }
+  int max_episode_steps() const override { return terrain_ == WalkerTerrain::normal ? 1600 : 2000; }
   std::optional<double> reward_threshold() const override { return 300.0; }
 
   void reset(std::uint64_t seed, double* obs) override;
@@ -72,7 +79,7 @@ class BipedalWalker final : public Env {
 
  private:
   struct World;  // the Box2D world and its bodies, kept out of this header
-  bool hardcore_;
+  WalkerTerrain terrain_;
   std::unique_ptr<World> world_;
 };
 
