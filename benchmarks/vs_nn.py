@@ -216,7 +216,6 @@ class NetCheckpoint:
         self.path.mkdir(parents=True, exist_ok=True)
         for stale in self.path.glob("*.part"):  # a save a second signal cut short
             stale.unlink()
-        old = self.progress()
         steps = int(model.num_timesteps)
         files = {"model": f"model-{steps}.zip"}
         model.save(self.path / f"{files['model']}.part")
@@ -226,9 +225,11 @@ class NetCheckpoint:
         for name in files.values():
             os.replace(self.path / f"{name}.part", self.path / name)
         atomic_write_text(self.progress_file, json.dumps({**progress, "num_timesteps": steps, "files": files}))
-        for name in (old or {}).get("files", {}).values():
-            if name not in files.values():
-                (self.path / name).unlink(missing_ok=True)
+        # Every other checkpoint file goes: the last checkpoint's, and a save cut between its renames and
+        # progress.json, which no progress.json names.
+        for leftover in [*self.path.glob("model-*.zip"), *self.path.glob("replay_buffer-*.pkl")]:
+            if leftover.name not in files.values():
+                leftover.unlink()
 
     def load(self, cls, env):
         """The model (of algorithm `cls`, on `env`) and the progress of the last checkpoint."""

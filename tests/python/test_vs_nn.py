@@ -174,6 +174,34 @@ def test_a_stopped_network_run_checkpoints_and_the_same_command_resumes_it(tmp_p
     assert sorted(p.name for p in folder.iterdir()) == sorted(["progress.json", done["files"]["model"]])
 
 
+class FakeModel:
+    """What NetCheckpoint.save asks of a model: its step count, and a file for the model and its buffer."""
+
+    def __init__(self, steps):
+        self.num_timesteps = steps
+
+    def save(self, path):
+        Path(path).write_text(f"model {self.num_timesteps}")
+
+    def save_replay_buffer(self, path):
+        Path(path).write_text(f"buffer {self.num_timesteps}")
+
+
+def test_a_checkpoint_keeps_only_its_own_files_even_after_a_save_cut_short(tmp_path):
+    checkpoint = vs_nn.NetCheckpoint(tmp_path)
+    checkpoint.save(FakeModel(100), {"checks": 1})
+    # a later save cut after its renames, before progress.json: files that no progress.json names
+    (tmp_path / "model-150.zip").write_text("cut")
+    (tmp_path / "replay_buffer-150.pkl").write_text("cut")
+    (tmp_path / "model-170.zip.part").write_text("cut")
+    assert checkpoint.progress()["num_timesteps"] == 100  # the checkpoint before the cut is whole
+    checkpoint.save(FakeModel(200), {"checks": 2})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model-200.zip", "progress.json", "replay_buffer-200.pkl"]
+    assert checkpoint.progress()["files"] == {"model": "model-200.zip", "replay_buffer": "replay_buffer-200.pkl"}
+    checkpoint.save(FakeModel(300), {"checks": 3, "finished": True}, buffer=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model-300.zip", "progress.json"]
+
+
 @pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
 def test_a_resumed_network_run_counts_the_seconds_of_the_sessions_before():
     progress = {"next_check": 400, "checks": 1, "reached": None, "training_seconds": 1000.0, "resumes": 0,
