@@ -120,21 +120,25 @@ TEST_F(Walker, HardcoreIsTheSameWalkerOnAnObstacleCourse) {
 }
 
 // Gymnasium's obstacle shapes, in steps of 14/30: stumps 1x1 or 2x2, pit walls 1 wide and 4 deep,
-// stairs 4 wide and 1 high; none before the start pad's 20 steps; none on the normal course.
-TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
+// stairs 4 wide and 1 high; none before the start pad's 20 steps. Returns the course's boxes.
+int expect_gymnasiums_obstacle_shapes(const WalkerCourse& course, std::uint64_t seed) {
   constexpr double step = 14.0 / 30.0;
+  EXPECT_EQ(course.ground_y.size(), 200u) << seed;
+  for (const auto& [x0, y0, x1, y1] : course.boxes) {
+    const long w = std::lround((x1 - x0) / step);
+    const long h = std::lround((y1 - y0) / step);
+    EXPECT_TRUE((w == h && (w == 1 || w == 2)) || (w == 1 && h == 4) || (w == 4 && h == 1)) << w << "x" << h;
+    EXPECT_GE(x0, 20 * step - 1e-9) << seed;
+  }
+  return static_cast<int>(course.boxes.size());
+}
+
+// The hardcore course holds them; the normal course none.
+TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
   int boxes = 0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     EXPECT_TRUE(bipedal_walker_course(seed, WalkerTerrain::normal).boxes.empty()) << seed;
-    const WalkerCourse course = bipedal_walker_course(seed, WalkerTerrain::hardcore);
-    ASSERT_EQ(course.ground_y.size(), 200u);
-    for (const auto& [x0, y0, x1, y1] : course.boxes) {
-      const long w = std::lround((x1 - x0) / step);
-      const long h = std::lround((y1 - y0) / step);
-      EXPECT_TRUE((w == h && (w == 1 || w == 2)) || (w == 1 && h == 4) || (w == 4 && h == 1)) << w << "x" << h;
-      EXPECT_GE(x0, 20 * step - 1e-9) << seed;
-      ++boxes;
-    }
+    boxes += expect_gymnasiums_obstacle_shapes(bipedal_walker_course(seed, WalkerTerrain::hardcore), seed);
   }
   EXPECT_GT(boxes, 50 * 10);  // a dozen obstacles a course, most of one or two boxes
 }
@@ -142,18 +146,9 @@ TEST_F(Walker, CoursesHoldGymnasiumsObstacleShapes) {
 // The half-hardcore course: the same obstacle shapes after the start pad, fewer of them (a stretch of
 // grass is followed by one with probability 1/2), and the hardcore time limit under its own id.
 TEST_F(Walker, HalfHardcoreCoursesLayFewerOfTheSameObstacles) {
-  constexpr double step = 14.0 / 30.0;
   int half = 0, hard = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
-    const WalkerCourse course = bipedal_walker_course(seed, WalkerTerrain::half_hardcore);
-    ASSERT_EQ(course.ground_y.size(), 200u);
-    for (const auto& [x0, y0, x1, y1] : course.boxes) {
-      const long w = std::lround((x1 - x0) / step);
-      const long h = std::lround((y1 - y0) / step);
-      EXPECT_TRUE((w == h && (w == 1 || w == 2)) || (w == 1 && h == 4) || (w == 4 && h == 1)) << w << "x" << h;
-      EXPECT_GE(x0, 20 * step - 1e-9) << seed;
-    }
-    half += static_cast<int>(course.boxes.size());
+    half += expect_gymnasiums_obstacle_shapes(bipedal_walker_course(seed, WalkerTerrain::half_hardcore), seed);
     hard += static_cast<int>(bipedal_walker_course(seed, WalkerTerrain::hardcore).boxes.size());
   }
   EXPECT_GT(half, hard / 4) << half << " boxes against " << hard;
