@@ -31,10 +31,11 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
     ] + [f"lidar{i}" for i in range(10)],
 }
 OBSERVATION_NAMES["BipedalWalkerHardcore-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
-OBSERVATION_NAMES["BipedalWalkerHardcoreHalf-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]  # treevo's own course
 # The native envs observe what Gymnasium's do; the swing-up is treevo's own.
 OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
                       if env_id in OBSERVATION_NAMES}
+if "BipedalWalkerHardcoreHalf-v3" in _core.native_env_ids():  # treevo's own course: no Gymnasium id
+    OBSERVATION_NAMES["treevo/BipedalWalkerHardcoreHalf-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
 # Names of the discrete actions, in order (`treevo show` prints a constant leaf as its action).
 ACTION_NAMES: dict[str, list[str]] = {
     "LunarLander-v3": ["nothing", "left_engine", "main_engine", "right_engine"],
