@@ -32,6 +32,7 @@ Run it niced, nothing else on the machine: the times are this machine's.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -48,7 +49,7 @@ from treevo import Policy, held_out_seeds
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
-from treevo.rundir import read_metrics
+from treevo.rundir import RunDir, read_metrics
 from treevo.train import HeldInterrupt, Stopped
 from treevo import seeds
 
@@ -313,14 +314,27 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
     train.Stopped after its checkpoint."""
     _, _, torch = sb3()
     torch.set_num_threads(1)
-    _, env_id, threshold = TASKS[task]
-    algo, zoo = ZOO[task]
-    budget = steps or zoo["n_timesteps"]
+    budget = steps or ZOO[task][1]["n_timesteps"]
     env = make_env(task, seed)
-    checkpoint = progress = None
+    checkpoint = None
+    held = contextlib.ExitStack()  # the run folder, held while this process trains in it
     if runs is not None:
         checkpoint = NetCheckpoint(runs / (f"{task}-net-seed{seed}-{budget}"
                                            + (f"-{budget_seconds:g}s" if budget_seconds is not None else "")))
+        checkpoint.path.mkdir(parents=True, exist_ok=True)
+        # a second process on the same run would delete the first one's checkpoint files (NetCheckpoint.save)
+        held.enter_context(RunDir(checkpoint.path).locked())
+    with held:
+        return _train_and_score(task, seed, budget, episodes, budget_seconds, trees_seconds, env, checkpoint)
+
+
+def _train_and_score(task: str, seed: int, budget: int, episodes: int, budget_seconds: float | None,
+                     trees_seconds: bool, env, checkpoint: NetCheckpoint | None) -> dict:
+    """run_net's run in its held folder: resumed or made, trained, checkpointed, scored and timed."""
+    _, _, torch = sb3()
+    _, env_id, threshold = TASKS[task]
+    algo, zoo = ZOO[task]
+    progress = None
     if checkpoint is not None and checkpoint.progress() is not None:
         model, progress = checkpoint.load(algorithm(task), env)
         print(f"{env_id} net seed {seed}: resuming {checkpoint.path} at {model.num_timesteps:,} env steps",

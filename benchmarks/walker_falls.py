@@ -70,6 +70,10 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--env", nargs="+", default=["BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3"])
     args = parser.parse_args()
+    courses = {"BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3"}  # the courses whose obstacles it reads
+    other = [env_id for env_id in args.env if env_id not in courses]
+    if other:
+        parser.error(f"--env: expected some of {sorted(courses)}, got {other}")
     policy = Policy.load(args.policy)
     for env_id in args.env:
         returns, ends, passed, furthest = play(policy, env_id, args.episodes, args.seed)

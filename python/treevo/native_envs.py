@@ -174,8 +174,9 @@ class NativeBipedalWalkerHardcore(NativeBipedalWalker):
 
 
 class NativeBipedalWalkerHardcoreHalf(NativeBipedalWalker):
-    """treevo's own course between the two (no Gymnasium twin): the hardcore course with half its
-    obstacles, each stretch of grass followed by one with probability 1/2; 2000 steps. For training
+    """treevo's own course between the two (no Gymnasium twin): the hardcore course where a stretch of
+    grass is followed by an obstacle with probability 1/2, else by more grass (about two thirds of the
+    obstacles a course); 2000 steps. For training
     a curriculum's middle step; results are claimed on Gymnasium's BipedalWalkerHardcore-v3."""
 
     native_id = "BipedalWalkerHardcoreHalf-v3"

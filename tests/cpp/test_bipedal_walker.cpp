@@ -151,8 +151,9 @@ TEST_F(Walker, HalfHardcoreCoursesLayFewerOfTheSameObstacles) {
     half += expect_gymnasiums_obstacle_shapes(bipedal_walker_course(seed, WalkerTerrain::half_hardcore), seed);
     hard += static_cast<int>(bipedal_walker_course(seed, WalkerTerrain::hardcore).boxes.size());
   }
-  EXPECT_GT(half, hard / 4) << half << " boxes against " << hard;
-  EXPECT_LT(half, 3 * hard / 4) << half << " boxes against " << hard;
+  // 0.66 of the hardcore boxes over 2,000 seeds: grass can follow grass, an obstacle never follows one
+  EXPECT_GT(half, 6 * hard / 10) << half << " boxes against " << hard;
+  EXPECT_LT(half, 7 * hard / 10) << half << " boxes against " << hard;
   const std::unique_ptr<Env> walker = make_env("treevo/BipedalWalkerHardcoreHalf-v3");
   EXPECT_EQ(walker->id(), "BipedalWalkerHardcoreHalf-v3");
   EXPECT_EQ(walker->clone()->id(), "BipedalWalkerHardcoreHalf-v3");

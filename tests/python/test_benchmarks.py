@@ -309,6 +309,15 @@ def test_walker_falls_sorts_every_episode_into_one_end():
     assert furthest[2] in {"stump", "pit", "stairs up", "stairs down", "grass", "time limit", "finish"}
 
 
+@pytest.mark.parametrize("env_id", ["treevo/BipedalWalkerHardcoreHalf-v3", "treevo/BipedalWalker-v3"])
+def test_walker_falls_refuses_a_course_whose_obstacles_it_cannot_read(env_id):
+    policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"
+    result = subprocess.run([sys.executable, str(BENCHMARKS / "walker_falls.py"), str(policy), "--episodes", "1",
+                             "--env", env_id], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 2 and "--env: expected some of" in result.stderr and env_id in result.stderr
+    assert result.stdout == ""  # nothing played
+
+
 def test_vs_ars_runs_a_mujoco_task_and_counts_its_training_episodes(tmp_path):
     from treevo import _core
     if not _core.mujoco_loaded():

@@ -124,9 +124,30 @@ def test_the_committed_walker_falls_alike_on_both_hardcore_courses():
     assert abs(scores["treevo/BipedalWalkerHardcore-v3"] - scores["BipedalWalkerHardcore-v3"]) < 25, scores
 
 
+# Courses laid before the half-hardcore course was added (2026-12-24): adding it must not move a draw of the
+# two Gymnasium courses. Per seed: the ground's summed height on the normal and the hardcore course, the
+# hardcore course's box count and first box.
+LAID_BEFORE = {
+    0: (664.3007027482897, 358.9503809839878, 28, (9.333333333333334, 1.4666666666666668, 9.8, 3.3333333333333335)),
+    1: (667.254723208355, 590.3374588853206, 29, (9.333333333333334, 3.3333333333333335, 9.8, 3.8000000000000003)),
+    2: (657.1509243756614, 623.711657196641, 28,
+        (9.333333333333334, 3.3333333333333335, 10.266666666666667, 4.266666666666667)),
+}
+
+
+@pytest.mark.parametrize("seed", sorted(LAID_BEFORE))
+def test_the_normal_and_hardcore_courses_are_laid_as_before(seed):
+    normal_sum, hardcore_sum, boxes, first = LAID_BEFORE[seed]
+    ground, none = _core.bipedal_walker_course(seed, hardcore=False)
+    assert ground.sum() == pytest.approx(normal_sum, rel=1e-12) and len(none) == 0
+    ground, hard = _core.bipedal_walker_course(seed, hardcore=True)
+    assert ground.sum() == pytest.approx(hardcore_sum, rel=1e-12) and len(hard) == boxes
+    np.testing.assert_allclose(hard[0], first, rtol=1e-12)
+
+
 def test_the_half_hardcore_course_lies_between_the_normal_and_the_hardcore_one():
     # treevo's curriculum step: the same walker (tree.init takes a normal course's policy), the hardcore
-    # time limit, and half the obstacles, so the normal course's walker goes further before it falls.
+    # time limit, and fewer obstacles, so the normal course's walker goes further before it falls.
     env = gym.make("treevo/BipedalWalkerHardcoreHalf-v3")
     assert env.spec.max_episode_steps == 2000 and env.observation_space.shape == (24,)
     policy = treevo.Policy.load(ROOT / "results/bipedal_walker/ars_linear_leaf/policy.json")

@@ -203,6 +203,17 @@ def test_a_checkpoint_keeps_only_its_own_files_even_after_a_save_cut_short(tmp_p
 
 
 @pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_a_network_run_folder_another_process_trains_in_is_refused_untouched(tmp_path):
+    from treevo.rundir import RunDir
+    folder = tmp_path / "pendulum-net-seed0-3000"
+    folder.mkdir()
+    (folder / "model-100.zip").write_text("the other run's")  # its save would delete ours, and ours its files
+    with RunDir(folder).locked(), pytest.raises(ValueError, match="no other process is training in"):
+        vs_nn.run_net("pendulum", 0, 3000, 2, runs=tmp_path)
+    assert sorted(p.name for p in folder.iterdir()) == ["model-100.zip"]
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
 def test_a_resumed_network_run_counts_the_seconds_of_the_sessions_before():
     progress = {"next_check": 400, "checks": 1, "reached": None, "training_seconds": 1000.0, "resumes": 0,
                 "finished": False}

@@ -5,8 +5,8 @@
 // second of Gymnasium's (benchmarks/native_envs.py). The hardcore course is
 // BipedalWalkerHardcore-v3: stumps, stairs and pits (Gymnasium's hardcore
 // generator and its sizes) and a time limit of 2000. treevo's own
-// BipedalWalkerHardcoreHalf-v3 lays half its obstacles (each stretch of grass is
-// followed by one with probability 1/2, else by more grass): a curriculum's
+// BipedalWalkerHardcoreHalf-v3 follows a stretch of grass by an obstacle with
+// probability 1/2, else by more grass (about two thirds of the obstacles a course): a curriculum's
 // middle step between the two courses, for training only.
 //
 // Unlike the classic-control envs this is a port, not a bit-exact mirror. It
