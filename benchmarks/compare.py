@@ -125,9 +125,9 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
     """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
     checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
     run afresh. A stopping signal ends the script with 128 + its number and a line saying how to resume
-    (the trainer has checkpointed; a traceback would read as a crash). A finished run of another config is refused with `refused` (see `finished_run`), and
-    so is a folder another process is training in (the lock `treevo train` takes): two suites over one
-    --runs must not both write one run."""
+    (the trainer has checkpointed; a traceback would read as a crash). A finished run of another config is
+    refused with `refused` (see `finished_run`), and so is a folder another process is training in (the lock
+    `treevo train` takes): two suites over one --runs must not both write one run."""
     run_dir.mkdir(parents=True, exist_ok=True)
     run = RunDir(run_dir)
     with run.locked():

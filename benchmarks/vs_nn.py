@@ -316,14 +316,13 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
     torch.set_num_threads(1)
     budget = steps or ZOO[task][1]["n_timesteps"]
     env = make_env(task, seed)
-    checkpoint = None
-    held = contextlib.ExitStack()  # the run folder, held while this process trains in it
+    checkpoint, held = None, contextlib.nullcontext()
     if runs is not None:
         checkpoint = NetCheckpoint(runs / (f"{task}-net-seed{seed}-{budget}"
                                            + (f"-{budget_seconds:g}s" if budget_seconds is not None else "")))
         checkpoint.path.mkdir(parents=True, exist_ok=True)
-        # a second process on the same run would delete the first one's checkpoint files (NetCheckpoint.save)
-        held.enter_context(RunDir(checkpoint.path).locked())
+        # held while this process trains there: a second one would delete its checkpoint files (NetCheckpoint.save)
+        held = RunDir(checkpoint.path).locked()
     with held:
         return _train_and_score(task, seed, budget, episodes, budget_seconds, trees_seconds, env, checkpoint)
 

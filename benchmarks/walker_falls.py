@@ -63,17 +63,20 @@ def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndar
     return np.array(returns), ends, passed, furthest
 
 
+# The courses whose obstacles play() reads: Gymnasium's hardcore one, and the port's (_core.bipedal_walker_course).
+COURSES = ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policy")
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--env", nargs="+", default=["BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3"])
+    parser.add_argument("--env", nargs="+", default=list(COURSES))
     args = parser.parse_args()
-    courses = {"BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3"}  # the courses whose obstacles it reads
-    other = [env_id for env_id in args.env if env_id not in courses]
+    other = [env_id for env_id in args.env if env_id not in COURSES]
     if other:
-        parser.error(f"--env: expected some of {sorted(courses)}, got {other}")
+        parser.error(f"--env: expected some of {sorted(COURSES)}, got {other}")
     policy = Policy.load(args.policy)
     for env_id in args.env:
         returns, ends, passed, furthest = play(policy, env_id, args.episodes, args.seed)

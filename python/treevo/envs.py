@@ -16,6 +16,11 @@ from . import _core
 if TYPE_CHECKING:
     from .policy import Policy  # the episode loops take one; annotations only
 
+# Envs whose policies play another's as they are: the same body, observations and actions on
+# another course (a walker trained on the normal course starts the hardcore one with tree.init).
+SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3",
+                              "BipedalWalkerHardcoreHalf-v3": "BipedalWalker-v3"}
+
 # Readable input names for `treevo show`, in each env's observation order.
 OBSERVATION_NAMES: dict[str, list[str]] = {
     "LunarLander-v3": ["x", "y", "vx", "vy", "angle", "angular_velocity", "left_leg", "right_leg"],
@@ -31,11 +36,10 @@ OBSERVATION_NAMES: dict[str, list[str]] = {
     ] + [f"lidar{i}" for i in range(10)],
 }
 OBSERVATION_NAMES["BipedalWalkerHardcore-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
-# The native envs observe what Gymnasium's do; the swing-up is treevo's own.
-OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[env_id] for env_id in _core.native_env_ids()
-                      if env_id in OBSERVATION_NAMES}
-if "BipedalWalkerHardcoreHalf-v3" in _core.native_env_ids():  # treevo's own course: no Gymnasium id
-    OBSERVATION_NAMES["treevo/BipedalWalkerHardcoreHalf-v3"] = OBSERVATION_NAMES["BipedalWalker-v3"]
+# The native envs observe what Gymnasium's do (a course of treevo's own, as its agent does); the swing-up is
+# treevo's own.
+OBSERVATION_NAMES |= {f"treevo/{env_id}": OBSERVATION_NAMES[SAME_AGENT.get(env_id, env_id)]
+                      for env_id in _core.native_env_ids() if SAME_AGENT.get(env_id, env_id) in OBSERVATION_NAMES}
 # Names of the discrete actions, in order (`treevo show` prints a constant leaf as its action).
 ACTION_NAMES: dict[str, list[str]] = {
     "LunarLander-v3": ["nothing", "left_engine", "main_engine", "right_engine"],
@@ -49,12 +53,6 @@ _SWINGUP_NAMES = ["cart_position", "cart_velocity", "cos_theta", "sin_theta", "p
 OBSERVATION_NAMES |= {"treevo/CartPoleSwingUp-v1": _SWINGUP_NAMES, "treevo/CartPoleSwingUpPy-v1": _SWINGUP_NAMES}
 ACTION_NAMES |= {"treevo/CartPoleSwingUp-v1": ACTION_NAMES["CartPole-v1"],
                  "treevo/CartPoleSwingUpPy-v1": ACTION_NAMES["CartPole-v1"]}
-
-# Envs whose policies play another's as they are: the same body, observations and actions on
-# another course (a walker trained on the normal course starts the hardcore one with tree.init).
-SAME_AGENT: dict[str, str] = {"BipedalWalkerHardcore-v3": "BipedalWalker-v3",
-                              "BipedalWalkerHardcoreHalf-v3": "BipedalWalker-v3"}
-
 
 def same_agent(a: str, b: str) -> bool:
     """Whether a policy for env `a` is one for env `b`: the same id up to SAME_AGENT, namespace kept."""

@@ -176,8 +176,8 @@ class NativeBipedalWalkerHardcore(NativeBipedalWalker):
 class NativeBipedalWalkerHardcoreHalf(NativeBipedalWalker):
     """treevo's own course between the two (no Gymnasium twin): the hardcore course where a stretch of
     grass is followed by an obstacle with probability 1/2, else by more grass (about two thirds of the
-    obstacles a course); 2000 steps. For training
-    a curriculum's middle step; results are claimed on Gymnasium's BipedalWalkerHardcore-v3."""
+    obstacles a course); 2000 steps. A curriculum's middle step, for training; results are claimed on
+    Gymnasium's BipedalWalkerHardcore-v3."""
 
     native_id = "BipedalWalkerHardcoreHalf-v3"
 
@@ -245,7 +245,8 @@ NATIVE_ENVS: tuple[type[NativeGymEnv], ...] = (
     NativeMountainCarContinuous,
     NativePendulum,
     NativeCartPoleSwingUp,
-    *((NativeBipedalWalker, NativeBipedalWalkerHardcore, NativeBipedalWalkerHardcoreHalf) if "BipedalWalker-v3" in _core.native_env_ids() else ()),
+    *((NativeBipedalWalker, NativeBipedalWalkerHardcore, NativeBipedalWalkerHardcoreHalf)
+      if "BipedalWalker-v3" in _core.native_env_ids() else ()),
     *(MUJOCO_ENVS if load_mujoco() else ()),
 )
 
