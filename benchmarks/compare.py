@@ -130,7 +130,7 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
     `treevo train` takes): two suites over one --runs must not both write one run."""
     run_dir.mkdir(parents=True, exist_ok=True)
     run = RunDir(run_dir)
-    with run.locked():
+    with run.locked(Path(sys.argv[0]).name):  # the script's name, where a refusal names the holder
         state = finished_run(run_dir, config, refused)
         if state is not None:
             return state

@@ -322,7 +322,7 @@ def run_net(task: str, seed: int, steps: int | None, episodes: int, budget_secon
                                            + (f"-{budget_seconds:g}s" if budget_seconds is not None else "")))
         checkpoint.path.mkdir(parents=True, exist_ok=True)
         # held while this process trains there: a second one would delete its checkpoint files (NetCheckpoint.save)
-        held = RunDir(checkpoint.path).locked()
+        held = RunDir(checkpoint.path).locked("vs_nn.py's network run")
     with held:
         return _train_and_score(task, seed, budget, episodes, budget_seconds, trees_seconds, env, checkpoint)
 

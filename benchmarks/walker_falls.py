@@ -45,7 +45,7 @@ def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndar
     for i, s in enumerate(seeds.held_out(seed, episodes)):
         states: list[np.ndarray] = []
         episode = run_episode(env, policy, s, limit, trajectory=states)
-        boxes = _core.bipedal_walker_course(s)[1] if native else gymnasium_boxes(env.unwrapped)
+        boxes = _core.bipedal_walker_course(s, env_id)[1] if native else gymnasium_boxes(env.unwrapped)
         course, x = obstacles(boxes), hull_x(np.array(states))
         returns.append(episode.raw_return)
         passed.update(o.kind for o in course if o.end + PAST * STEP < x)
@@ -63,8 +63,9 @@ def play(policy: Policy, env_id: str, episodes: int, seed: int) -> tuple[np.ndar
     return np.array(returns), ends, passed, furthest
 
 
-# The courses whose obstacles play() reads: Gymnasium's hardcore one, and the port's (_core.bipedal_walker_course).
-COURSES = ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3")
+# The courses whose obstacles play() reads: Gymnasium's hardcore one, and the port's (_core.bipedal_walker_course),
+# the curriculum's half course among them; the first two are the default.
+COURSES = ("BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcoreHalf-v3")
 
 
 def main() -> None:
@@ -72,7 +73,7 @@ def main() -> None:
     parser.add_argument("policy")
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--env", nargs="+", default=list(COURSES))
+    parser.add_argument("--env", nargs="+", default=list(COURSES[:2]))
     args = parser.parse_args()
     other = [env_id for env_id in args.env if env_id not in COURSES]
     if other:

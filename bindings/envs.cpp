@@ -177,17 +177,16 @@ gymnasium.make("treevo/<id>").
         "The MuJoCo release treevo is compiled against; only its libmujoco loads.");
   m.def(
       "bipedal_walker_course",
-      [](std::uint64_t seed, bool hardcore) {
-        const WalkerCourse course =
-            bipedal_walker_course(seed, hardcore ? WalkerTerrain::hardcore : WalkerTerrain::normal);
+      [](std::uint64_t seed, std::string_view env_id) {
+        const WalkerCourse course = bipedal_walker_course(seed, env_id);
         py::array_t<double> boxes(std::vector<py::ssize_t>{static_cast<py::ssize_t>(course.boxes.size()), 4});
         std::copy_n(course.boxes.empty() ? nullptr : course.boxes.front().data(), 4 * course.boxes.size(),
                     boxes.mutable_data());
         return py::make_tuple(to_array(course.ground_y), boxes);
       },
-      "seed"_a, "hardcore"_a = true,
-      "The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at "
-      "x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) "
+      "seed"_a, "env_id"_a = "BipedalWalkerHardcore-v3",
+      "The course NativeEnv(env_id).reset(seed) lays, for one of the walker's ids: (ground_y, the ground's height "
+      "at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) "
       "in Gymnasium's units).");
 }
 

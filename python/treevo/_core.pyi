@@ -335,9 +335,9 @@ class RewardShaping:
         ...
     def __init__(self, name: str) -> None:
         ...
-def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, hardcore: bool = True) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+def bipedal_walker_course(seed: typing.SupportsInt | typing.SupportsIndex, env_id: str = 'BipedalWalkerHardcore-v3') -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
-    The course NativeEnv('BipedalWalker[Hardcore]-v3').reset(seed) lays: (ground_y, the ground's height at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) in Gymnasium's units).
+    The course NativeEnv(env_id).reset(seed) lays, for one of the walker's ids: (ground_y, the ground's height at x = i * 14 / 30, i < 200; boxes, an (n, 4) array of the obstacles' (x_left, y_bottom, x_right, y_top) in Gymnasium's units).
     """
 def check_json_text(data: bytes) -> None:
     """

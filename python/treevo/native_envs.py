@@ -168,7 +168,7 @@ class NativeBipedalWalker(NativeGymEnv):
 
 class NativeBipedalWalkerHardcore(NativeBipedalWalker):
     """BipedalWalkerHardcore-v3 in C++: the same walker on Gymnasium's obstacle course (stumps,
-    stairs, pits; _core.bipedal_walker_course(seed) lays out a seed's), 2000 steps."""
+    stairs, pits; _core.bipedal_walker_course(seed, id) lays out a seed's), 2000 steps."""
 
     native_id = "BipedalWalkerHardcore-v3"
 

@@ -44,7 +44,7 @@ ACTIVATIONS = "activations.json"
 POLICIES = "policies"
 PLOTS = "plots"
 BEST = "best.json"
-HOLDER = "train.pid"  # the pid of the treevo train that holds the folder, while it runs
+HOLDER = "train.pid"  # the pid and name of what holds the folder (a treevo train, a benchmark), while it runs
 RUN_MARKERS = (CONFIG, METRICS, CHECKPOINT)  # any of these marks a folder as holding a run
 SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG = "score.png", "population_means.png", "tree_size.png", "tree.png"
 PLOT_FILES = (SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG)
@@ -129,22 +129,22 @@ class RunDir:
         self._metrics = None
 
     @contextlib.contextmanager
-    def locked(self) -> Iterator[None]:
+    def locked(self, holder_name: str = "treevo train") -> Iterator[None]:
         """Hold the folder for one run: a second `treevo train` into it, or a `--resume` of a run
-        still going, is refused, naming the holder's pid, rather than interleaving two runs' files.
-        The lock (flock on the folder itself) goes with the process, however it ends, so a dead
-        run's never blocks; its pid file only names it."""
+        still going, is refused, naming the holder (`holder_name`, what trains there) and its pid,
+        rather than interleaving two runs' files. The lock (flock on the folder itself) goes with the
+        process, however it ends, so a dead run's never blocks; its pid file only names it."""
         fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY)  # not inherited by workers
         holder = self.path / HOLDER
         try:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
-                pid = holder.read_text().strip() if holder.exists() else "?"
+                pid, _, name = (holder.read_text().strip() if holder.exists() else "?").partition(" ")
                 raise ValueError(f"{self.path}: expected a run folder no other process is training in, got one "
-                                 f"that treevo train (pid {pid}) holds; wait for it to stop, or use another --out"
+                                 f"that {name or 'a run'} (pid {pid}) holds; wait for it to stop, or use another --out"
                                  ) from None
-            atomic_write_text(holder, f"{os.getpid()}\n")
+            atomic_write_text(holder, f"{os.getpid()} {holder_name}\n")
             try:
                 yield
             finally:

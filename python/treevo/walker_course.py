@@ -1,7 +1,7 @@
 """The obstacles of a BipedalWalker hardcore course, and which one an episode ended at.
 
 A course is read as boxes (x_left, y_bottom, x_right, y_top), in Gymnasium's units: the native
-port's from ``_core.bipedal_walker_course(seed)``, Gymnasium's from its env's static polygons
+port's from ``_core.bipedal_walker_course(seed, env_id)``, Gymnasium's from its env's static polygons
 (``gymnasium_boxes``). One reading of both lets the tests compare the two generators and
 ``benchmarks/walker_falls.py`` count falls per obstacle kind.
 """

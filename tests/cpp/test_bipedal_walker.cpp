@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "treevo/env.hpp"
@@ -158,6 +159,31 @@ TEST_F(Walker, HalfHardcoreCoursesLayFewerOfTheSameObstacles) {
   EXPECT_EQ(walker->id(), "BipedalWalkerHardcoreHalf-v3");
   EXPECT_EQ(walker->clone()->id(), "BipedalWalkerHardcoreHalf-v3");
   EXPECT_EQ(walker->max_episode_steps(), 2000);
+}
+
+// By id, the course is the one that id's env lays: the registry's map, prefixed or not; any other id is
+// refused by name.
+TEST_F(Walker, CoursesByIdAreTheirEnvsCourses) {
+  const std::array<std::pair<std::string, WalkerTerrain>, 3> ids = {{
+      {"BipedalWalker-v3", WalkerTerrain::normal},
+      {"treevo/BipedalWalkerHardcore-v3", WalkerTerrain::hardcore},
+      {"BipedalWalkerHardcoreHalf-v3", WalkerTerrain::half_hardcore},
+  }};
+  for (const auto& [id, terrain] : ids) {
+    const WalkerCourse by_id = bipedal_walker_course(7, id), by_terrain = bipedal_walker_course(7, terrain);
+    EXPECT_EQ(by_id.ground_y, by_terrain.ground_y) << id;
+    EXPECT_EQ(by_id.boxes, by_terrain.boxes) << id;
+  }
+  EXPECT_NE(bipedal_walker_course(7, "BipedalWalkerHardcoreHalf-v3").boxes,
+            bipedal_walker_course(7, "BipedalWalkerHardcore-v3").boxes);
+  try {
+    bipedal_walker_course(7, "treevo/Pendulum-v1");
+    FAIL() << "a course for Pendulum";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("no walker course for \"treevo/Pendulum-v1\""), std::string::npos)
+        << error.what();
+  }
+  EXPECT_THROW(bipedal_walker_course(7, "BipedalWalkerHardcore-v4"), std::invalid_argument);
 }
 
 }  // namespace

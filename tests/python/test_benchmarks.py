@@ -288,18 +288,17 @@ def test_export_prints_sizes_and_both_times_for_a_policy(treevo_eval):
                      result.stdout, re.M), result.stdout
 
 
-def test_walker_falls_sorts_every_episode_into_one_end():
+@pytest.mark.parametrize("env_id", ["treevo/BipedalWalkerHardcore-v3", "treevo/BipedalWalkerHardcoreHalf-v3"])
+def test_walker_falls_sorts_every_episode_into_one_end(env_id):
     from treevo import _core
 
     if "BipedalWalkerHardcore-v3" not in _core.native_env_ids():
         pytest.skip("built without the native walker")
     policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"
     result = subprocess.run([sys.executable, str(BENCHMARKS / "walker_falls.py"), str(policy), "--episodes", "4",
-                             "--seed", "3", "--env", "treevo/BipedalWalkerHardcore-v3"],
-                            capture_output=True, text=True, timeout=600)
+                             "--seed", "3", "--env", env_id], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
-    assert re.search(r"^treevo/BipedalWalkerHardcore-v3: -?\d+\.\d ± \d+\.\d over 4 held-out episodes", result.stdout,
-                     re.M), result.stdout
+    assert re.search(rf"^{env_id}: -?\d+\.\d ± \d+\.\d over 4 held-out episodes", result.stdout, re.M), result.stdout
     ends = re.findall(r"^\| (?:fall: )?[a-z ]+ \| (\d+) \|", result.stdout, re.M)
     assert len(ends) == 7 and sum(map(int, ends)) == 4, result.stdout
     # the furthest episode's command replays it: its offset is one of the 4, and --seed adds the first's offset
@@ -309,7 +308,7 @@ def test_walker_falls_sorts_every_episode_into_one_end():
     assert furthest[2] in {"stump", "pit", "stairs up", "stairs down", "grass", "time limit", "finish"}
 
 
-@pytest.mark.parametrize("env_id", ["treevo/BipedalWalkerHardcoreHalf-v3", "treevo/BipedalWalker-v3"])
+@pytest.mark.parametrize("env_id", ["treevo/BipedalWalker-v3", "BipedalWalkerHardcoreHalf-v3"])
 def test_walker_falls_refuses_a_course_whose_obstacles_it_cannot_read(env_id):
     policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"
     result = subprocess.run([sys.executable, str(BENCHMARKS / "walker_falls.py"), str(policy), "--episodes", "1",

@@ -66,7 +66,7 @@ def test_the_hardcore_walker_registers_gymnasiums_limits():
     assert env.observation_space == gym.make("treevo/BipedalWalker-v3").observation_space
     obs, _ = env.reset(seed=2)
     assert env.observation_space.contains(obs)
-    assert len(_core.bipedal_walker_course(2, hardcore=False)[1]) == 0  # the normal course has no obstacles
+    assert len(_core.bipedal_walker_course(2, "treevo/BipedalWalker-v3")[1]) == 0  # the normal course has no obstacles
 
 
 def gymnasium_courses(seeds):
@@ -138,9 +138,9 @@ LAID_BEFORE = {
 @pytest.mark.parametrize("seed", sorted(LAID_BEFORE))
 def test_the_normal_and_hardcore_courses_are_laid_as_before(seed):
     normal_sum, hardcore_sum, boxes, first = LAID_BEFORE[seed]
-    ground, none = _core.bipedal_walker_course(seed, hardcore=False)
+    ground, none = _core.bipedal_walker_course(seed, "BipedalWalker-v3")
     assert ground.sum() == pytest.approx(normal_sum, rel=1e-12) and len(none) == 0
-    ground, hard = _core.bipedal_walker_course(seed, hardcore=True)
+    ground, hard = _core.bipedal_walker_course(seed, "BipedalWalkerHardcore-v3")
     assert ground.sum() == pytest.approx(hardcore_sum, rel=1e-12) and len(hard) == boxes
     np.testing.assert_allclose(hard[0], first, rtol=1e-12)
 
@@ -154,6 +154,15 @@ def test_the_half_hardcore_course_lies_between_the_normal_and_the_hardcore_one()
     scores = [evaluate_policy(policy, f"treevo/{env_id}", episodes=30, workers=2).returns.mean()
               for env_id in ("BipedalWalker-v3", "BipedalWalkerHardcoreHalf-v3", "BipedalWalkerHardcore-v3")]
     assert scores[0] > scores[1] > scores[2], scores
+
+
+def test_a_course_is_asked_for_by_its_walkers_id():
+    half = _core.bipedal_walker_course(5, "treevo/BipedalWalkerHardcoreHalf-v3")
+    hard = _core.bipedal_walker_course(5)  # the hardcore course, as the walker's fall counts read it
+    np.testing.assert_array_equal(hard[1], _core.bipedal_walker_course(5, "BipedalWalkerHardcore-v3")[1])
+    assert 0 < len(half[1]) and not np.array_equal(half[1], hard[1][: len(half[1])])
+    with pytest.raises(ValueError, match='no walker course for "treevo/Pendulum-v1": expected BipedalWalker-v3'):
+        _core.bipedal_walker_course(5, "treevo/Pendulum-v1")
 
 
 def test_a_fall_is_put_at_the_obstacle_the_hull_is_over_or_just_before():

@@ -76,13 +76,21 @@ def test_a_second_train_into_a_folder_in_use_is_refused_and_writes_nothing(tmp_p
     out = tmp_path / "run"
     out.mkdir()
     with RunDir(out).locked():  # as a treevo train in another process holds it
-        assert (out / "train.pid").read_text() == f"{os.getpid()}\n"
+        assert (out / "train.pid").read_text() == f"{os.getpid()} treevo train\n"
         assert train(out) == 2
         assert [p.name for p in out.iterdir()] == ["train.pid"]
     assert list(out.iterdir()) == []  # the holder's pid goes with it
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and f"{out}: expected a run folder no other process is training in" in err
     assert f"(pid {os.getpid()})" in err
+
+
+def test_a_refusal_names_what_holds_the_folder(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    with RunDir(out).locked("vs_nn.py's network run"):  # a benchmark's run, not a treevo train
+        assert train(out) == 2
+    assert f"that vs_nn.py's network run (pid {os.getpid()}) holds" in capsys.readouterr().err
 
 
 def test_the_lock_of_a_run_killed_outright_never_blocks(tmp_path):

@@ -315,6 +315,17 @@ WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain) {
   return lay_course(rng, terrain);
 }
 
+WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view env_id) {
+  const std::unique_ptr<Env> env = make_env(env_id);
+  const auto* walker = dynamic_cast<const BipedalWalker*>(env.get());
+  if (walker == nullptr)
+    throw std::invalid_argument("no walker course for \"" + std::string(env_id) + "\": expected " +
+                                std::string(BipedalWalker::kId) + ", " + std::string(BipedalWalker::kHardcoreId) +
+                                " or " + std::string(BipedalWalker::kHalfHardcoreId) +
+                                " (optionally prefixed by \"treevo/\")");
+  return bipedal_walker_course(seed, walker->terrain());
+}
+
 BipedalWalker::BipedalWalker(WalkerTerrain terrain) : terrain_(terrain) {}
 
 std::string_view BipedalWalker::id() const {

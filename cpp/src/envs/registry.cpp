@@ -67,6 +67,9 @@ std::unique_ptr<Env> make_env(std::string_view id) {
 WalkerCourse bipedal_walker_course(std::uint64_t, WalkerTerrain) {
   throw std::invalid_argument("no native BipedalWalker-v3: treevo was built with TREEVO_NATIVE_WALKER=OFF");
 }
+WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view) {
+  return bipedal_walker_course(seed, WalkerTerrain::normal);
+}
 #endif
 
 std::vector<std::string> native_env_ids() {

@@ -32,6 +32,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "treevo/env.hpp"
@@ -52,6 +53,9 @@ enum class WalkerTerrain { normal, half_hardcore, hardcore };
 
 // Throws std::invalid_argument when built without the walker (TREEVO_NATIVE_WALKER=OFF).
 WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain);
+// The course make_env(env_id).reset(seed) lays, for a walker's id (optionally "treevo/"-prefixed): the
+// registry is the one map from ids to courses. Throws std::invalid_argument naming the id for any other.
+WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view env_id);
 
 class BipedalWalker final : public Env {
  public:
@@ -68,6 +72,7 @@ class BipedalWalker final : public Env {
   int observation_dim() const override { return 24; }
   ActionSpace action_space() const override;
   int max_episode_steps() const override { return terrain_ == WalkerTerrain::normal ? 1600 : 2000; }
+  WalkerTerrain terrain() const { return terrain_; }
   std::optional<double> reward_threshold() const override { return 300.0; }
 
   void reset(std::uint64_t seed, double* obs) override;
