@@ -2,6 +2,8 @@
 
     python benchmarks/walker_falls.py POLICY [--episodes 100] [--seed 0] [--env BipedalWalkerHardcore-v3 ...]
 
+(--env: Gymnasium's hardcore course, the port's, or the port's half course, treevo/BipedalWalkerHardcoreHalf-v3.)
+
 Plays the held-out episodes `treevo eval` plays (the same seeds, returns and lengths) on each env, and
 sorts each episode's end: "finish" (the far end), "time limit", or a fall at the obstacle the hull is
 over or just before (treevo.walker_course.obstacle_at; "grass" if none). The hull's position is read

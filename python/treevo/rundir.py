@@ -142,7 +142,7 @@ class RunDir:
             except BlockingIOError:
                 pid, _, name = (holder.read_text().strip() if holder.exists() else "?").partition(" ")
                 raise ValueError(f"{self.path}: expected a run folder no other process is training in, got one "
-                                 f"that {name or 'a run'} (pid {pid}) holds; wait for it to stop, or use another --out"
+                                 f"that {name or 'a run'} (pid {pid}) holds; wait for it to stop, or use another folder"
                                  ) from None
             atomic_write_text(holder, f"{os.getpid()} {holder_name}\n")
             try:

@@ -184,6 +184,8 @@ TEST_F(Walker, CoursesByIdAreTheirEnvsCourses) {
         << error.what();
   }
   EXPECT_THROW(bipedal_walker_course(7, "BipedalWalkerHardcore-v4"), std::invalid_argument);
+  EXPECT_THROW(bipedal_walker_course(7, "treevo/Hopper-v5"), std::invalid_argument);  // refused by name, not built
+  for (const auto& [id, terrain] : ids) EXPECT_EQ(BipedalWalker(terrain).id(), id.substr(id.find('/') + 1));
 }
 
 }  // namespace

@@ -308,6 +308,30 @@ def test_walker_falls_sorts_every_episode_into_one_end(env_id):
     assert furthest[2] in {"stump", "pit", "stairs up", "stairs down", "grass", "time limit", "finish"}
 
 
+def test_walker_falls_reads_the_course_of_the_env_it_plays(monkeypatch):
+    import importlib.util
+    import types
+
+    from treevo import _core
+
+    if "BipedalWalkerHardcoreHalf-v3" not in _core.native_env_ids():
+        pytest.skip("built without the native walker")
+    spec = importlib.util.spec_from_file_location("walker_falls", BENCHMARKS / "walker_falls.py")
+    walker_falls = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, "walker_falls", walker_falls)  # its dataclass looks its module up there
+    spec.loader.exec_module(walker_falls)
+    asked = []
+
+    def course(seed, env_id="BipedalWalkerHardcore-v3"):
+        asked.append(env_id)
+        return _core.bipedal_walker_course(seed, env_id)
+
+    monkeypatch.setattr(walker_falls, "_core", types.SimpleNamespace(bipedal_walker_course=course))
+    policy = Policy.load(BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json")
+    walker_falls.play(policy, "treevo/BipedalWalkerHardcoreHalf-v3", 2, 3)
+    assert asked == ["treevo/BipedalWalkerHardcoreHalf-v3"] * 2  # the half course's obstacles, not the hardcore's
+
+
 @pytest.mark.parametrize("env_id", ["treevo/BipedalWalker-v3", "BipedalWalkerHardcoreHalf-v3"])
 def test_walker_falls_refuses_a_course_whose_obstacles_it_cannot_read(env_id):
     policy = BENCHMARKS.parent / "results/bipedal_walker/ars_linear_leaf/policy.json"

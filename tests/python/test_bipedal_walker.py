@@ -161,7 +161,7 @@ def test_a_course_is_asked_for_by_its_walkers_id():
     hard = _core.bipedal_walker_course(5)  # the hardcore course, as the walker's fall counts read it
     np.testing.assert_array_equal(hard[1], _core.bipedal_walker_course(5, "BipedalWalkerHardcore-v3")[1])
     assert 0 < len(half[1]) and not np.array_equal(half[1], hard[1][: len(half[1])])
-    with pytest.raises(ValueError, match='no walker course for "treevo/Pendulum-v1": expected BipedalWalker-v3'):
+    with pytest.raises(ValueError, match='no walker course for "treevo/Pendulum-v1": expected one of BipedalWalker-v3, '):
         _core.bipedal_walker_course(5, "treevo/Pendulum-v1")
 
 

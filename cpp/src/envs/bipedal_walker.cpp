@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "treevo/rng.hpp"
@@ -315,25 +317,33 @@ WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain) {
   return lay_course(rng, terrain);
 }
 
+namespace {
+// Each course's Gymnasium id: the one map between the ids and the terrains (id(), the course by id).
+constexpr std::array<std::pair<std::string_view, WalkerTerrain>, 3> kCourseIds = {{
+    {BipedalWalker::kId, WalkerTerrain::normal},
+    {BipedalWalker::kHardcoreId, WalkerTerrain::hardcore},
+    {BipedalWalker::kHalfHardcoreId, WalkerTerrain::half_hardcore},
+}};
+}  // namespace
+
 WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view env_id) {
-  const std::unique_ptr<Env> env = make_env(env_id);
-  const auto* walker = dynamic_cast<const BipedalWalker*>(env.get());
-  if (walker == nullptr)
-    throw std::invalid_argument("no walker course for \"" + std::string(env_id) + "\": expected " +
-                                std::string(BipedalWalker::kId) + ", " + std::string(BipedalWalker::kHardcoreId) +
-                                " or " + std::string(BipedalWalker::kHalfHardcoreId) +
-                                " (optionally prefixed by \"treevo/\")");
-  return bipedal_walker_course(seed, walker->terrain());
+  std::string_view name = env_id;
+  if (name.starts_with("treevo/")) name.remove_prefix(std::string_view("treevo/").size());
+  std::string known;
+  for (const auto& [id, terrain] : kCourseIds) {
+    if (id == name) return bipedal_walker_course(seed, terrain);
+    known += (known.empty() ? "" : ", ") + std::string(id);
+  }
+  throw std::invalid_argument("no walker course for \"" + std::string(env_id) + "\": expected one of " + known +
+                              " (optionally prefixed by \"treevo/\")");
 }
 
 BipedalWalker::BipedalWalker(WalkerTerrain terrain) : terrain_(terrain) {}
 
 std::string_view BipedalWalker::id() const {
-  switch (terrain_) {
-    case WalkerTerrain::hardcore: return kHardcoreId;
-    case WalkerTerrain::half_hardcore: return kHalfHardcoreId;
-    default: return kId;
-  }
+  for (const auto& [id, terrain] : kCourseIds)
+    if (terrain == terrain_) return id;
+  return kId;  // unreachable: every terrain has its id
 }
 BipedalWalker::~BipedalWalker() = default;
 

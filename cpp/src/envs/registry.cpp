@@ -67,8 +67,9 @@ std::unique_ptr<Env> make_env(std::string_view id) {
 WalkerCourse bipedal_walker_course(std::uint64_t, WalkerTerrain) {
   throw std::invalid_argument("no native BipedalWalker-v3: treevo was built with TREEVO_NATIVE_WALKER=OFF");
 }
-WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view) {
-  return bipedal_walker_course(seed, WalkerTerrain::normal);
+WalkerCourse bipedal_walker_course(std::uint64_t, std::string_view env_id) {
+  throw std::invalid_argument("no walker course for \"" + std::string(env_id) +
+                              "\": treevo was built with TREEVO_NATIVE_WALKER=OFF");
 }
 #endif
 

@@ -53,8 +53,8 @@ enum class WalkerTerrain { normal, half_hardcore, hardcore };
 
 // Throws std::invalid_argument when built without the walker (TREEVO_NATIVE_WALKER=OFF).
 WalkerCourse bipedal_walker_course(std::uint64_t seed, WalkerTerrain terrain);
-// The course make_env(env_id).reset(seed) lays, for a walker's id (optionally "treevo/"-prefixed): the
-// registry is the one map from ids to courses. Throws std::invalid_argument naming the id for any other.
+// The course make_env(env_id).reset(seed) lays, for a walker's id (optionally "treevo/"-prefixed).
+// Throws std::invalid_argument naming the id for any other (and for every id without the walker).
 WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view env_id);
 
 class BipedalWalker final : public Env {
