@@ -161,8 +161,8 @@ TEST_F(Walker, HalfHardcoreCoursesLayFewerOfTheSameObstacles) {
   EXPECT_EQ(walker->max_episode_steps(), 2000);
 }
 
-// By id, the course is the one that id's env lays: the registry's map, prefixed or not; any other id is
-// refused by name.
+// By id, the course is the one that id's env lays, prefixed or not (and each terrain's walker reports that
+// id); any other id is refused by name.
 TEST_F(Walker, CoursesByIdAreTheirEnvsCourses) {
   const std::array<std::pair<std::string, WalkerTerrain>, 3> ids = {{
       {"BipedalWalker-v3", WalkerTerrain::normal},

@@ -46,6 +46,8 @@ class Env {
 
 // "CartPole-v1" or "treevo/CartPole-v1"; std::invalid_argument naming the known ids otherwise.
 std::unique_ptr<Env> make_env(std::string_view id);
+// The id without the "treevo/" namespace the Python package registers the native envs under.
+std::string_view without_namespace(std::string_view id);
 std::vector<std::string> native_env_ids();
 
 }  // namespace treevo

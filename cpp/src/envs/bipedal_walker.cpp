@@ -327,8 +327,7 @@ constexpr std::array<std::pair<std::string_view, WalkerTerrain>, 3> kCourseIds =
 }  // namespace
 
 WalkerCourse bipedal_walker_course(std::uint64_t seed, std::string_view env_id) {
-  std::string_view name = env_id;
-  if (name.starts_with("treevo/")) name.remove_prefix(std::string_view("treevo/").size());
+  const std::string_view name = without_namespace(env_id);
   std::string known;
   for (const auto& [id, terrain] : kCourseIds) {
     if (id == name) return bipedal_walker_course(seed, terrain);

@@ -49,9 +49,13 @@ constexpr std::string_view kNamespace = "treevo/";
 
 }  // namespace
 
+std::string_view without_namespace(std::string_view id) {
+  if (id.starts_with(kNamespace)) id.remove_prefix(kNamespace.size());
+  return id;
+}
+
 std::unique_ptr<Env> make_env(std::string_view id) {
-  std::string_view name = id;
-  if (name.starts_with(kNamespace)) name.remove_prefix(kNamespace.size());
+  const std::string_view name = without_namespace(id);
   for (const Entry& entry : kEntries)
     if (entry.id == name) return entry.make();
   const auto& mujoco = mujoco_env_ids();

@@ -72,7 +72,6 @@ class BipedalWalker final : public Env {
   int observation_dim() const override { return 24; }
   ActionSpace action_space() const override;
   int max_episode_steps() const override { return terrain_ == WalkerTerrain::normal ? 1600 : 2000; }
-  WalkerTerrain terrain() const { return terrain_; }
   std::optional<double> reward_threshold() const override { return 300.0; }
 
   void reset(std::uint64_t seed, double* obs) override;
