@@ -28,7 +28,7 @@ from .optimizers import Optimizer
 from .placement import failure_split, node_offset
 from .policy import Policy
 from .progress import Progress
-from .rundir import CHECKPOINT, RunDir
+from .rundir import CHECKPOINT, RunDir, read_metrics
 from .runner import EpisodeSettings, fitness
 from .search import Candidate, check_fits, initial_tree, keeps, may_restart, new_search
 from .search_space import SearchSpace
@@ -113,17 +113,19 @@ def _row(s: TrainState, tree: Tree, f: np.ndarray, centre: float | None) -> dict
             "sigma": float(s.optimizer.sigma), "grew": False, **({} if centre is None else {"centre": centre})}
 
 
-def _resumed(run: RunDir, config: Config, inputs: int, outputs: int) -> TrainState:
-    """The checkpoint's state, checked against the config's env."""
+def _resumed(run: RunDir, config: Config, inputs: int, outputs: int) -> tuple[TrainState, bool]:
+    """The checkpoint's state, checked against the config's env, and whether the run had reached its stop
+    (False: a signal or a crash ended it mid-search)."""
     state = run.load_checkpoint()
     if not isinstance(getattr(state, "best", None), Candidate):  # a pickle of older field names
         raise ValueError(f"{run.path / CHECKPOINT}: not a readable checkpoint (from another treevo version)")
+    stopped = state.stop_reason is not None
     searched = getattr(state, "searched", None)  # None in a checkpoint of an older treevo
     if searched is not None and budget_spent(searched, config) is None:
         state = searched  # the budget was raised: the search goes on as if it had never stopped
     state.stop_reason, state.searched = None, None  # the budget may have been raised; the loop checks it again
     check_fits(Tree.from_dict(state.tree), inputs, outputs, config, f"{run.path}: the run ")
-    return state
+    return state, stopped
 
 
 def _profile(evaluator: Evaluator, run: RunDir, best: Candidate) -> int:
@@ -191,8 +193,9 @@ class Trainer:
         self.run = RunDir(run_dir)
         self.progress = progress or Progress(quiet=True)
         self._shape = inputs, outputs, action_space = env_shape(config.env.id)  # what a restart builds for
+        self.reached_stop = True  # False: resumed from a run ended mid-search, whose stop may be due at once
         if resume:
-            self.state: TrainState = _resumed(self.run, config, inputs, outputs)
+            self.state, self.reached_stop = _resumed(self.run, config, inputs, outputs)
         else:
             initial_tree(config, inputs, outputs)  # a bad tree.init fails before any worker starts
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping,
@@ -223,6 +226,8 @@ class Trainer:
               threadpool_limits(limits=1, user_api="blas"), HeldInterrupt() as interrupt):
             s.stop_reason = budget_spent(s, config)  # a finished run resumed as it was runs nothing
             profiled = 0  # steps of the stop's profile: reported, but not the state's, so a resume continues exactly
+            if s.stop_reason is not None and not self.reached_stop:  # stopped mid-search as its budget ran out
+                profiled = self._stop_resumed(started)
             while s.stop_reason is None:
                 row = self._generation(started)  # ask, evaluate, tell, keep the best
                 # Growth before the stop check: a run resumed with a larger budget continues exactly.
@@ -237,15 +242,10 @@ class Trainer:
                     else:
                         self._restart()
                         row.update(restarted=True, nodes_after=self.tree.num_nodes)
-                # A run stopping short of its target confirms a last time, to keep the better of best and mean.
                 spent = budget_spent(s, config)
-                final = spent is not None and self.plays_mean
                 mean = -math.inf if row.get("restarted") else row.get("centre", -math.inf)  # the ended search's
-                if s.stop_reason is None and confirmation.due(config, s.best.score, mean, final):
-                    if final:  # the stop's, not the search's: a resume with a larger budget continues without it
-                        s.searched = self._snapshot()
-                    row["confirmed"] = score = self._confirm(final=final)
-                    s.stop_reason = "target" if score >= target else None
+                if s.stop_reason is None and (confirmed := self._confirm_if_due(mean, spent)) is not None:
+                    row["confirmed"] = confirmed
                 s.stop_reason = s.stop_reason or spent or budget_spent(s, config)  # a confirmation's steps count
                 if s.stop_reason is not None:
                     profiled = _profile(self.evaluator, self.run, s.overall)
@@ -258,6 +258,38 @@ class Trainer:
                     raise Stopped(interrupt.signum)
         return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps + profiled, s.elapsed_s,
                        s.overall.score, self.tree.num_nodes)
+
+    def _confirm_if_due(self, mean: float, spent: str | None) -> float | None:
+        """The confirmation's score if one is due (None if not): the best or the mean reached the target, or
+        the run stops short of it (`spent`, a budget's name) and confirms a last time, to keep the better of
+        best and mean. On target, the stop reason is "target"."""
+        s = self.state
+        final = spent is not None and self.plays_mean
+        if not confirmation.due(self.config, s.best.score, mean, final):
+            return None
+        if final:  # the stop's, not the search's: a resume with a larger budget continues without it
+            s.searched = self._snapshot()
+        score = self._confirm(final=final)
+        s.stop_reason = "target" if score >= self.config.budget.target else None
+        return score
+
+    def _stop_resumed(self, started: float) -> int:
+        """The stop of a run a signal or a crash ended mid-search and that is resumed with its budget spent: what
+        its last generation would have done as the run's last (the final confirmation, the profile, the stop
+        in its row and checkpoint), so its files are those of a run that stopped there. The profile's steps."""
+        s = self.state
+        spent, s.stop_reason = s.stop_reason, None
+        confirmed = self._confirm_if_due(-math.inf, spent)  # its last generation's mean was not the target's
+        s.stop_reason = s.stop_reason or spent
+        profiled = _profile(self.evaluator, self.run, s.overall)
+        rows = read_metrics(self.run.path)
+        if rows and rows[-1]["generation"] == s.generation - 1:
+            last = rows[-1] | ({} if confirmed is None else {"confirmed": confirmed})
+            last.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps + profiled)
+            self.run.truncate_metrics(s.generation - 1)
+            self.run.append_metrics(last)
+        self._checkpoint(started)
+        return profiled
 
     def _generation(self, started: float) -> dict[str, Any]:
         """Ask, evaluate (with confirm_mean, the optimiser's mean as one more row), tell, keep the best."""

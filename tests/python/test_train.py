@@ -4,7 +4,9 @@ import contextlib
 import dataclasses
 import json
 import math
+import os
 import re
+import signal
 
 import gymnasium as gym
 import numpy as np
@@ -19,7 +21,7 @@ from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import RunDir, read_metrics
 from treevo.runner import fitness
 from treevo.search import Candidate
-from treevo.train import Trainer, train
+from treevo.train import Stopped, Trainer, train
 
 CARTPOLE = "configs/cartpole.toml"
 # Small and growing: no target, growth after a single stagnating generation per 10 weights.
@@ -243,6 +245,35 @@ def test_a_stopped_run_resumed_with_its_own_budget_keeps_the_stop_s_confirmation
     assert "confirmed" in read_metrics(tmp_path)[-1]
     again = train(load_config(tmp_path / "config.toml"), tmp_path, resume=True)
     assert (again.generations, again.best) == (stopped.generations, stopped.best) and len(read_metrics(tmp_path)) == 5
+
+
+def test_a_run_a_signal_stopped_as_its_budget_ran_out_resumes_to_the_stop_it_would_have_made(tmp_path):
+    # Stopped mid-search, then resumed with a budget already spent: it still plays the stop's last confirmation
+    # (and profile), instead of keeping the best single sample as its policy.
+    short = ["budget.target=1e9", "budget.confirm_episodes=3"]
+    whole = train(config(*short, generations=7), tmp_path / "whole")
+    trainer = Trainer(config(*short, generations=16), tmp_path / "part")
+    evaluate = trainer.evaluator.evaluate
+
+    def signalled(population, seeds):
+        if trainer.state.generation == 6:  # held until generation 6 is complete, then checkpointed
+            os.kill(os.getpid(), signal.SIGTERM)
+        return evaluate(population, seeds)
+
+    trainer.evaluator.evaluate = signalled
+    with pytest.raises(Stopped):
+        trainer.run_loop()
+    part = tmp_path / "part"
+    assert len(read_metrics(part)) == 7 and "confirmed" not in read_metrics(part)[-1]
+    resumed = train(load_config(part / "config.toml", ["budget.generations=7"]), part, resume=True)
+    assert (resumed.stop_reason, resumed.best, resumed.env_steps) == (whole.stop_reason, whole.best, whole.env_steps)
+    assert "confirmed" in read_metrics(part)[-1]
+    assert strip_time(read_metrics(part)) == strip_time(read_metrics(tmp_path / "whole"))
+    assert json.loads((part / "policies/best.json").read_text()) == json.loads(
+        (tmp_path / "whole/policies/best.json").read_text())
+    rows = read_metrics(part)
+    train(load_config(part / "config.toml", ["budget.generations=7"]), part, resume=True)  # now a finished run
+    assert read_metrics(part) == rows
 
 
 def split_kinds(node):
