@@ -4,7 +4,6 @@ import contextlib
 import dataclasses
 import json
 import math
-import os
 import re
 import signal
 
@@ -15,13 +14,14 @@ from threadpoolctl import threadpool_info
 
 import treevo
 import treevo.evaluation
+import treevo.train
 from treevo.config import ConfigError, load_config
 from treevo.seeds import generation_seeds
 from treevo.evaluation import NativeEvaluator, SerialEvaluator
 from treevo.rundir import RunDir, read_metrics
 from treevo.runner import fitness
 from treevo.search import Candidate
-from treevo.train import Stopped, Trainer, train
+from treevo.train import HeldInterrupt, Stopped, Trainer, train
 
 CARTPOLE = "configs/cartpole.toml"
 # Small and growing: no target, growth after a single stagnating generation per 10 weights.
@@ -247,22 +247,26 @@ def test_a_stopped_run_resumed_with_its_own_budget_keeps_the_stop_s_confirmation
     assert (again.generations, again.best) == (stopped.generations, stopped.best) and len(read_metrics(tmp_path)) == 5
 
 
-def test_a_run_a_signal_stopped_as_its_budget_ran_out_resumes_to_the_stop_it_would_have_made(tmp_path):
+def test_a_run_a_signal_stopped_as_its_budget_ran_out_resumes_to_the_stop_it_would_have_made(tmp_path, monkeypatch):
     # Stopped mid-search, then resumed with a budget already spent: it still plays the stop's last confirmation
     # (and profile), instead of keeping the best single sample as its policy.
     short = ["budget.target=1e9", "budget.confirm_episodes=3"]
     whole = train(config(*short, generations=7), tmp_path / "whole")
     trainer = Trainer(config(*short, generations=16), tmp_path / "part")
-    evaluate = trainer.evaluator.evaluate
 
-    def signalled(population, seeds):
-        if trainer.state.generation == 6:  # held until generation 6 is complete, then checkpointed
-            os.kill(os.getpid(), signal.SIGTERM)
-        return evaluate(population, seeds)
+    class SignalledInGeneration6(HeldInterrupt):  # as the handler records a SIGTERM, none sent to this process
+        def __enter__(self):
+            self._previous = {}
+            return self
 
-    trainer.evaluator.evaluate = signalled
+        @property
+        def signum(self):
+            return signal.SIGTERM if trainer.state.generation >= 7 else None
+
+    monkeypatch.setattr(treevo.train, "HeldInterrupt", SignalledInGeneration6)
     with pytest.raises(Stopped):
         trainer.run_loop()
+    monkeypatch.undo()
     part = tmp_path / "part"
     assert len(read_metrics(part)) == 7 and "confirmed" not in read_metrics(part)[-1]
     resumed = train(load_config(part / "config.toml", ["budget.generations=7"]), part, resume=True)
