@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
+import threading
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -85,10 +87,15 @@ def init_ray(workers: int = 0, address: str = "") -> bool:
     # needs no network.
     quiet = dict(include_dashboard=False, log_to_driver=False, ignore_reinit_error=True,
                  logging_level=logging.WARNING)
+    # ray.init makes SIGTERM sys.exit in the driver, mid-call into Ray (it aborted there): the handler before
+    # it goes back, so a batch scheduler's SIGTERM checkpoints the generation as with the other backends.
+    sigterm = signal.getsignal(signal.SIGTERM)
     if address:
         ray.init(address=address, **quiet)
     else:
         ray.init(num_cpus=workers or os.cpu_count() or 1, **quiet)
+    if threading.current_thread() is threading.main_thread() and sigterm is not None:
+        signal.signal(signal.SIGTERM, sigterm)
     return True
 
 

@@ -134,6 +134,21 @@ def test_sigterm_and_sighup_checkpoint_the_last_generation_like_ctrl_c(tmp_path,
     assert _rows(run) == _rows(reference) and _policies(run) == _policies(reference)
 
 
+def test_sigterm_checkpoints_a_ray_run_as_it_does_the_others(tmp_path):
+    # ray.init gives the driver its own SIGTERM handler (sys.exit); a batch scheduler's SIGTERM must still
+    # end a Ray run as any other: its last generation checkpointed, exit status 143.
+    pytest.importorskip("ray")
+    run = tmp_path / "stopped"
+    process = _treevo(*POOLED, "--set", "evaluation.backend=ray", "--out", str(run))
+    _wait_for_rows(process, run, 5)
+    process.send_signal(signal.SIGTERM)
+    code, err = _finish(process)
+    assert code == 128 + signal.SIGTERM, err
+    assert err.strip().splitlines()[-1] == "treevo train: stopped by SIGTERM"
+    rows = read_metrics(run)
+    assert 5 <= len(rows) < 60 and RunDir(run).load_checkpoint().generation == len(rows)
+
+
 def _children(pid: int) -> list[int]:
     """The processes whose parent is `pid` (Linux's /proc)."""
     found = []
