@@ -113,13 +113,13 @@ def _row(s: TrainState, tree: Tree, f: np.ndarray, centre: float | None) -> dict
             "sigma": float(s.optimizer.sigma), "grew": False, **({} if centre is None else {"centre": centre})}
 
 
-def _resumed(run: RunDir, config: Config, inputs: int, outputs: int) -> tuple[TrainState, bool]:
-    """The checkpoint's state, checked against the config's env, and whether the run had reached its stop
-    (False: a signal or a crash ended it mid-search)."""
+def _resumed(run: RunDir, config: Config, inputs: int, outputs: int) -> tuple[TrainState, str | None]:
+    """The checkpoint's state, checked against the config's env, and the stop the run had reached (None: a
+    signal or a crash ended it mid-search)."""
     state = run.load_checkpoint()
     if not isinstance(getattr(state, "best", None), Candidate):  # a pickle of older field names
         raise ValueError(f"{run.path / CHECKPOINT}: not a readable checkpoint (from another treevo version)")
-    stopped = state.stop_reason is not None
+    stopped = state.stop_reason
     searched = getattr(state, "searched", None)  # None in a checkpoint of an older treevo
     if searched is not None and budget_spent(searched, config) is None:
         state = searched  # the budget was raised: the search goes on as if it had never stopped
@@ -193,9 +193,11 @@ class Trainer:
         self.run = RunDir(run_dir)
         self.progress = progress or Progress(quiet=True)
         self._shape = inputs, outputs, action_space = env_shape(config.env.id)  # what a restart builds for
-        self.reached_stop = True  # False: resumed from a run ended mid-search, whose stop may be due at once
+        self.resumed_stop: str | None = None  # the stop a resumed run had reached; None: a new run, or mid-search
+        self.resumed_mid_search = False  # a signal or a crash ended it: its stop may be due at once
         if resume:
-            self.state, self.reached_stop = _resumed(self.run, config, inputs, outputs)
+            self.state, self.resumed_stop = _resumed(self.run, config, inputs, outputs)
+            self.resumed_mid_search = self.resumed_stop is None
         else:
             initial_tree(config, inputs, outputs)  # a bad tree.init fails before any worker starts
         settings = EpisodeSettings(config.env.id, config.env.max_steps, config.env.shaping,
@@ -225,8 +227,10 @@ class Trainer:
         with (closing(self.progress), closing(self.run), closing(self.evaluator),
               threadpool_limits(limits=1, user_api="blas"), HeldInterrupt() as interrupt):
             s.stop_reason = budget_spent(s, config)  # a finished run resumed as it was runs nothing
+            if self.resumed_stop == "target" and target is not None and s.overall.score >= target:
+                s.stop_reason = "target"  # nor one that reached its target, unless the target was raised
             profiled = 0  # steps of the stop's profile: reported, but not the state's, so a resume continues exactly
-            if s.stop_reason is not None and not self.reached_stop:  # stopped mid-search as its budget ran out
+            if s.stop_reason is not None and self.resumed_mid_search:  # stopped mid-search as its budget ran out
                 profiled = self._stop_resumed(started)
             while s.stop_reason is None:
                 row = self._generation(started)  # ask, evaluate, tell, keep the best

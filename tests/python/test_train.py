@@ -280,6 +280,18 @@ def test_a_run_a_signal_stopped_as_its_budget_ran_out_resumes_to_the_stop_it_wou
     assert read_metrics(part) == rows
 
 
+def test_a_run_that_reached_its_target_resumed_runs_nothing_unless_the_target_is_raised(tmp_path):
+    reached = train(load_config(CARTPOLE, ["evaluation.backend=serial", "budget.target=150.0"]), tmp_path)
+    assert reached.stop_reason == "target"
+    rows, best = read_metrics(tmp_path), (tmp_path / "policies/best.json").read_text()
+    again = train(load_config(tmp_path / "config.toml"), tmp_path, resume=True)
+    assert (again.stop_reason, again.generations) == ("target", reached.generations)
+    assert read_metrics(tmp_path) == rows and (tmp_path / "policies/best.json").read_text() == best
+    raised = train(load_config(tmp_path / "config.toml", ["budget.target=1e9", f"budget.generations={reached.generations + 3}"]),
+                   tmp_path, resume=True)
+    assert raised.stop_reason == "generations" and len(read_metrics(tmp_path)) == reached.generations + 3
+
+
 def split_kinds(node):
     return [] if "left" not in node else [node["function"], *split_kinds(node["left"]), *split_kinds(node["right"])]
 
