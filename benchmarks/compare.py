@@ -31,12 +31,14 @@ from pathlib import Path
 
 import numpy as np
 
+from treevo import Tree
 from treevo.atomic import atomic_write_text
 from treevo.config import Config, load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
-from treevo.rundir import RunDir, read_metrics
-from treevo.train import Stopped, Trainer, TrainState
+from treevo.race import run_race
+from treevo.rundir import RACE, RunDir, made_by, read_metrics
+from treevo.train import Stopped, Summary, Trainer, TrainState
 
 QUESTIONS: dict[str, list[tuple[str, list[str]]]] = {
     # The thesis' reset against this project's warm start, on the same growth schedule.
@@ -156,6 +158,25 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
         return finished_state(run_dir)
 
 
+def completed_race(run_dir: Path, config: Config, refused: str) -> Summary:
+    """`completed_run` for a race of tree sizes (config [race]): a race replays what it played from its race.json
+    and resumes its contestants, so running it again is reading it back, or completing it."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    run = RunDir(run_dir)
+    with run.locked(Path(sys.argv[0]).name):
+        same = load_config_or_none(run_dir) == config
+        if (run_dir / RACE).exists() and not same:
+            raise SystemExit(refused.format(run_dir=run_dir))
+        if not same:
+            run.clear()
+        try:
+            return run_race(config, run_dir)
+        except Stopped as stop:
+            print(f"{Path(sys.argv[0]).name}: stopped by {stop}; {run_dir} is checkpointed, and the same command "
+                  "resumes it", file=sys.stderr, flush=True)
+            sys.exit(128 + stop.signum)
+
+
 def load_config_or_none(run_dir: Path) -> Config | None:
     """The config a run folder holds, or None where it has none or one this treevo cannot read."""
     try:
@@ -180,17 +201,32 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
                 run_dir: Path) -> dict:
     config = load_config(config_path, [*args.set, *overrides, f"seed={seed}",
                                        f"budget.evaluations={args.evaluations}", f"budget.seconds={args.seconds}"])
-    state = completed_run(run_dir, config, f"compare.py: {{run_dir}} holds a finished run of another config than "
-                          f"{config_path} with {[*args.set, *overrides]}; remove it or choose another --out")
+    refused = (f"compare.py: {{run_dir}} holds a finished run of another config than {config_path} with "
+               f"{[*args.set, *overrides]}; remove it or choose another --out")
+    if config.race.sizes:
+        summary = completed_race(run_dir, config, refused)
+    else:
+        state = completed_run(run_dir, config, refused)
+        summary = Summary(run_dir, state.stop_reason, state.generation, state.evaluations, state.env_steps,
+                          state.elapsed_s, state.overall.score, Tree.from_dict(state.tree).num_nodes)
     rows = read_metrics(run_dir)
-    run = {"seed": seed, "reached": state.stop_reason == "target", "evaluations": state.evaluations,
-           "env_steps": state.env_steps, "seconds": round(state.elapsed_s, 1), "generations": state.generation,
+    run = {"seed": seed, "reached": summary.stop_reason == "target", "evaluations": summary.evaluations,
+           "env_steps": summary.env_steps, "seconds": round(summary.elapsed_s, 1), "generations": summary.generations,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
-           "best": state.overall.score}
+           "best": summary.best, "made_by": made_by(run_dir)}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out, args.held_out_env)["mean"]
     return run
+
+
+def made_by_line(runs: list[dict]) -> str:
+    """Which treevo made the runs of a table (a re-run on other code plays other runs), counted."""
+    counts: dict[str, int] = {}
+    for r in runs:
+        name = r.get("made_by") or "unrecorded"
+        counts[name] = counts.get(name, 0) + 1
+    return "Runs made by " + "; ".join(f"{name} ({n} runs)" for name, n in counts.items()) + "."
 
 
 def parse_variants(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[tuple[str, list[str]]]:
@@ -237,7 +273,7 @@ def report(args: argparse.Namespace, variants: list[tuple[str, list[str]]], runs
               f"{r['env_steps']:,} | {r['seconds']:.0f} | {r['nodes']} | {r['growths']} | {r['restarts']} |"
               + (f" {r['held_out']:.1f} |" if args.held_out else "") for r in runs]
     lines += ["", "Same seed = same initial weights and episode seeds; medians of evaluations, steps and "
-                  "seconds are over the runs that reached the target."]
+                  "seconds are over the runs that reached the target.", "", made_by_line(runs)]
     return "\n".join(lines) + "\n"
 
 

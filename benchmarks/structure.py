@@ -23,7 +23,7 @@ import statistics
 import time
 from pathlib import Path
 
-from compare import paired, paired_difference, run_variant, spread
+from compare import made_by_line, paired, paired_difference, run_variant, spread
 
 from treevo.atomic import atomic_write_text
 from treevo.config import load_config
@@ -113,6 +113,7 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
               f"{r['held_out']:.1f} |" for r in runs]
     lines += ["", "Overrides of each method on the config:", ""]
     lines += [f"- {name}: `{' '.join(overrides)}`" for name, overrides in variants]
+    lines += ["", made_by_line(runs)]
     return "\n".join(lines) + "\n"
 
 

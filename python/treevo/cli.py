@@ -63,7 +63,12 @@ def _train(args: argparse.Namespace) -> int:
             if args.out:
                 _prepare_out(run_dir, args.overwrite)
             progress.note(f"run folder: {run_dir}")
-            summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
+            if config.race.sizes:  # a race of tree sizes: resumes by itself, from its race.json
+                from .race import run_race
+
+                summary = run_race(config, run_dir, progress)
+            else:
+                summary = train(config, run_dir, resume=bool(args.resume), progress=progress)
     except BaseException:
         if created and not any(run_dir.iterdir()):
             run_dir.rmdir()  # a run that failed before writing anything leaves no folder it made behind

@@ -221,6 +221,18 @@ class BudgetConfig(_Model):
         "(Polyak averaging; a growth or restart starts it afresh); 0 = the latest mean")
 
 
+class RaceConfig(_Model):
+    """A race of tree sizes by successive halving, so the size is searched like a hyperparameter (treevo.race)."""
+
+    sizes: tuple[Odd, ...] = Field((), description="tree sizes that race (each the config with that tree.nodes, in "
+        "RUN/sizes/nodes-N), at least two; the budgets are the race's totals; [] = no race, one run")
+    first_env_steps: Int = Field(500_000, ge=1, description="env steps each size trains to in the first rung")
+    factor: float = Field(2.0, gt=1, description="each rung's env-step budget is this times the last one's")
+    eta: Int = Field(2, ge=1, description="after each rung the best 1/eta of the sizes (by best fitness so far) go "
+        "on, and the last one left trains to the end of the budget (successive halving); 1 = every size goes on, "
+        "rung after rung (a round robin at doubling budgets)")
+
+
 class EvaluationConfig(_Model):
     """Where fitness evaluations run; every backend gives the identical run for a seed."""
 
@@ -244,6 +256,7 @@ class Config(_Model):
     optimizer: OptimizerConfig = OptimizerConfig()
     growth: GrowthConfig = GrowthConfig()
     budget: BudgetConfig = BudgetConfig()
+    race: RaceConfig = RaceConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
 
     @model_validator(mode="after")
@@ -272,6 +285,12 @@ class Config(_Model):
         if tree.nodes > 1 and tree.init:
             raise ConfigError(f"tree.nodes: a tree.init policy brings its own tree; expected 1, got {tree.nodes}",
                               key="tree.nodes")
+        if (sizes := self.race.sizes) and (len(set(sizes)) < 2 or len(set(sizes)) < len(sizes) or tree.init
+                                           or min(sizes) < 1 or max(sizes) > growth.max_nodes):
+            why = ("tree.init is set (it brings its own tree)" if tree.init else
+                   f"growth.max_nodes = {growth.max_nodes}" if len(set(sizes)) == len(sizes) >= 2 else "")
+            raise ConfigError(f"race.sizes: expected at least two different tree sizes from 1 to growth.max_nodes and "
+                              f"no tree.init, got {list(sizes)}" + (f" with {why}" if why else ""), key="race.sizes")
         return self
 
 
@@ -327,6 +346,8 @@ def _expected(f: FieldInfo, value: Any = None) -> str:
         return f"a finite number{low}" + (f" and < {bound['lt']:g}" if "lt" in bound else "")
     if type(None) in get_args(t):
         return 'a finite number, or "none" for no target'
+    if get_origin(t) is tuple and get_args(t)[-1] is Ellipsis:
+        return "a list of odd integers >= 1 (tree sizes)"
     return "two finite numbers [low, high] with low < high"
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import hashlib
 import hmac
 import json
@@ -45,12 +46,14 @@ POLICIES = "policies"
 PLOTS = "plots"
 BEST = "best.json"
 HOLDER = "train.pid"  # the pid and name of what holds the folder (a treevo train, a benchmark), while it runs
+RACE, SIZES = "race.json", "sizes"  # a race of tree sizes (treevo.race): its plays, and its contestants' run folders
 RUN_MARKERS = (CONFIG, METRICS, CHECKPOINT)  # any of these marks a folder as holding a run
 SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG = "score.png", "population_means.png", "tree_size.png", "tree.png"
 PLOT_FILES = (SCORE_PNG, MEANS_PNG, SIZE_PNG, TREE_PNG)
 _SIZE_POLICY = re.compile(r"nodes-\d+\.json")
 
 
+@functools.cache  # the code a process loaded: a checkout edited while a long benchmark runs must not relabel its runs
 def provenance() -> str:
     """Which treevo made a run: its version, and the commit of the checkout it runs from (a source tree,
     or a virtual environment inside one, as the README installs it), when there is one."""
@@ -62,6 +65,21 @@ def provenance() -> str:
     except (OSError, subprocess.SubprocessError):  # no git, or not in a checkout
         commit = ""
     return f"treevo {__version__}" + (f", commit {commit}" if commit else "")
+
+
+_MADE_BY = "# written by "
+
+
+def made_by(path: str | Path) -> str | None:
+    """The provenance a run folder's config.toml records (`provenance()` of the treevo that wrote it), or None
+    for a folder without one: a benchmark row then says which code made its run, and a re-run on other code
+    that plays other runs can be told apart from the committed table."""
+    try:
+        with open(Path(path) / CONFIG, encoding="utf-8") as f:
+            first = f.readline().rstrip("\n")
+    except FileNotFoundError:
+        return None
+    return first[len(_MADE_BY):] if first.startswith(_MADE_BY) else None
 
 
 _SIGNED = b"treevo checkpoint, HMAC-SHA256 signed\n"
@@ -163,8 +181,17 @@ class RunDir:
     def clear(self) -> None:
         """Delete every file a run and `treevo plot` write, and nothing else the folder holds.
         A symlink is removed as a link, never followed out of the folder."""
-        for name in (*RUN_MARKERS, ACTIVATIONS, HOLDER):
+        for name in (*RUN_MARKERS, ACTIVATIONS, HOLDER, RACE):
             (self.path / name).unlink(missing_ok=True)
+        sizes = self.path / SIZES
+        if sizes.is_dir() and not sizes.is_symlink():  # a race's contestants: run folders of its own making
+            for contestant in sizes.glob("nodes-*"):
+                if contestant.is_dir() and not contestant.is_symlink():
+                    RunDir(contestant).clear()
+                    if not any(contestant.iterdir()):
+                        contestant.rmdir()
+            if not any(sizes.iterdir()):
+                sizes.rmdir()
         written = {self.policies: lambda name: name == BEST or _SIZE_POLICY.fullmatch(name),
                    self.plots: lambda name: name in PLOT_FILES}
         for folder, is_written in written.items():
@@ -177,7 +204,7 @@ class RunDir:
                 folder.rmdir()
 
     def write_config(self, text: str) -> None:
-        atomic_write_text(self.path / CONFIG, f"# written by {provenance()}\n{text}")
+        atomic_write_text(self.path / CONFIG, f"{_MADE_BY}{provenance()}\n{text}")
 
     def append_metrics(self, row: dict[str, Any]) -> None:
         if self._metrics is None:

@@ -155,7 +155,8 @@ class HeldInterrupt:
     A state cannot be checkpointed mid-generation, and a snapshot each generation costs more than a fast
     native generation; so the loop finishes the generation, appends its row, checkpoints, then raises
     Stopped. A second signal raises at once. Only in the main thread, and only over Python's own
-    handlers (a handler someone else installed is left alone).
+    handlers or another HeldInterrupt's (a race holds signals between its runs, each run within its own;
+    a signal the outer one holds is the inner one's too); a handler someone else installed is left alone.
     """
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -170,9 +171,12 @@ class HeldInterrupt:
         if threading.current_thread() is threading.main_thread():
             for sig in self.SIGNALS:
                 handler = signal.getsignal(sig)
-                if handler in (signal.default_int_handler, signal.SIG_DFL):
+                outer = getattr(handler, "__self__", None)
+                if handler in (signal.default_int_handler, signal.SIG_DFL) or isinstance(outer, HeldInterrupt):
                     self._previous[sig] = handler
                     signal.signal(sig, self._handle)
+                    if isinstance(outer, HeldInterrupt) and outer.requested:
+                        self.signum = outer.signum
         return self
 
     def _handle(self, signum: int, frame: Any) -> None:

@@ -18,7 +18,7 @@ import pytest
 from treevo.config import load_config
 from treevo.held_out import evaluate_policy
 from treevo.policy import Policy
-from treevo.rundir import RunDir
+from treevo.rundir import RunDir, made_by
 
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
@@ -73,6 +73,10 @@ def test_compare_runs_every_variant_on_every_seed_and_reads_finished_runs_back(t
             assert (out / "runs" / f"{variant}-seed{seed}" / "checkpoint.pkl").exists()
     assert re.search(r"^\| warm / reset \| [\d.]+ \[[\d.]+, [\d.]+\] \| 2 \| [\d.]+ \|$", first.stdout, re.M), first.stdout
     assert re.search(r"^\| reset \| growth.cma=reset \| \d/2 \|", first.stdout, re.M)
+    # each run names the treevo that made it, and the table counts them: a re-run on other code is told apart
+    made = {r["made_by"] for r in json.loads((tmp_path / "cmp0.2.json").read_text())["runs"]}
+    assert made == {made_by(out / "runs" / "warm-seed0")} and None not in made
+    assert f"Runs made by {made.pop()} (4 runs)." in first.stdout
     checkpoints = sorted(out.glob("runs/*/checkpoint.pkl"))
     written = [p.stat().st_mtime_ns for p in checkpoints]
     summary = (tmp_path / "cmp0.2.md").read_text()
@@ -116,6 +120,29 @@ def test_compare_resumes_an_interrupted_run_to_the_result_of_one_never_stopped(t
     generations = lambda out: [json.loads(line)["generation"] for line in
                                (out / "runs" / "a-seed0" / "metrics.jsonl").read_text().splitlines()]
     assert generations(tmp_path / "cut") == generations(tmp_path / "whole")  # one run's rows, each once
+
+
+def test_compare_runs_a_race_of_sizes_reads_it_back_and_refuses_one_of_another_config(tmp_path):
+    command = [sys.executable, str(BENCHMARKS / "compare.py"), "--variant", "fixed", "growth.strategy=none",
+               "tree.nodes=3", "--variant", "race", "growth.strategy=none", "race.sizes=[1, 3]",
+               "race.first_env_steps=10000", "--config", "configs/pendulum.toml", "--seeds", "0", "--evaluations", "0",
+               "--set", "budget.env_steps=60000", "--set", "budget.target=none", "--set", "evaluation.workers=1",
+               "--out", str(tmp_path / "cmp")]
+    first = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert first.returncode == 0, first.stderr
+    race = json.loads((tmp_path / "cmp.json").read_text())["runs"][1]
+    plays = json.loads((tmp_path / "cmp" / "runs" / "race-seed0" / "race.json").read_text())["plays"]
+    own = {p["nodes"]: p["summary"]["env_steps"] for p in plays}  # each contestant's steps after its last play
+    assert race["variant"] == "race" and race["env_steps"] == sum(own.values()) >= 60000 and len(own) == 2
+    checkpoints = sorted((tmp_path / "cmp" / "runs" / "race-seed0").glob("sizes/*/checkpoint.pkl"))
+    written = [p.stat().st_mtime_ns for p in checkpoints]
+    again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
+    assert again.returncode == 0, again.stderr
+    assert len(checkpoints) == 2 and [p.stat().st_mtime_ns for p in checkpoints] == written  # replayed, not run
+    assert json.loads((tmp_path / "cmp.json").read_text())["runs"][1] == race
+    other = subprocess.run([*command, "--set", "race.eta=3"], capture_output=True, text=True, timeout=600,
+                           cwd=BENCHMARKS.parent)
+    assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
 
 
 def test_compare_refuses_a_run_folder_another_process_trains_in(tmp_path):

@@ -68,6 +68,7 @@ def test_empty_file_gives_the_documented_defaults(tmp_path):
         "budget": {"target": 200.0, "generations": 1000, "evaluations": 0, "env_steps": 20_000_000, "seconds": 3600.0,
                    "confirm_episodes": 10, "confirm_stage": 0, "confirm_mean": True, "confirm_best": True,
                    "mean_average": 0.0},
+        "race": {"sizes": [], "first_env_steps": 500_000, "factor": 2.0, "eta": 2},
         "evaluation": {"backend": "process", "workers": 0, "address": ""},
     }
     assert type(config.budget.seconds) is float and type(config.optimizer.popsize) is int

@@ -14,7 +14,7 @@ import pytest
 from treevo import __version__, rundir
 from treevo.cli import main
 from treevo.config import load_config
-from treevo.rundir import PLOT_FILES, RunDir, provenance
+from treevo.rundir import PLOT_FILES, RunDir, made_by, provenance
 
 ARGS = ["--quiet", "--set", "budget.generations=2", "--set", "budget.target=none",
         "--set", "evaluation.backend=serial"]
@@ -70,6 +70,13 @@ def test_config_toml_names_the_treevo_that_ran_it_and_still_loads(tmp_path):
     assert first == f"# written by {provenance()}"
     assert re.fullmatch(rf"# written by treevo {re.escape(__version__)}(, commit \S+)?", first)
     assert load_config(out / "config.toml").env.id == "CartPole-v1"
+    assert made_by(out) == provenance()
+
+
+def test_made_by_is_none_for_a_folder_without_a_provenance_line(tmp_path):
+    assert made_by(tmp_path) is None  # no config.toml
+    (tmp_path / "config.toml").write_text('name = "hand-written"\n')
+    assert made_by(tmp_path) is None
 
 
 def test_a_second_train_into_a_folder_in_use_is_refused_and_writes_nothing(tmp_path, capsys):
