@@ -49,8 +49,14 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
         ax.axvline(g, color="grey", ls=":", lw=1)
         ax.annotate(f"{n} nodes", (g, 1.0), xycoords=("data", "axes fraction"), ha="left", va="top", fontsize=8,
                     color="grey")
-    ax.set(xlabel="generation", ylabel="fitness (summed reward)", title=f"{run.name}: score over generations "
-           "(dotted: growth, labelled with the new node count)")
+    plays = _plays(rows)
+    for k, (first, last, nodes) in enumerate(plays):  # a race of sizes: which size each stretch of rows trained
+        ax.axvspan(first, last + 1, color="tab:green" if k % 2 else "tab:purple", alpha=0.07, lw=0)
+        ax.annotate(f"{nodes}", (first, 0.0), xycoords=("data", "axes fraction"), ha="left", va="bottom",
+                    fontsize=7, color="grey")
+    what = "shaded: a race's plays, labelled with their tree size" if plays else \
+        "dotted: growth, labelled with the new node count"
+    ax.set(xlabel="generation", ylabel="fitness (summed reward)", title=f"{run.name}: score over generations ({what})")
     ax.legend(loc="lower right")
     ax.grid(alpha=0.3)
     written.append(_save(fig, out_dir / SCORE_PNG))
@@ -71,6 +77,19 @@ def plot_run(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = N
     ax.grid(alpha=0.3)
     written.append(_save(fig, out_dir / SIZE_PNG))
     return written
+
+
+def _plays(rows: list[dict]) -> list[tuple[int, int, int]]:
+    """A race's metrics (rows with "contestant", treevo.race) as (first, last generation, tree size) per play."""
+    plays: list[tuple[int, int, int]] = []
+    for r in rows:
+        if "contestant" not in r:
+            return []
+        if plays and plays[-1][2] == r["contestant"]:
+            plays[-1] = (plays[-1][0], r["generation"], r["contestant"])
+        else:
+            plays.append((r["generation"], r["generation"], r["contestant"]))
+    return plays
 
 
 def _interp(x: np.ndarray, y: np.ndarray):

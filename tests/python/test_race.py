@@ -12,6 +12,7 @@ import pytest
 
 from treevo.cli import main
 from treevo.config import ConfigError, load_config
+from treevo.plots import _plays
 from treevo.policy import Policy
 from treevo.race import run_race
 from treevo.rundir import RunDir, read_metrics
@@ -105,6 +106,9 @@ def test_treevo_train_runs_a_race_and_overwrite_clears_it(tmp_path):
     assert main(["train", "configs/pendulum.toml", *overrides, "--out", str(out), "--quiet"]) == 0
     assert (out / "race.json").exists() and (out / "sizes" / "nodes-7" / "checkpoint.pkl").exists()
     assert main(["plot", str(out)]) == 0
+    sizes = [n for n, _ in plays(out)]
+    shaded = [nodes for _, _, nodes in _plays(read_metrics(out))]  # the score plot's spans, one per stretch of a size
+    assert shaded == [n for k, n in enumerate(sizes) if k == 0 or sizes[k - 1] != n]
     played = (out / "race.json").read_text()
     assert main(["train", "--resume", str(out), "--quiet"]) == 0  # a finished race: replayed, nothing more played
     assert (out / "race.json").read_text() == played
