@@ -44,7 +44,8 @@ SUITE = {
     "lunar_lander_continuous": ("configs/lunar_lander_continuous.toml", 5_000_000),
     "bipedal_walker": ("configs/bipedal_walker.toml", 20_000_000),
 }
-FIXED = ["growth.strategy=none", "optimizer.restarts=9"]  # a stuck fixed tree starts over (IPOP)
+ONE_TREE = "race.sizes=[]"  # each method trains one tree, also on a config that races sizes
+FIXED = ["growth.strategy=none", "optimizer.restarts=9", ONE_TREE]  # a stuck fixed tree starts over (IPOP)
 # ARS as configs/bipedal_walker.toml runs it: one centred linear leaf from zero, normalised observations.
 ARS = ["optimizer.kind=ars", "tree.leaf=linear", "tree.box_leaves=centred", "optimizer.popsize=16",
        "optimizer.sigma0=0.03", "optimizer.step_size=0.02", "optimizer.normalize_observations=true",
@@ -56,8 +57,8 @@ def methods(box: bool) -> list[tuple[str, list[str]]]:
     return [("leaf-cma", [*FIXED, "tree.nodes=1"]),
             *([("leaf-ars", [*FIXED, "tree.nodes=1", *ARS])] if box else []),
             *[(f"fixed-{n}", [*FIXED, f"tree.nodes={n}"]) for n in (3, 7, 15)],
-            ("grow-warm", ["growth.strategy=random", "growth.cma=warm", "optimizer.restarts=9"]),
-            ("grow-reset", ["growth.strategy=random", "growth.cma=reset", "optimizer.restarts=9"]),
+            ("grow-warm", ["growth.strategy=random", "growth.cma=warm", "optimizer.restarts=9", ONE_TREE]),
+            ("grow-reset", ["growth.strategy=random", "growth.cma=reset", "optimizer.restarts=9", ONE_TREE]),
             ("default", [])]  # the task's config as it is: what a user who never chooses a size gets
 
 

@@ -26,7 +26,7 @@ from typing import Any
 from .atomic import atomic_write_bytes, atomic_write_text
 from .config import Config, dump_config
 from .progress import Progress
-from .rundir import CHECKPOINT, METRICS, RACE, SIZES, RunDir, read_metrics
+from .rundir import CHECKPOINT, CONFIG, METRICS, RACE, SIZES, RunDir, read_metrics
 from .train import HeldInterrupt, Stopped, Summary, Trainer
 
 _TOTALS = {"env_steps": "env_steps", "evaluations": "evaluations", "elapsed_s": "seconds"}  # Summary: budget key
@@ -121,8 +121,9 @@ class Race:
             return self._run(held)
 
     def _run(self, held: HeldInterrupt) -> Summary:
-        race = self.config.race
-        RunDir(self.run_dir).write_config(dump_config(self.config))
+        race, text, written = self.config.race, dump_config(self.config), self.run_dir / CONFIG
+        if not written.exists() or written.read_text().partition("\n")[2] != text:  # a replay keeps who made it
+            RunDir(self.run_dir).write_config(text)
         alive, rung = list(self.contestants), float(race.first_env_steps)
         while True:
             last = len(alive) == 1

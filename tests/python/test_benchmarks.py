@@ -226,6 +226,15 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     assert "3 held-out episodes per run of Pendulum-v1;" in (tmp_path / "out" / "pendulum_seeds3-3.md").read_text()
 
 
+@pytest.mark.parametrize("box", [False, True])
+def test_structure_methods_each_train_one_tree_on_a_config_that_races_sizes(box, monkeypatch):
+    monkeypatch.syspath_prepend(str(BENCHMARKS))  # structure.py imports compare.py beside it
+    for name, overrides in benchmark_module("structure").methods(box):
+        config = load_config("configs/pendulum.toml", ["race.sizes=[7, 15]", *overrides])
+        assert bool(config.race.sizes) == (name == "default"), name  # only the config as it is races
+    assert load_config("configs/pendulum.toml", ["race.sizes=[]"]) == load_config("configs/pendulum.toml")
+
+
 def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first(tmp_path):
     command = [sys.executable, str(BENCHMARKS / "structure.py"), "--tasks", "acrobot", "--seeds", "4",
                "--methods", "leaf-cma", "fixed-3", "--env-steps", "5000", "--held-out", "2",

@@ -81,9 +81,9 @@ def test_a_race_run_again_replays_its_plays_and_trains_nothing(tmp_path):
     race = config(*RACE)
     first = run_race(race, tmp_path / "race")
     checkpoints = sorted((tmp_path / "race" / "sizes").glob("*/checkpoint.pkl"))
-    written = [p.stat().st_mtime_ns for p in checkpoints]
+    written = [p.stat().st_mtime_ns for p in [*checkpoints, tmp_path / "race" / "config.toml"]]
     again = run_race(race, tmp_path / "race")
-    assert [p.stat().st_mtime_ns for p in checkpoints] == written
+    assert [p.stat().st_mtime_ns for p in [*checkpoints, tmp_path / "race" / "config.toml"]] == written  # who made it stays
     assert (again.env_steps, again.best, again.nodes, again.stop_reason) == \
            (first.env_steps, first.best, first.nodes, first.stop_reason)
     other = config(*RACE, "race.first_env_steps=30000")  # its first play differs from the one race.json holds
