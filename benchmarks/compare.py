@@ -21,17 +21,18 @@ A comparison worth keeping is committed as its OUT.md and OUT.json in results/<t
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import platform
 import statistics
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
-from treevo import Tree
 from treevo.atomic import atomic_write_text
 from treevo.config import Config, load_config
 from treevo.held_out import evaluate_policy
@@ -123,16 +124,35 @@ def finished_run(run_dir: Path, config: Config, refused: str) -> TrainState | No
     return state
 
 
-def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
-    """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
-    checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
-    run afresh. A stopping signal ends the script with 128 + its number and a line saying how to resume
-    (the trainer has checkpointed; a traceback would read as a crash). A finished run of another config is
-    refused with `refused` (see `finished_run`), and so is a folder another process is training in (the lock
-    `treevo train` takes): two suites over one --runs must not both write one run."""
+@contextlib.contextmanager
+def holding(run_dir: Path) -> Iterator[RunDir]:
+    """The run folder, held for this script (the lock `treevo train` takes: two suites over one --runs must not
+    both write one run). A stopping signal inside ends the script with 128 + its number and a line saying how to
+    resume (the trainer has checkpointed; a traceback would read as a crash)."""
     run_dir.mkdir(parents=True, exist_ok=True)
     run = RunDir(run_dir)
     with run.locked(Path(sys.argv[0]).name):  # the script's name, where a refusal names the holder
+        try:
+            yield run
+        except Stopped as stop:
+            print(f"{Path(sys.argv[0]).name}: stopped by {stop}; {run_dir} is checkpointed, and the same command "
+                  "resumes it", file=sys.stderr, flush=True)
+            sys.exit(128 + stop.signum)
+
+
+def start_afresh(run: RunDir) -> None:
+    """Remove what a run of another config left: its files and the held-out scores cached beside them."""
+    run.clear()
+    for cached in run.path.glob(f"{HELD_OUT_CACHE}*.json"):
+        cached.unlink()
+
+
+def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
+    """The finished state of `config`'s run in `run_dir`: read back if it finished, resumed where its
+    checkpoint left it if it was interrupted (exact resume: the result of a run never stopped), else
+    run afresh, `holding` the folder. A finished run of another config is refused with `refused` (see
+    `finished_run`), and so is a folder another process is training in."""
+    with holding(run_dir) as run:
         state = finished_run(run_dir, config, refused)
         if state is not None:
             return state
@@ -145,36 +165,22 @@ def completed_run(run_dir: Path, config: Config, refused: str) -> TrainState:
                 print(f"{Path(sys.argv[0]).name}: not resuming {run_dir} ({e}); starting it again", file=sys.stderr,
                       flush=True)
         if trainer is None:
-            run.clear()
-            for cached in run_dir.glob(f"{HELD_OUT_CACHE}*.json"):  # a score of what was there before
-                cached.unlink()
+            start_afresh(run)
             trainer = Trainer(config, run_dir)
-        try:
-            trainer.run_loop()
-        except Stopped as stop:
-            print(f"{Path(sys.argv[0]).name}: stopped by {stop}; {run_dir} is checkpointed, and the same command "
-                  "resumes it", file=sys.stderr, flush=True)
-            sys.exit(128 + stop.signum)
+        trainer.run_loop()
         return finished_state(run_dir)
 
 
 def completed_race(run_dir: Path, config: Config, refused: str) -> Summary:
     """`completed_run` for a race of tree sizes (config [race]): a race replays what it played from its race.json
     and resumes its contestants, so running it again is reading it back, or completing it."""
-    run_dir.mkdir(parents=True, exist_ok=True)
-    run = RunDir(run_dir)
-    with run.locked(Path(sys.argv[0]).name):
+    with holding(run_dir) as run:
         same = load_config_or_none(run_dir) == config
         if (run_dir / RACE).exists() and not same:
             raise SystemExit(refused.format(run_dir=run_dir))
         if not same:
-            run.clear()
-        try:
-            return run_race(config, run_dir)
-        except Stopped as stop:
-            print(f"{Path(sys.argv[0]).name}: stopped by {stop}; {run_dir} is checkpointed, and the same command "
-                  "resumes it", file=sys.stderr, flush=True)
-            sys.exit(128 + stop.signum)
+            start_afresh(run)
+        return run_race(config, run_dir)
 
 
 def load_config_or_none(run_dir: Path) -> Config | None:
@@ -204,17 +210,19 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
     refused = (f"compare.py: {{run_dir}} holds a finished run of another config than {config_path} with "
                f"{[*args.set, *overrides]}; remove it or choose another --out")
     if config.race.sizes:
-        summary = completed_race(run_dir, config, refused)
+        s = completed_race(run_dir, config, refused)
+        stop_reason, generations, evaluations, env_steps, seconds, best = \
+            s.stop_reason, s.generations, s.evaluations, s.env_steps, s.elapsed_s, s.best
     else:
         state = completed_run(run_dir, config, refused)
-        summary = Summary(run_dir, state.stop_reason, state.generation, state.evaluations, state.env_steps,
-                          state.elapsed_s, state.overall.score, Tree.from_dict(state.tree).num_nodes)
+        stop_reason, generations, evaluations, env_steps, seconds, best = (state.stop_reason, state.generation,
+            state.evaluations, state.env_steps, state.elapsed_s, state.overall.score)
     rows = read_metrics(run_dir)
-    run = {"seed": seed, "reached": summary.stop_reason == "target", "evaluations": summary.evaluations,
-           "env_steps": summary.env_steps, "seconds": round(summary.elapsed_s, 1), "generations": summary.generations,
+    run = {"seed": seed, "reached": stop_reason == "target", "evaluations": evaluations,
+           "env_steps": env_steps, "seconds": round(seconds, 1), "generations": generations,
            "nodes": rows[-1].get("nodes_after", rows[-1]["nodes"]),
            "growths": sum(1 for r in rows if r.get("grew")), "restarts": sum(1 for r in rows if r.get("restarted")),
-           "best": summary.best, "made_by": made_by(run_dir)}
+           "best": best, "made_by": made_by(run_dir)}
     if args.held_out:
         run["held_out"] = held_out(run_dir, args.held_out, args.held_out_env)["mean"]
     return run

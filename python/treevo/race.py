@@ -30,7 +30,7 @@ from .rundir import CHECKPOINT, CONFIG, METRICS, RACE, SIZES, RunDir, read_metri
 from .train import HeldInterrupt, Stopped, Summary, Trainer
 
 _TOTALS = {"env_steps": "env_steps", "evaluations": "evaluations", "elapsed_s": "seconds"}  # Summary: budget key
-_PAUSED = ("env_steps", "seconds", "evaluations")  # stops at a budget, which a larger one continues
+_PAUSED = tuple(_TOTALS.values())  # stops at a budget, which a larger one continues
 
 
 @dataclass

@@ -145,6 +145,22 @@ def test_compare_runs_a_race_of_sizes_reads_it_back_and_refuses_one_of_another_c
     assert other.returncode != 0 and "holds a finished run of another config" in other.stderr
 
 
+def test_a_race_in_a_folder_of_another_run_drops_that_run_s_held_out_scores(tmp_path, monkeypatch):
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    compare = benchmark_module("compare")
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "config.toml").write_text('name = "another run"\n')
+    stale = run_dir / f"{compare.HELD_OUT_CACHE}3.json"
+    stale.write_text('{"mean": 1e9}')
+    race = load_config("configs/pendulum.toml", ["growth.strategy=none", "race.sizes=[1, 3]", "budget.target=none",
+                                                 "race.first_env_steps=5000", "budget.env_steps=20000",
+                                                 "evaluation.backend=serial"])
+    summary = compare.completed_race(run_dir, race, "refused: {run_dir}")
+    assert summary.env_steps >= 20000 and (run_dir / "race.json").exists()
+    assert not stale.exists()  # it scored the other run's policy, not the race's
+
+
 def test_compare_refuses_a_run_folder_another_process_trains_in(tmp_path):
     held = tmp_path / "cmp" / "runs" / "a-seed0"
     held.mkdir(parents=True)
