@@ -22,7 +22,7 @@ import tomllib
 
 import tomli_w
 from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PlainSerializer, ValidationError,
-                      WithJsonSchema, model_validator)
+                      WithJsonSchema, field_validator, model_validator)
 from pydantic.fields import FieldInfo
 
 __all__ = [
@@ -225,7 +225,8 @@ class RaceConfig(_Model):
     """A race of tree sizes by successive halving, so the size is searched like a hyperparameter (treevo.race)."""
 
     sizes: tuple[Odd, ...] = Field((), description="tree sizes that race (each the config with that tree.nodes, in "
-        "RUN/sizes/nodes-N), at least two; the budgets are the race's totals; [] = no race, one run")
+        "RUN/sizes/nodes-N), at least two; the budgets are the race's totals; [] = no race, one run (and the other race "
+        "keys are inert: read back as their defaults)")
     first_env_steps: Int = Field(500_000, ge=1, description="env steps each size trains to in the first rung")
     factor: float = Field(2.0, gt=1, description="each rung's env-step budget is this times the last one's")
     eta: Int = Field(2, ge=1, description="after each rung the best 1/eta of the sizes (by best fitness so far) go "
@@ -258,6 +259,13 @@ class Config(_Model):
     budget: BudgetConfig = BudgetConfig()
     race: RaceConfig = RaceConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
+
+    @field_validator("race")
+    @classmethod
+    def _no_sizes_no_race(cls, race: RaceConfig) -> RaceConfig:
+        """Without sizes the other race keys change nothing: defaults, so two configs that train alike are equal
+        (a benchmark reads back a one-tree run of a config that races with race.sizes = [])."""
+        return race if race.sizes else RaceConfig()
 
     @model_validator(mode="after")
     def _consistent(self) -> Self:

@@ -222,8 +222,9 @@ def test_structure_runs_every_method_on_a_native_task_and_reads_finished_runs_ba
     runs = json.loads((tmp_path / "out" / "pendulum_seeds3-3.json").read_text())["runs"]
     # every method on the same budget: a run that misses the target plays all of it
     assert [r["variant"] for r in runs] == methods and all(r["reached"] or r["env_steps"] >= 20000 for r in runs)
-    checkpoints = sorted((tmp_path / "runs").glob("pendulum/*/checkpoint.pkl"))
-    assert len(checkpoints) == len(methods)
+    checkpoints = sorted((tmp_path / "runs").glob("pendulum/**/checkpoint.pkl"))
+    # every method's folder, the default's race in its contestants' folders (RUN/sizes/nodes-N)
+    assert {p.relative_to(tmp_path / "runs" / "pendulum").parts[0] for p in checkpoints} == {f"{m}-seed3" for m in methods}
     written = [p.stat().st_mtime_ns for p in checkpoints]
     again = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=BENCHMARKS.parent)
     assert again.returncode == 0, again.stderr
@@ -248,7 +249,10 @@ def test_structure_methods_each_train_one_tree_on_a_config_that_races_sizes(box,
     for name, overrides in benchmark_module("structure").methods(box):
         config = load_config("configs/pendulum.toml", ["race.sizes=[7, 15]", *overrides])
         assert bool(config.race.sizes) == (name == "default"), name  # only the config as it is races
-    assert load_config("configs/pendulum.toml", ["race.sizes=[]"]) == load_config("configs/pendulum.toml")
+    # a one-tree method's run is the same run whatever the config's inert race keys: read back, not refused
+    one_tree = load_config("configs/pendulum.toml", ["race.sizes=[]"])
+    assert one_tree == load_config("configs/pendulum.toml", ["race.sizes=[]", "race.eta=3", "race.factor=4"])
+    assert one_tree != load_config("configs/pendulum.toml")  # the config as it is races
 
 
 def test_structure_runs_only_the_methods_asked_for_and_pairs_them_with_the_first(tmp_path):

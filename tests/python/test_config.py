@@ -79,6 +79,14 @@ def test_a_partial_file_keeps_defaults_for_the_rest(tmp_path):
     assert config == Config().replace(seed=4, optimizer=OptimizerConfig().replace(popsize=20))
 
 
+def test_race_keys_without_sizes_are_inert_so_configs_that_train_alike_are_equal(tmp_path):
+    quiet = load_config(write(tmp_path, "[race]\neta = 1\nfactor = 3.0\nfirst_env_steps = 7\n"))
+    assert quiet == Config() and config_to_dict(quiet)["race"] == config_to_dict(Config())["race"]
+    racing = load_config(write(tmp_path, "[race]\nsizes = [1, 3]\neta = 1\n"))
+    assert racing.race.eta == 1 and racing != load_config(write(tmp_path, "[race]\nsizes = [1, 3]\n"))
+    error_for(tmp_path, "[race]\neta = 0\n")  # an inert key is still checked
+
+
 def test_the_design_doc_example_loads(tmp_path):
     # Every default spelled out, with an int `seconds = 3600` and `20_000_000`.
     text = """
