@@ -96,7 +96,7 @@ def report(task: str, config: str, args: argparse.Namespace, variants: list[tupl
     fixed = best_fixed(runs, names)
     pairs = [(name, names[0]) for name in names[1:]]
     pairs += [(g, fixed) for g in ("grow-warm", "grow-reset", "default") if fixed != names[0]]
-    pairs += [("grow-warm", "grow-reset")]
+    pairs += [("grow-warm", "grow-reset"), ("default", "grow-reset")]  # the warm start against the thesis' reset
     pairs = [(a, b) for a, b in dict.fromkeys(pairs) if a in names and b in names]  # --methods may leave some out
     lines += ["", f"Paired per seed on env steps to the target (a run that never reached it counted as infinitely "
                   f"slow: a per-seed 0.00 where only the method reached it; nan where the baseline missed on half the "
