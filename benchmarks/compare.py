@@ -28,6 +28,7 @@ import platform
 import statistics
 import sys
 import time
+from collections import Counter
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -230,10 +231,7 @@ def run_variant(config_path: str, overrides: list[str], seed: int, args: argpars
 
 def made_by_line(runs: list[dict]) -> str:
     """Which treevo made the runs of a table (a re-run on other code plays other runs), counted."""
-    counts: dict[str, int] = {}
-    for r in runs:
-        name = r.get("made_by") or "unrecorded"
-        counts[name] = counts.get(name, 0) + 1
+    counts = Counter(r.get("made_by") or "unrecorded" for r in runs)
     return "Runs made by " + "; ".join(f"{name} ({n} runs)" for name, n in counts.items()) + "."
 
 
