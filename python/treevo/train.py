@@ -85,6 +85,7 @@ class Summary:
     elapsed_s: float
     best: float
     nodes: int
+    profile_steps: int = 0  # after the stop, to count the best tree's node activations: not in env_steps
 
 
 def budget_spent(state: TrainState, config: Config) -> str | None:
@@ -233,7 +234,9 @@ class Trainer:
             s.stop_reason = budget_spent(s, config)  # a finished run resumed as it was runs nothing
             if self.resumed_stop == "target" and target is not None and s.overall.score >= target:
                 s.stop_reason = "target"  # nor one that reached its target, unless the target was raised
-            profiled = 0  # steps of the stop's profile: reported, but not the state's, so a resume continues exactly
+            # The stop's profile: its steps reported beside env_steps, not in them, so a run's env steps are its
+            # search's alone (a race's totals too) and a resume continues exactly.
+            profiled = 0
             if s.stop_reason is not None and self.resumed_mid_search:  # stopped mid-search as its budget ran out
                 profiled = self._stop_resumed(started)
             while s.stop_reason is None:
@@ -257,15 +260,17 @@ class Trainer:
                 s.stop_reason = s.stop_reason or spent or budget_spent(s, config)  # a confirmation's steps count
                 if s.stop_reason is not None:
                     profiled = _profile(self.evaluator, self.run, s.overall)
-                row.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps + profiled)
+                row.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps)
+                if s.stop_reason is not None:
+                    row["profile_steps"] = profiled
                 self.run.append_metrics(row)
                 self.progress.update(row)
                 if s.stop_reason is not None or s.generation % CHECKPOINT_EVERY == 0 or interrupt.requested:
                     self._checkpoint(started)
                 if interrupt.requested and s.stop_reason is None:
                     raise Stopped(interrupt.signum)
-        return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps + profiled, s.elapsed_s,
-                       s.overall.score, self.tree.num_nodes)
+        return Summary(self.run.path, s.stop_reason, s.generation, s.evaluations, s.env_steps, s.elapsed_s,
+                       s.overall.score, self.tree.num_nodes, profiled)
 
     def _confirm_if_due(self, mean: float, spent: str | None) -> float | None:
         """The confirmation's score if one is due (None if not): the best or the mean reached the target, or
@@ -293,7 +298,7 @@ class Trainer:
         rows = read_metrics(self.run.path)
         if rows and rows[-1]["generation"] == s.generation - 1:
             last = rows[-1] | ({} if confirmed is None else {"confirmed": confirmed})
-            last.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps + profiled)
+            last.update(best=s.best.score, overall_best=s.overall.score, env_steps=s.env_steps, profile_steps=profiled)
             self.run.truncate_metrics(s.generation - 1)
             self.run.append_metrics(last)
         self._checkpoint(started)

@@ -45,6 +45,9 @@ def test_each_rung_keeps_the_best_half_and_the_last_one_left_spends_the_rest(tmp
     folders = [RunDir(tmp_path / "race" / "sizes" / f"nodes-{n}") for n in (1, 3, 7)]
     own = [read_metrics(f.path)[-1]["env_steps"] for f in folders]
     assert summary.env_steps == sum(own) and 150000 <= summary.env_steps  # the budget is the race's total
+    # Counted as one run is: its search's steps (its checkpoint's), the profiles after each pause beside them.
+    assert own == [f.load_checkpoint().env_steps for f in folders]
+    assert all(p["summary"]["profile_steps"] > 0 for p in json.loads((tmp_path / "race" / "race.json").read_text())["plays"])
     assert summary.stop_reason == "env_steps"
     rows = read_metrics(tmp_path / "race")
     assert [r["env_steps"] for r in rows] == sorted(r["env_steps"] for r in rows)  # the race's totals, in play order

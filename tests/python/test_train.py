@@ -227,14 +227,16 @@ def test_resume_continues_exactly_as_uninterrupted(tmp_path, stagnation):
     resumed = load_config(part / "config.toml", ["budget.generations=16"])
     train(resumed, part, resume=True)
     part_rows, whole_rows = read_metrics(part), read_metrics(whole)
-    # The same run and the same steps, but for the episodes the stopped run played to profile its best: counted
-    # in its own last row, not in what the resumed run counts on from (which once ran 1,000 steps ahead).
-    profiled = stopped_at - whole_rows[6]["env_steps"]
-    assert profiled > 0
-    assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (profiled if r["generation"] == 6 else 0)
+    # The same run and the same steps, but for the stopped run's last row: the episodes it played to profile its
+    # best are reported beside its env steps, not in them; a stop short of the target confirms a last time, which
+    # counts in that row and not in what the resumed run counts on from.
+    final_confirmation = stopped_at - whole_rows[6]["env_steps"]
+    assert (final_confirmation > 0) == ("budget.target=1e9" in stagnation) and part_rows[6]["profile_steps"] > 0
+    assert [r["env_steps"] for r in part_rows] == [r["env_steps"] + (final_confirmation if r["generation"] == 6 else 0)
                                                    for r in whole_rows]
+    stop_only = {("confirmed", 6), ("profile_steps", 6)}
     steps = {"elapsed_s", "env_steps"}
-    assert [{k: v for k, v in r.items() if k not in steps and (k, r["generation"]) != ("confirmed", 6)}
+    assert [{k: v for k, v in r.items() if k not in steps and (k, r["generation"]) not in stop_only}
             for r in part_rows] == [{k: v for k, v in r.items() if k not in steps} for r in whole_rows]
     assert json.loads((part / "policies/best.json").read_text()) == json.loads(
         (whole / "policies/best.json").read_text())
@@ -630,8 +632,11 @@ def test_every_step_counts_confirmation_and_profiles_included(tmp_path):
     summary = trainer.run_loop()
     rows = read_metrics(tmp_path)
     assert any(r["grew"] for r in rows) and any("confirmed" in r for r in rows)
-    assert rows[-1]["env_steps"] == summary.env_steps == sum(played)
-    assert trainer.state.env_steps < sum(played)  # not the stop's profile: a resume continues as if it never stopped
+    # Every episode counted once: the search's in env steps (what a resume continues from), the stop's profile
+    # beside them.
+    assert rows[-1]["env_steps"] == summary.env_steps == trainer.state.env_steps
+    assert rows[-1]["profile_steps"] == summary.profile_steps > 0
+    assert summary.env_steps + summary.profile_steps == sum(played)
 
 
 def test_an_initial_tree_of_several_nodes_has_random_weights_in_the_start_range(tmp_path):
