@@ -2,7 +2,7 @@
 
     python benchmarks/vs_nn.py [--tasks pendulum] [--methods net tree] [--seeds 0 1 2] [--steps N]
                                [--net-seconds S | tree] [--episodes 100] [--set KEY=VALUE ...]
-                               [--out results/vs_nn] [--runs runs/vs_nn]
+                               [--out results/vs_nn] [--runs runs/vs_nn] [--replace]
 
 Needs the baselines extra for the network (`pip install .[baselines]`: stable-baselines3, sb3-contrib, torch);
 `--methods tree` runs without it. The MuJoCo tasks (swimmer, hopper, half_cheetah) need the mujoco extra too.
@@ -24,7 +24,8 @@ deployed actor; the critics it trains beside it in `trained_params`), and their 
 batch 1 on one thread: the tree's `Policy.act` and `treevo-eval --bench`, the network's `model.predict` (what a
 Python controller calls) and its bare forward pass under `torch.no_grad`. Rows go to OUT.md and OUT.json
 (atomically, after every run: an interrupted benchmark keeps what finished, and a row already there is not
-run again). A network's run checkpoints every 10 minutes and on a stopping signal (SIGINT, SIGTERM, SIGHUP), into
+run again unless --replace; each write reads OUT.json afresh, so two runs of the benchmark on one OUT keep each
+other's rows). A network's run checkpoints every 10 minutes and on a stopping signal (SIGINT, SIGTERM, SIGHUP), into
 RUNS/TASK-net-seedS-BUDGET; the same command resumes it (the model and its replay buffer, not the random streams).
 Run it niced, nothing else on the machine: the times are this machine's.
 """
@@ -462,6 +463,9 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--episodes", type=int, default=100, help="held-out episodes per run")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a tree config override")
     parser.add_argument("--out", default="results/vs_nn", help="writes OUT.md and OUT.json")
+    parser.add_argument("--replace", action="store_true", help="run the given tasks, methods and seeds again even "
+                        "where OUT holds their rows, and replace those (a tree's after its config changed: give a "
+                        "fresh --runs too, or its finished run is read back)")
     parser.add_argument("--runs", default="runs/vs_nn", help="the run folders: the tree's (RUNS/TASK-tree-seedS) and "
                         "the network's checkpoints (RUNS/TASK-net-seedS-BUDGET), which the same command resumes")
     args = parser.parse_args(argv)
@@ -504,13 +508,18 @@ def finished(row: dict, task: str, method: str, seed: int, args: argparse.Namesp
                                 and row.get("budget_seconds") == seconds)
 
 
+def saved_rows(saved: Path) -> list[dict]:
+    return json.loads(saved.read_text()) if saved.exists() else []
+
+
 def main(argv: list[str] | None = None) -> None:
     args = parse(argv)
     out = Path(args.out)
     if "net" in args.methods:
         sb3()  # say at once, not after the first tree run, that the extra is missing
     saved = out.parent / f"{out.name}.json"
-    rows = json.loads(saved.read_text()) if saved.exists() else []
+    rows = saved_rows(saved)
+    redo: list[dict] = []  # --replace: the rows this command runs again
     note = (f"{platform.node()}, {platform.machine()}, {os.cpu_count()} cores; one thread per run; held-out: "
             f"{args.episodes} episodes on treevo's held-out seeds; the network's budget is the zoo's where its row does "
             f"not say reduced or give seconds.")
@@ -520,8 +529,10 @@ def main(argv: list[str] | None = None) -> None:
         for method in methods:
             for seed in args.seeds:
                 seconds = None if method == "tree" else net_seconds(args, rows, task, seed, saved)
-                if any(finished(r, task, method, seed, args, seconds) for r in rows):
+                done = [r for r in rows if finished(r, task, method, seed, args, seconds)]
+                if done and not args.replace:
                     continue
+                redo += done
                 try:
                     row = (run_net(task, seed, args.steps, args.episodes, seconds, args.net_seconds == "tree",
                                    Path(args.runs))
@@ -530,12 +541,14 @@ def main(argv: list[str] | None = None) -> None:
                     print(f"vs_nn.py: stopped by {stop}, {task} {method} seed {seed}; the same command resumes it "
                           f"from its last checkpoint in {args.runs}", file=sys.stderr)
                     sys.exit(128 + stop.signum)
-                rows.append(row)
+                # Read again before writing: another run of this benchmark on the same OUT (a network's takes
+                # hours) keeps the rows it wrote meanwhile.
+                rows = [r for r in saved_rows(saved) if r not in redo] + [row]
                 write(rows, out, note)
                 print(f"{row['env_id']} {row['method']} seed {seed}: {row['mean']:.1f} ± {row['std']:.1f}, "
                       f"threshold at {row['steps_to_threshold']} steps, {row['params']} params, "
                       f"{row['us_python']:.1f} / {row['us_native']:.2f} µs per action", flush=True)
-    write(rows, out, note)
+    write([r for r in saved_rows(saved) if r not in redo], out, note)
 
 
 if __name__ == "__main__":

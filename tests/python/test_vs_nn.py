@@ -118,6 +118,28 @@ def test_the_tree_side_scores_a_run_and_does_not_run_a_finished_row_again(tmp_pa
     assert refused.returncode != 0 and "holds a finished run of another config" in refused.stderr
 
 
+def test_rows_another_run_writes_meanwhile_are_kept_and_replace_runs_a_row_again(tmp_path, monkeypatch):
+    out, saved = tmp_path / "t", tmp_path / "t.json"
+    theirs = {**row("TD3 (net)", 0, -145.0, True), "task": "hopper", "env_id": "Hopper-v5"}
+    meanwhile = {**theirs, "seed": 1}  # what a network's run of hours on the same OUT writes while this one runs
+    saved.write_text(json.dumps([theirs]))
+
+    def tree_run(task, seed, overrides, episodes, runs, mean=-150.0):
+        saved.write_text(json.dumps(json.loads(saved.read_text()) + [meanwhile]))
+        return row("tree", seed, mean, True)
+
+    monkeypatch.setattr(vs_nn, "run_tree", tree_run)
+    vs_nn.main(["--methods", "tree", "--seeds", "0", "--out", str(out)])
+    assert json.loads(saved.read_text()) == [theirs, meanwhile, row("tree", 0, -150.0, True)]
+    assert "| Hopper-v5 | TD3 (net) | 1 |" in (tmp_path / "t.md").read_text()
+
+    monkeypatch.setattr(vs_nn, "run_tree", lambda *a: row("tree", 0, -140.0, True))
+    vs_nn.main(["--methods", "tree", "--seeds", "0", "--out", str(out)])  # done: not run again
+    assert [r["mean"] for r in json.loads(saved.read_text()) if r["method"] == "tree"] == [-150.0]
+    vs_nn.main(["--methods", "tree", "--seeds", "0", "--out", str(out), "--replace"])
+    assert json.loads(saved.read_text()) == [theirs, meanwhile, row("tree", 0, -140.0, True)]
+
+
 @pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
 def test_the_network_side_trains_scores_and_times_a_smoke_run(tmp_path, treevo_eval):
     result = benchmark(tmp_path, treevo_eval, "--methods", "net", "--steps", "300")
