@@ -519,7 +519,6 @@ def main(argv: list[str] | None = None) -> None:
         sb3()  # say at once, not after the first tree run, that the extra is missing
     saved = out.parent / f"{out.name}.json"
     rows = saved_rows(saved)
-    redo: list[dict] = []  # --replace: the rows this command runs again
     note = (f"{platform.node()}, {platform.machine()}, {os.cpu_count()} cores; one thread per run; held-out: "
             f"{args.episodes} episodes on treevo's held-out seeds; the network's budget is the zoo's where its row does "
             f"not say reduced or give seconds.")
@@ -529,10 +528,8 @@ def main(argv: list[str] | None = None) -> None:
         for method in methods:
             for seed in args.seeds:
                 seconds = None if method == "tree" else net_seconds(args, rows, task, seed, saved)
-                done = [r for r in rows if finished(r, task, method, seed, args, seconds)]
-                if done and not args.replace:
+                if not args.replace and any(finished(r, task, method, seed, args, seconds) for r in rows):
                     continue
-                redo += done
                 try:
                     row = (run_net(task, seed, args.steps, args.episodes, seconds, args.net_seconds == "tree",
                                    Path(args.runs))
@@ -542,13 +539,13 @@ def main(argv: list[str] | None = None) -> None:
                           f"from its last checkpoint in {args.runs}", file=sys.stderr)
                     sys.exit(128 + stop.signum)
                 # Read again before writing: another run of this benchmark on the same OUT (a network's takes
-                # hours) keeps the rows it wrote meanwhile.
-                rows = [r for r in saved_rows(saved) if r not in redo] + [row]
+                # hours) keeps the rows it wrote meanwhile; this run's own row, if there (--replace), gives way.
+                rows = [r for r in saved_rows(saved) if not finished(r, task, method, seed, args, seconds)] + [row]
                 write(rows, out, note)
                 print(f"{row['env_id']} {row['method']} seed {seed}: {row['mean']:.1f} ± {row['std']:.1f}, "
                       f"threshold at {row['steps_to_threshold']} steps, {row['params']} params, "
                       f"{row['us_python']:.1f} / {row['us_native']:.2f} µs per action", flush=True)
-    write([r for r in saved_rows(saved) if r not in redo], out, note)
+    write(saved_rows(saved), out, note)
 
 
 if __name__ == "__main__":

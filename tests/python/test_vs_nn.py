@@ -124,9 +124,9 @@ def test_rows_another_run_writes_meanwhile_are_kept_and_replace_runs_a_row_again
     meanwhile = {**theirs, "seed": 1}  # what a network's run of hours on the same OUT writes while this one runs
     saved.write_text(json.dumps([theirs]))
 
-    def tree_run(task, seed, overrides, episodes, runs, mean=-150.0):
+    def tree_run(task, seed, overrides, episodes, runs):
         saved.write_text(json.dumps(json.loads(saved.read_text()) + [meanwhile]))
-        return row("tree", seed, mean, True)
+        return row("tree", seed, -150.0, True)
 
     monkeypatch.setattr(vs_nn, "run_tree", tree_run)
     vs_nn.main(["--methods", "tree", "--seeds", "0", "--out", str(out)])
