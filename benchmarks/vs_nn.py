@@ -59,7 +59,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 from compare import completed_run  # noqa: E402  one rule for reading a run back, resuming or starting it
 from export import find_treevo_eval  # noqa: E402  one way to find treevo-eval
 
-# rl-baselines3-zoo's tuned entries (hyperparams/td3.yml, tqc.yml, ppo.yml; the zoo names the v2 Box2D envs
+# rl-baselines3-zoo's tuned entries (hyperparams/td3.yml, sac.yml, tqc.yml, ppo.yml; the zoo names the v2 Box2D envs
 # and Pendulum-v0 where Gymnasium has v3 and v1). "lin_X" is the zoo's linear schedule from X to 0.
 ZOO = {
     "pendulum": ("TD3", {"n_timesteps": 20_000, "gamma": 0.98, "buffer_size": 200_000, "learning_starts": 10_000,
@@ -67,7 +67,9 @@ ZOO = {
                          "learning_rate": 1e-3, "policy_kwargs": {"net_arch": [400, 300]}}),
     "lunar_lander": ("PPO", {"n_envs": 16, "n_timesteps": 1_000_000, "n_steps": 1024, "batch_size": 64,
                              "gae_lambda": 0.98, "gamma": 0.999, "n_epochs": 4, "ent_coef": 0.01}),
-    "lunar_lander_continuous": ("TQC", {"n_timesteps": 500_000, "learning_rate": "lin_7.3e-4",
+    # The zoo's SAC and TQC entries for LunarLanderContinuous share every hyperparameter; SAC's two critics train
+    # about 1.9x faster here than TQC's quantile critics (34 against 17.7 env steps/s), and the issue allows either.
+    "lunar_lander_continuous": ("SAC", {"n_timesteps": 500_000, "learning_rate": "lin_7.3e-4",
                                         "buffer_size": 1_000_000, "batch_size": 256, "ent_coef": "auto",
                                         "gamma": 0.99, "tau": 0.01, "train_freq": 1, "gradient_steps": 1,
                                         "learning_starts": 10_000, "policy_kwargs": {"net_arch": [400, 300]}}),
@@ -269,7 +271,8 @@ def threshold_callback(task: str, seed: int, every: int, seconds: float | None =
 
         def save(self, finished: bool = False) -> None:
             began = time.perf_counter()
-            checkpoint.save(self.model, {"next_check": self.next_check, "checks": self.checks, "reached": self.reached,
+            checkpoint.save(self.model, {"algorithm": ZOO[task][0],
+                                         "next_check": self.next_check, "checks": self.checks, "reached": self.reached,
                                          "training_seconds": self.training_seconds(), "resumes": self.resumes,
                                          "finished": finished}, buffer=not finished)
             self.saved_at = time.perf_counter()
@@ -336,6 +339,11 @@ def _train_and_score(task: str, seed: int, budget: int, episodes: int, budget_se
     algo, zoo = ZOO[task]
     progress = None
     if checkpoint is not None and checkpoint.progress() is not None:
+        # a checkpoint from before progress.json named its algorithm is taken to be the task's of today
+        made_by = checkpoint.progress().get("algorithm", algo)
+        if made_by != algo:
+            fail(f"{checkpoint.path} holds a {made_by} run, but the zoo's algorithm for {task} is now {algo}; "
+                 f"remove it or choose another --runs")
         model, progress = checkpoint.load(algorithm(task), env)
         print(f"{env_id} net seed {seed}: resuming {checkpoint.path} at {model.num_timesteps:,} env steps",
               file=sys.stderr, flush=True)

@@ -181,6 +181,7 @@ def test_a_stopped_network_run_checkpoints_and_the_same_command_resumes_it(tmp_p
     folder = tmp_path / "runs" / "pendulum-net-seed0-3000"
     stopped = json.loads((folder / "progress.json").read_text())
     assert 200 <= stopped["num_timesteps"] < 3000 and not stopped["finished"] and not (tmp_path / "t.json").exists()
+    assert stopped["algorithm"] == "TD3"  # what a resume checks it loads
     assert sorted(p.name for p in folder.iterdir()) == sorted(["progress.json", *stopped["files"].values()])
 
     result = subprocess.run(command, capture_output=True, text=True, timeout=600, env=env, cwd=ROOT)
@@ -244,3 +245,13 @@ def test_a_resumed_network_run_counts_the_seconds_of_the_sessions_before():
     assert (callback.next_check, callback.checks) == (400, 1)
     read_back = vs_nn.threshold_callback("pendulum", 0, 200, progress={**progress, "finished": True})
     assert read_back.resumes == 0  # a finished run read back is not another resume
+
+
+@pytest.mark.skipif(not HAS_SB3, reason="needs the baselines extra (pip install .[baselines])")
+def test_a_checkpoint_of_another_algorithm_than_the_task_s_is_refused_by_name(tmp_path):
+    folder = tmp_path / "pendulum-net-seed0-3000"
+    vs_nn.NetCheckpoint(folder).save(FakeModel(100), {"algorithm": "SAC", "checks": 1})
+    before = sorted(p.name for p in folder.iterdir())
+    with pytest.raises(SystemExit, match=r"holds a SAC run, but the zoo's algorithm for pendulum is now TD3"):
+        vs_nn.run_net("pendulum", 0, 3000, 2, runs=tmp_path)
+    assert sorted(p.name for p in folder.iterdir()) == before  # nothing loaded, nothing deleted
