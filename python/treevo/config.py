@@ -158,9 +158,6 @@ class OptimizerConfig(_Model):
     step_size: float = Field(0.02, gt=0, description="ARS only: the learning rate of its update")
     top_directions: Int = Field(0, ge=0, description="ARS only: directions (best first) whose pairs make the update; "
         "0 = all (popsize / 2)")
-    orthogonal_directions: bool = Field(False, description="ARS only: each generation's directions orthogonal to "
-        "each other (in blocks of the weight count when there are more), each still a Gaussian draw (Choromanski et "
-        "al. 2018)")
     normalize_observations: bool = Field(False, description="the tree reads observations normalised by the running "
         "mean and std of all the population acted on, updated between generations; the saved policy has the "
         "normaliser folded into its weights, a plain tree that treevo-eval runs")

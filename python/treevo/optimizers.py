@@ -77,13 +77,12 @@ def make_optimizer(
     step_size: float = 0.02,
     top_directions: int = 0,
     sigma_floor: float = 0.0,
-    orthogonal: bool = False,
 ) -> Optimizer:
     """The optimiser ``kind`` ("cma", "ars" or "rwg") for the start weights ``x0``."""
     if kind == "cma":
         return CMAOptimizer(x0, popsize, sigma0, x0_range, seed, growth_cma, sigma_floor)
     if kind == "ars":
-        return AugmentedRandomSearch(x0, popsize, sigma0, step_size, top_directions, seed, orthogonal)
+        return AugmentedRandomSearch(x0, popsize, sigma0, step_size, top_directions, seed)
     if kind == "rwg":
         return RandomWeightGuessing(x0, popsize, x0_range, seed)
     raise ValueError(f'unknown optimizer kind {kind!r}: expected "cma", "ars" or "rwg"')
@@ -406,17 +405,12 @@ class AugmentedRandomSearch:
     values), scaled by ``step_size`` over the standard deviation of the fitness
     values used. On growth ``theta`` is carried through the growth map (the same
     policy in the larger space), fresh entries taken from the grown tree.
-
-    ``orthogonal``: each generation's directions are orthogonal (in blocks of
-    ``dim`` when there are more), each still distributed as N(0, I) (Choromanski
-    et al. 2018, structured exploration): the same draws, made orthogonal.
     """
 
     kind = "ars"
-    orthogonal = False  # a class default: checkpoints from before the option unpickle without it
 
     def __init__(self, x0: np.ndarray, popsize: int, noise: float, step_size: float, top_directions: int,
-                 seed: int, orthogonal: bool = False) -> None:
+                 seed: int) -> None:
         self.theta = _vector(x0, "x0")
         self._popsize = _check_popsize(popsize, 2)
         if self._popsize % 2:
@@ -429,7 +423,6 @@ class AugmentedRandomSearch:
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be finite and > 0, got {value!r}")
         self.noise, self.step_size = float(noise), float(step_size)
-        self.orthogonal = bool(orthogonal)
         self.seed = _check_seed(seed)
         self.rng = _generator(self.seed, 0)
         self.generation = 0
@@ -453,8 +446,6 @@ class AugmentedRandomSearch:
 
     def ask(self) -> np.ndarray:
         self._deltas = self.rng.standard_normal((self._popsize // 2, self.dim))
-        if self.orthogonal:
-            self._deltas = orthogonalised(self._deltas)
         pairs = np.empty((self._popsize, self.dim))
         pairs[0::2] = self.theta + self.noise * self._deltas
         pairs[1::2] = self.theta - self.noise * self._deltas
@@ -478,21 +469,6 @@ class AugmentedRandomSearch:
         w[g >= 0] = self.theta[g[g >= 0]]  # theta's own policy, grown; fresh entries from new_weights
         self.theta = w
         self._deltas = None
-
-
-def orthogonalised(gaussian: np.ndarray) -> np.ndarray:
-    """The rows of ``gaussian`` (i.i.d. N(0, 1) entries) made orthogonal, in blocks of as many rows as columns,
-    each row keeping its length. Q of a Gaussian matrix's QR (its signs fixed by R's diagonal) is uniform over
-    orthonormal frames and independent of R, whose column norms are the rows' lengths: so each row is still
-    N(0, I), and the rows of a block are orthogonal."""
-    rows, dim = gaussian.shape
-    out = np.empty_like(gaussian)
-    for start in range(0, rows, dim):
-        block = gaussian[start:start + dim]
-        q, r = np.linalg.qr(block.T)  # block.T = q @ r, q: dim x k with orthonormal columns
-        q *= np.where(np.diag(r) < 0, -1.0, 1.0)
-        out[start:start + dim] = q.T * np.linalg.norm(block, axis=1)[:, None]
-    return out
 
 
 # ----------------------------------------------------------------------------- random weight guessing

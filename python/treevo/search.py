@@ -113,6 +113,5 @@ def new_search(config: Config, evaluator: Evaluator, shape: tuple[int, int, Any]
     seed = config.seed if restart == 0 else int(rng.integers(2**63))
     optimizer = make_optimizer(opt.kind, x0, popsize=popsize(config, restart), sigma0=opt.sigma0, seed=seed,
                                x0_range=tuple(opt.x0_range), growth_cma=config.growth.cma, step_size=opt.step_size,
-                               top_directions=opt.top_directions, sigma_floor=config.growth.sigma_floor,
-                               orthogonal=opt.orthogonal_directions)
+                               top_directions=opt.top_directions, sigma_floor=config.growth.sigma_floor)
     return tree, space, optimizer, played.steps if played else 0

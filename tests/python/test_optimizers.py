@@ -519,42 +519,6 @@ def test_ars_grows_theta_through_the_map_and_rejects_odd_populations():
         make_optimizer("ars", np.zeros(3), 4, 0.1, (-1.0, 1.0), seed=0, top_directions=3)
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.integers(1, 12), st.integers(1, 30), st.integers(0, 2**32 - 1))
-def test_orthogonal_directions_are_the_same_draws_made_orthogonal_in_blocks(dim, directions, seed):
-    theta = np.linspace(-1.0, 1.0, dim)
-    plain = make_optimizer("ars", theta, 2 * directions, 0.5, (-1.0, 1.0), seed=seed)
-    ortho = make_optimizer("ars", theta, 2 * directions, 0.5, (-1.0, 1.0), seed=seed, orthogonal=True)
-    gaussian, deltas = ((opt.ask()[0::2] - theta) / 0.5 for opt in (plain, ortho))
-    np.testing.assert_allclose(np.linalg.norm(deltas, axis=1), np.linalg.norm(gaussian, axis=1), rtol=1e-9)
-    for start in range(0, directions, dim):  # within a block of at most dim directions: orthogonal
-        block = deltas[start:start + dim]
-        gram = block @ block.T
-        np.testing.assert_allclose(gram - np.diag(np.diag(gram)), 0.0, atol=1e-9 * max(1.0, np.abs(gram).max()))
-    if directions >= 2 and dim >= 2:
-        assert not np.allclose(deltas, gaussian)  # made orthogonal, not passed through
-    # the draws spanned the same space: each block's directions are combinations of its Gaussian rows
-    for start in range(0, directions, dim):
-        g, d = gaussian[start:start + dim], deltas[start:start + dim]
-        coef = np.linalg.lstsq(g.T, d.T, rcond=None)[0]
-        np.testing.assert_allclose(g.T @ coef, d.T, atol=1e-7 * max(1.0, np.abs(d).max()))
-
-
-def test_orthogonal_directions_keep_the_random_stream_and_the_antithetic_pairs():
-    plain = make_optimizer("ars", np.zeros(5), 8, 0.1, (-1.0, 1.0), seed=5)
-    ortho = make_optimizer("ars", np.zeros(5), 8, 0.1, (-1.0, 1.0), seed=5, orthogonal=True)
-    for _ in range(3):
-        X, Y = ortho.ask(), plain.ask()
-        np.testing.assert_allclose((X[0::2] + X[1::2]) / 2, np.broadcast_to(ortho.mean, (4, 5)), atol=1e-15)
-        # as many draws a generation as plain directions: a run's other random choices do not shift
-        assert plain.rng.bit_generator.state == ortho.rng.bit_generator.state
-        ortho.tell(X, quadratic(X))
-        plain.tell(Y, quadratic(Y))
-    old = pickle.loads(pickle.dumps(ortho))
-    del old.__dict__["orthogonal"]  # a checkpoint from before the option: plain directions
-    assert old.orthogonal is False and old.ask().shape == (8, 5)
-
-
 def test_a_warm_growth_raises_a_collapsed_sigma_to_its_floor():
     for floor, expected in ((0.0, None), (0.5, 0.15), (1e-12, None)):  # a floor below sigma changes nothing
         opt = make_optimizer("cma", np.zeros(5), 10, 0.3, (-1.0, 1.0), seed=3, sigma_floor=floor)

@@ -96,15 +96,3 @@ def test_a_restart_starts_a_new_search_under_a_new_normaliser_and_keeps_the_run_
         assert s.space.sums[0] > 0 and s.evaluations == 3 * 6 + 12
     finally:
         trainer.evaluator.close()
-
-
-@pytest.mark.parametrize("orthogonal", [False, True])
-def test_a_search_and_its_restarts_draw_orthogonal_directions_as_the_config_says(orthogonal):
-    run = config("optimizer.kind=ars", f"optimizer.orthogonal_directions={str(orthogonal).lower()}")
-    for restart in range(2):
-        opt = search(run, restart)[2]
-        deltas = opt.ask()[0::2] - opt.mean
-        block = deltas[: opt.dim]  # the first block: orthogonal directions are orthogonal within a block
-        gram = block @ block.T
-        off_diagonal = np.abs(gram - np.diag(np.diag(gram))).max()
-        assert (off_diagonal < 1e-9 * np.abs(gram).max()) == orthogonal
