@@ -338,9 +338,10 @@ def _train_and_score(task: str, seed: int, budget: int, episodes: int, budget_se
     _, env_id, threshold = TASKS[task]
     algo, zoo = ZOO[task]
     progress = None
-    if checkpoint is not None and checkpoint.progress() is not None:
+    saved = checkpoint.progress() if checkpoint is not None else None
+    if saved is not None:
         # a checkpoint from before progress.json named its algorithm is taken to be the task's of today
-        made_by = checkpoint.progress().get("algorithm", algo)
+        made_by = saved.get("algorithm", algo)
         if made_by != algo:
             fail(f"{checkpoint.path} holds a {made_by} run, but the zoo's algorithm for {task} is now {algo}; "
                  f"remove it or choose another --runs")
